@@ -53,39 +53,6 @@ std::string SubjectAsf(const std::string& data, const std::string& trial) {
   return DataFile(data, "mocap/cmu/" + trial.substr(0, trial.find('_')) + ".asf");
 }
 
-// Mean pixel error of the detected points against the truth, taking the
-// better of the left/right assignments of hands and of feet (a silhouette
-// cannot tell them apart; the tracker's likelihood is swap-invariant too).
-struct DetectionScore {
-  double mean_px = 0.0;
-  int matched = 0;
-  int truth_visible = 0;
-};
-void ScoreDetection(const FrameObservation& det, const FrameObservation& truth, DetectionScore* s) {
-  auto err = [&](int a, int b) { return (det.points_px[a] - truth.points_px[b]).norm(); };
-  auto add = [&](int a, int b) {
-    if (det.visible[a] && truth.visible[b]) {
-      s->mean_px += err(a, b);
-      ++s->matched;
-    }
-  };
-  for (int j = 0; j < kNumTrackedPoints; ++j) s->truth_visible += truth.visible[j] ? 1 : 0;
-  add(0, 0);
-  add(5, 5);
-  for (int pair : {1, 3}) {
-    const int l = pair, r = pair + 1;
-    double straight = 0, swapped = 0;
-    int ns = 0, nw = 0;
-    if (det.visible[l] && truth.visible[l]) straight += err(l, l), ++ns;
-    if (det.visible[r] && truth.visible[r]) straight += err(r, r), ++ns;
-    if (det.visible[l] && truth.visible[r]) swapped += err(l, r), ++nw;
-    if (det.visible[r] && truth.visible[l]) swapped += err(r, l), ++nw;
-    const bool use_swap = nw > ns || (nw == ns && swapped < straight);
-    s->mean_px += use_swap ? swapped : straight;
-    s->matched += use_swap ? nw : ns;
-  }
-}
-
 int RunDemo(DemoArgs a) {
   if (a.quick) {
     a.grid_step = std::max(a.grid_step, 30.0);
@@ -185,14 +152,14 @@ int RunDemo(DemoArgs a) {
   const int n = static_cast<int>(walk.size());
   MatX est(n, models.y_all.cols()), ref(n, models.y_all.cols());
   std::vector<ViewAngles> est_views, true_views;
-  DetectionScore det;
+  DetectionError det;
   const ObservationSequence truth_points = ToObservations(truth);
   for (int i = 0; i < n; ++i) {
     est.row(i) = walk[i].estimate.y_all.transpose();
     ref.row(i) = truth_features.y_all.row(truth.frames[i].source_frame / step).transpose();
     est_views.push_back(walk[i].estimate.view);
     true_views.push_back(truth.frames[i].view);
-    ScoreDetection(walk[i].observation, truth_points.frames[i], &det);
+    AccumulateDetectionError(walk[i].observation, truth_points.frames[i], &det);
   }
   const double rms = RmsAngleErrorDeg(est, ref, MovingColumns(models.y_all));
   const double view_err = MeanViewErrorDeg(est_views, true_views);
@@ -202,9 +169,9 @@ int RunDemo(DemoArgs a) {
   std::printf("\n%-40s %10s\n", "demo result (unseen trial)", "value");
   std::printf("%-40s %10.2f\n", "joint-angle RMS error [deg]", rms);
   std::printf("%-40s %10.2f\n", "view error [deg]", view_err);
-  std::printf("%-40s %10.2f\n", "2-D detection error [px]", det.matched ? det.mean_px / det.matched : 0.0);
+  std::printf("%-40s %10.2f\n", "2-D detection error [px]", det.MeanPx());
   std::printf("%-40s %9.0f%%\n", "points detected (of those in view)",
-              det.truth_visible ? 100.0 * det.matched / det.truth_visible : 0.0);
+              100.0 * det.Recall());
   std::printf("%-40s %10.1f\n", "pipeline frames per second", r.frames.size() / std::max(1e-9, r.wall_s));
   std::printf("%-40s %10.1f\n", "particle filter frames per second", 1000.0 / std::max(1e-9, track_ms));
   std::printf("%-40s %10d\n", "particles", vo.tracker.num_particles);

@@ -1,6 +1,8 @@
 #include "core/eval/metrics.h"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 #include <stdexcept>
 
 namespace hgpt {
@@ -55,6 +57,43 @@ double MeanViewErrorDeg(const std::vector<ViewAngles>& estimate, const std::vect
   double sum = 0.0;
   for (size_t i = 0; i < estimate.size(); ++i) sum += ViewDistanceDeg(estimate[i], truth[i]);
   return sum / static_cast<double>(estimate.size());
+}
+
+void AccumulateDetectionError(const FrameObservation& det, const FrameObservation& truth, DetectionError* e) {
+  auto add = [&](int d, int t) {
+    if (!det.visible[d]) return;
+    if (!truth.visible[t]) {
+      ++e->spurious;
+      return;
+    }
+    const double px = (det.points_px[d] - truth.points_px[t]).norm();
+    e->sum_px += px;
+    e->max_px = std::max(e->max_px, px);
+    ++e->matched;
+  };
+  for (int j = 0; j < kNumTrackedPoints; ++j) e->truth_visible += truth.visible[j] ? 1 : 0;
+  add(kHeadIndex, kHeadIndex);
+  add(kPelvisIndex, kPelvisIndex);
+  for (const int l : {kLeftHandIndex, kLeftFootIndex}) {
+    const int r = l + 1;
+    auto score = [&](int to_l, int to_r, int* n, double* sum) {
+      *n = 0;
+      *sum = 0.0;
+      for (const auto& [d, t] : {std::pair{l, to_l}, std::pair{r, to_r}}) {
+        if (det.visible[d] && truth.visible[t]) {
+          ++*n;
+          *sum += (det.points_px[d] - truth.points_px[t]).norm();
+        }
+      }
+    };
+    int n_straight = 0, n_swapped = 0;
+    double straight = 0.0, swapped = 0.0;
+    score(l, r, &n_straight, &straight);
+    score(r, l, &n_swapped, &swapped);
+    const bool swap = n_swapped > n_straight || (n_swapped == n_straight && swapped < straight);
+    add(l, swap ? r : l);
+    add(r, swap ? l : r);
+  }
 }
 
 MeanSpread Summarize(const std::vector<double>& values) {

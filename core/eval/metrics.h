@@ -5,6 +5,7 @@
 
 #include "core/common/eigen_types.h"
 #include "core/geometry/view_sphere.h"
+#include "core/tracking/observation.h"
 
 namespace hgpt {
 
@@ -28,6 +29,24 @@ double MeanPointErrorM(const Eigen::Matrix3Xd& estimate, const Eigen::Matrix3Xd&
 
 // Mean great-circle error between two view sequences, degrees.
 double MeanViewErrorDeg(const std::vector<ViewAngles>& estimate, const std::vector<ViewAngles>& truth);
+
+// 2-D detection error against the truth, accumulated over frames. A point
+// counts when the detector reports it visible and the truth has it in the
+// image. For the hands and for the feet, the better of the straight and the
+// swapped left/right assignment is taken (more matched points first, then the
+// smaller error): a silhouette cannot tell left from right, and the tracker's
+// likelihood (eq. 23) is swap-invariant too.
+struct DetectionError {
+  double sum_px = 0.0;    // sum of matched point errors
+  double max_px = 0.0;    // largest matched point error
+  int matched = 0;        // detected points matched to a true point in the image
+  int truth_visible = 0;  // true points in the image
+  int spurious = 0;       // points reported visible whose true point is not in the image
+  double MeanPx() const { return matched > 0 ? sum_px / matched : 0.0; }
+  // Fraction of the true points in the image that were detected.
+  double Recall() const { return truth_visible > 0 ? static_cast<double>(matched) / truth_visible : 0.0; }
+};
+void AccumulateDetectionError(const FrameObservation& detected, const FrameObservation& truth, DetectionError* error);
 
 // Mean and sample standard deviation of a list of numbers.
 struct MeanSpread {

@@ -35,5 +35,52 @@ TEST(Metrics, ViewAndPointErrors) {
   EXPECT_NEAR(s.stddev, std::sqrt(5.0 / 3.0), 1e-12);
 }
 
+FrameObservation Points(std::initializer_list<std::pair<int, Vec2>> seen) {
+  FrameObservation o;
+  for (const auto& [j, p] : seen) {
+    o.points_px[j] = p;
+    o.visible[j] = true;
+    o.confidence[j] = 1.0;
+  }
+  return o;
+}
+
+TEST(Metrics, DetectionErrorTakesTheBetterLeftRightAssignment) {
+  const FrameObservation truth = Points({{kHeadIndex, {100, 50}},
+                                         {kLeftHandIndex, {80, 120}},
+                                         {kRightHandIndex, {120, 120}},
+                                         {kLeftFootIndex, {90, 200}},
+                                         {kPelvisIndex, {100, 110}}});
+  // Hands swapped and each 5 px off (3-4-5); the head 1 px off; the one foot
+  // found is labelled right while the truth has only the left foot in view,
+  // so the swap matches it to the left foot, 2 px off.
+  const FrameObservation det = Points({{kHeadIndex, {101, 50}},
+                                       {kLeftHandIndex, {123, 124}},
+                                       {kRightHandIndex, {83, 124}},
+                                       {kRightFootIndex, {90, 202}},
+                                       {kPelvisIndex, {100, 110}}});
+  DetectionError e;
+  AccumulateDetectionError(det, truth, &e);
+  EXPECT_EQ(e.truth_visible, 5);
+  EXPECT_EQ(e.matched, 5);
+  EXPECT_EQ(e.spurious, 0);
+  EXPECT_NEAR(e.sum_px, 1.0 + 5.0 + 5.0 + 2.0 + 0.0, 1e-12);
+  EXPECT_NEAR(e.max_px, 5.0, 1e-12);
+  EXPECT_NEAR(e.MeanPx(), 13.0 / 5.0, 1e-12);
+  EXPECT_NEAR(e.Recall(), 1.0, 1e-12);
+
+  // Straight labels when they are better; a point with no true point in the
+  // image is spurious; a second frame accumulates.
+  const FrameObservation det2 = Points({{kLeftHandIndex, {80, 121}}, {kRightHandIndex, {120, 119}}, {kLeftFootIndex, {0, 0}}});
+  FrameObservation truth2 = truth;
+  truth2.visible[kLeftFootIndex] = false;
+  AccumulateDetectionError(det2, truth2, &e);
+  EXPECT_EQ(e.truth_visible, 9);
+  EXPECT_EQ(e.matched, 7);
+  EXPECT_EQ(e.spurious, 1);
+  EXPECT_NEAR(e.sum_px, 15.0, 1e-12);
+  EXPECT_NEAR(e.Recall(), 7.0 / 9.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace hgpt
