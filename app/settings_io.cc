@@ -127,6 +127,7 @@ ordered_json DetectorJson(const vision::DetectorOptions& d) {
   j["head_max_below_top"] = d.head_max_below_top;
   j["feet_min_below_centroid"] = d.feet_min_below_centroid;
   j["hand_min_distance"] = d.hand_min_distance;
+  j["hand_min_distance_from_head"] = d.hand_min_distance_from_head;
   j["pelvis_height_fraction"] = d.pelvis_height_fraction;
   j["max_jump"] = d.max_jump;
   j["max_track_gap_frames"] = d.max_track_gap_frames;
@@ -158,6 +159,7 @@ void ReadDetector(const ordered_json& object, SectionReader& r, vision::Detector
   r.Field("head_max_below_top", &d->head_max_below_top);
   r.Field("feet_min_below_centroid", &d->feet_min_below_centroid);
   r.Field("hand_min_distance", &d->hand_min_distance);
+  r.Field("hand_min_distance_from_head", &d->hand_min_distance_from_head);
   r.Field("pelvis_height_fraction", &d->pelvis_height_fraction);
   r.Field("max_jump", &d->max_jump);
   r.Field("max_track_gap_frames", &d->max_track_gap_frames);

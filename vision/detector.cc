@@ -128,6 +128,8 @@ bool DetectorOptions::Check(std::string* error) const {
     return Fail(error, "feet_min_below_centroid", "in (0, 1)", feet_min_below_centroid);
   if (!(hand_min_distance >= 0.0) || !(hand_min_distance < 1.0))
     return Fail(error, "hand_min_distance", "in [0, 1)", hand_min_distance);
+  if (!(hand_min_distance_from_head >= 0.0) || !(hand_min_distance_from_head < 1.0))
+    return Fail(error, "hand_min_distance_from_head", "in [0, 1)", hand_min_distance_from_head);
   if (!InUnit(pelvis_height_fraction))
     return Fail(error, "pelvis_height_fraction", "in (0, 1)", pelvis_height_fraction);
   if (!(max_jump > 0.0) || !std::isfinite(max_jump)) return Fail(error, "max_jump", "> 0", max_jump);
@@ -464,7 +466,11 @@ void ExtremityDetector::LabelPoints(const DetectorReport& report, FrameObservati
   // Hands: the two most prominent remaining candidates far enough out.
   std::vector<int> hands;
   for (int i : candidates) {
-    if (!used[i] && report.peaks[i].distance_px >= options_.hand_min_distance * height) hands.push_back(i);
+    if (used[i] || report.peaks[i].distance_px < options_.hand_min_distance * height) continue;
+    if (head >= 0 && cv::norm(report.peaks[i].point_px - report.peaks[head].point_px) <
+                         options_.hand_min_distance_from_head * height)
+      continue;
+    hands.push_back(i);
   }
   std::sort(hands.begin(), hands.end(),
             [&](int a, int b) { return report.peaks[a].prominence_px > report.peaks[b].prominence_px; });

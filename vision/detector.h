@@ -105,6 +105,11 @@ struct DetectorOptions {
   // Hands are the (up to two) most prominent remaining candidates at least
   // this far from the centroid.
   double hand_min_distance = 0.15;
+  // ... and at least this far from the head point when the head was found
+  // (a shoulder corner beside the head is a contour maximum too, and in front
+  // and back views, where a hand hangs inside the silhouette, it used to win),
+  // in [0, 1); 0 turns the rule off.
+  double hand_min_distance_from_head = 0.25;
   // Pelvis height: this fraction of the way from the head top (or the blob
   // top when the head is not found) down to the blob bottom, in (0, 1); its x
   // is the middle of the silhouette's run of pixels on that row nearest the

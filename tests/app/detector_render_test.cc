@@ -1,0 +1,126 @@
+// The extremity detector (vision/detector.h) on frames of the off-screen
+// renderer (render/, through app/render_trial.h): an unseen CMU walk (35_02)
+// seen by a static camera from eight azimuths and two elevations, after the
+// empty scene has trained the background model. The truth is the renderer's
+// own projection of the tracked points (render/ground_truth.h), so the bound
+// is on what the detector adds: silhouette, star skeleton, labels.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "app/render_trial.h"
+#include "core/eval/metrics.h"
+#include "core/mocap/asf_amc.h"
+#include "core/mocap/features.h"
+#include "tests/test_data.h"
+#include "vision/detector.h"
+
+namespace hgpt::app {
+namespace {
+
+constexpr int kWarmup = 20;  // empty frames for the background model
+constexpr int kWalkFrames = 36;
+
+struct ViewScore {
+  ViewAngles view;
+  DetectionError error;
+  int frames_with_person = 0;
+  int frames = 0;
+};
+
+const Motion& TestWalk() {
+  static const Motion walk = [] {
+    const Skeleton skeleton = ReadAsf(testing::DataPath("mocap/cmu/35.asf"));
+    return Subsample(ReadAmc(testing::DataPath("mocap/cmu/35_02.amc"), skeleton), 30.0);
+  }();
+  return walk;
+}
+
+// Renders the walk at `view` (static camera at the middle of the path) and
+// runs the detector on the empty scene, then on every walk frame.
+ViewScore DetectAtView(const ViewAngles& view, BackgroundKind background) {
+  RenderTrialOptions options;
+  options.rig.view = view;
+  options.rig.distance_m = 4.5;
+  options.anchor_at_path_middle = true;
+  options.max_frames = kWalkFrames;
+  options.renderer.msaa_samples = 2;
+  options.renderer.background = background;
+  BodyRenderer renderer(options.renderer);
+  std::vector<cv::Mat> images;
+  const TrialTruth truth = RenderMocapTrial(TestWalk(), 4, options, &renderer,
+                                            [&](const cv::Mat& image, const FrameTruth&) { images.push_back(image.clone()); });
+  const ObservationSequence truth_points = ToObservations(truth);
+
+  vision::DetectorOptions detector_options;
+  detector_options.warmup_frames = kWarmup;
+  vision::ExtremityDetector detector(detector_options);
+  const cv::Mat empty = renderer.Render(BodyDrawList{}, truth.frames.front().camera);
+  for (int i = 0; i < kWarmup; ++i) {
+    const vision::Detection d = detector.Detect(empty, i);
+    EXPECT_EQ(d.report.status, vision::DetectionStatus::kWarmingUp);
+  }
+  ViewScore score;
+  score.view = view;
+  for (size_t i = 0; i < images.size(); ++i) {
+    const vision::Detection d = detector.Detect(images[i], kWarmup + i);
+    ++score.frames;
+    if (d.report.status == vision::DetectionStatus::kOk) ++score.frames_with_person;
+    AccumulateDetectionError(d.observation, truth_points.frames[i], &score.error);
+  }
+  return score;
+}
+
+// The bounds, from the figures measured when this test was written (printed
+// below; 640x480, the walker about 190 px tall): mean error of the matched
+// points under 10 px (measured 5.3-8.0), no point beyond 50 px (measured up
+// to 38: a hand hanging inside the silhouette in the back view, where the
+// nearest contour maximum is the hip), at least 55 % of the points in the
+// image found (measured 62-77 %; hands in front of the body are no contour
+// maxima), and a person in every frame. Before the detector kept hands away
+// from the head (hand_min_distance_from_head), a shoulder corner was labelled
+// a hand in the front and back views: 9.1 and 11.2 px mean, 79 and 110 px max.
+TEST(DetectorOnRenderedFrames, ExtremityErrorIsBoundedAtEveryView) {
+  std::vector<ViewScore> scores;
+  for (const double theta : {0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0})
+    scores.push_back(DetectAtView({theta, 10.0}, BackgroundKind::kPlain));
+  for (const double theta : {30.0, 200.0}) scores.push_back(DetectAtView({theta, 35.0}, BackgroundKind::kPlain));
+  scores.push_back(DetectAtView({120.0, 10.0}, BackgroundKind::kChecker));
+  std::printf("  view (theta, phi)   mean px   max px   found   spurious   person frames\n");
+  for (const ViewScore& s : scores) {
+    std::printf("  (%5.0f, %3.0f)      %7.2f  %7.1f   %4.0f%%   %8d   %d/%d\n", s.view.theta_deg, s.view.phi_deg,
+                s.error.MeanPx(), s.error.max_px, 100.0 * s.error.Recall(), s.error.spurious, s.frames_with_person,
+                s.frames);
+  }
+  for (const ViewScore& s : scores) {
+    SCOPED_TRACE("view (" + std::to_string(s.view.theta_deg) + ", " + std::to_string(s.view.phi_deg) + ")");
+    EXPECT_EQ(s.frames_with_person, s.frames);
+    EXPECT_LT(s.error.MeanPx(), 10.0);
+    EXPECT_LT(s.error.max_px, 50.0);
+    EXPECT_GT(s.error.Recall(), 0.55);
+  }
+}
+
+TEST(DetectorOnRenderedFrames, EmptySceneReportsNoPerson) {
+  RenderTrialOptions options;
+  options.rig.view = {45.0, 10.0};
+  options.max_frames = 1;
+  BodyRenderer renderer(options.renderer);
+  const TrialTruth truth = RenderMocapTrial(TestWalk(), 4, options, &renderer, {});
+  const cv::Mat empty = renderer.Render(BodyDrawList{}, truth.frames.front().camera);
+  vision::DetectorOptions detector_options;
+  detector_options.warmup_frames = kWarmup;
+  vision::ExtremityDetector detector(detector_options);
+  for (int i = 0; i < kWarmup + 10; ++i) {
+    const vision::Detection d = detector.Detect(empty, i);
+    if (i < kWarmup) continue;
+    EXPECT_EQ(d.report.status, vision::DetectionStatus::kNoPerson) << "frame " << i;
+    EXPECT_EQ(d.report.num_blobs, 0);
+    for (int j = 0; j < kNumTrackedPoints; ++j) EXPECT_FALSE(d.observation.visible[j]) << "point " << j;
+  }
+}
+
+}  // namespace
+}  // namespace hgpt::app
