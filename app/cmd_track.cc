@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -26,8 +27,14 @@ void ApplyExplicitTrackerOptions(const CLI::App& cmd, const TrackerOptions& give
 namespace {
 
 // Set by SIGINT: the pipeline stops from the source and closes its outputs.
+// The handler then gives SIGINT back its default action, so a second Ctrl-C
+// ends the process at once (signal() is async-signal-safe).
 std::atomic<bool> g_stop{false};
-extern "C" void OnInterrupt(int) { g_stop.store(true); }
+static_assert(std::atomic<bool>::is_always_lock_free);
+extern "C" void OnInterrupt(int) {
+  g_stop.store(true);
+  std::signal(SIGINT, SIG_DFL);
+}
 
 struct TrackArgs {
   std::string video;
@@ -80,12 +87,25 @@ int RunTrackVideo(TrackArgs a) {
   bar.Finish();
   if (r.frames.empty()) throw InputError(a.video, "no frame could be read");
   const double fps = source->Info().fps > 0 ? source->Info().fps : models.fps;
+  if (std::abs(fps - models.fps) > 0.05 * models.fps)
+    std::fprintf(stderr, "hgptrack: warning: %s is at %.3f fps but the models were trained at %.3f fps\n",
+                 a.video.c_str(), fps, models.fps);
   WriteTrackBvh(a.output + ".bvh", models, r.frames, fps);
   WriteTrackJson(a.output + ".json", models, r.frames, fps, TrackerKindName(vo.kind));
   WriteTrackCsv(a.output + ".csv", models, r.frames);
   std::printf("tracked %zu frames of %s -> %s.{bvh,json,csv%s}%s\n", r.frames.size(), a.video.c_str(), a.output.c_str(),
               a.no_overlay ? "" : ",mp4", g_stop.load() ? " (interrupted)" : "");
   if (a.stats) PrintStageStats(r);
+  if (r.decode_failures > 0)
+    std::fprintf(stderr, "hgptrack: warning: %s: %lld frames could not be decoded (tracked as frames with no point seen)\n",
+                 a.video.c_str(), static_cast<long long>(r.decode_failures));
+  // A truncated file decodes up to where it was cut and then looks like its
+  // end: the outputs are valid for the frames read, but the run failed.
+  if (r.frames_short_of_count > 0)
+    throw InputError(a.video, "frame " + std::to_string(r.frames.size()) + ": the video ends " +
+                                  std::to_string(r.frames_short_of_count) + " frames before its stated " +
+                                  std::to_string(r.stated_frame_count) +
+                                  " (truncated or damaged file); the outputs hold the frames read");
   return g_stop.load() ? 130 : 0;
 }
 

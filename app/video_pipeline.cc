@@ -190,6 +190,8 @@ VideoTrackResult RunVideoTracking(vision::FrameSource& source, const Hierarchica
   result.pipeline = pipeline.Run(stop);
   result.wall_s = MsSince(t0) / 1000.0;
   result.decode_failures = static_cast<int64_t>(source.NumDecodeFailures());
+  result.stated_frame_count = info.frame_count;
+  if (!result.pipeline.stop_requested) result.frames_short_of_count = source.FramesShortOfCount();
   return result;
 }
 

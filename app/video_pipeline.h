@@ -43,6 +43,10 @@ struct VideoTrackResult {
   vision::PipelineStats pipeline;
   double wall_s = 0.0;
   int64_t decode_failures = 0;
+  // Frames the stream ended short of its stated count (truncated or damaged
+  // file; 0 when it ended complete, was stopped, or has no count).
+  int64_t frames_short_of_count = 0;
+  int64_t stated_frame_count = -1;  // the source's frame count (-1: unknown)
 };
 
 // Runs the pipeline over a source until its end, an error (rethrown here

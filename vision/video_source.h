@@ -62,6 +62,11 @@ class FrameSource {
   // too (with their status); std::nullopt at end of stream.
   std::optional<VideoFrame> Next();
 
+  // After end of stream: how many fewer frames came than the stream's stated
+  // frame count (0 when none, or the count is unknown). A truncated or
+  // damaged file ends early without an error from the decoder; this is how
+  // it shows.
+  virtual int64_t FramesShortOfCount() const { return 0; }
   // Frames returned with kOk / kDecodeFailed so far.
   uint64_t NumFramesRead() const { return num_ok_; }
   uint64_t NumDecodeFailures() const { return num_decode_failures_; }
@@ -109,10 +114,10 @@ class VideoFileSource : public FrameSource {
   FrameSourceInfo Info() const override { return info_; }
   std::string Description() const override { return path_; }
 
-  // After end of stream: how many fewer frames came than the container's
-  // frame count (0 when none, or the count is unknown). Frames that fail at
-  // the very end of a file look like its end; this is how they show.
-  int64_t FramesShortOfCount() const;
+  // The container's frame count against the frames read (see FrameSource).
+  // Frames that fail at the very end of a file look like its end; this is
+  // how they show.
+  int64_t FramesShortOfCount() const override;
 
  private:
   std::string path_;
