@@ -9,12 +9,16 @@ add_executable(hgptrack
   latent_plot.cc
   main.cc
   progress_bar.cc
-  track_output.cc
   trials.cc
-  video_pipeline.cc
 )
 target_link_libraries(hgptrack PRIVATE hgpt::core hgpt::vision CLI11::CLI11 nlohmann_json::nlohmann_json
                       opencv_imgcodecs)
+
+# The video pipeline and the track writers: a library so its tests run them.
+add_library(hgpt_app_track STATIC video_pipeline.cc track_output.cc)
+target_link_libraries(hgpt_app_track PUBLIC hgpt::core hgpt::vision hgpt::render nlohmann_json::nlohmann_json
+                      opencv_videoio opencv_imgcodecs)
+target_link_libraries(hgptrack PRIVATE hgpt_app_track)
 
 # render-mocap (app/render_trial.cc): a library so its test runs it directly.
 add_library(hgpt_app_render STATIC render_trial.cc)

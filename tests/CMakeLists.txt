@@ -25,6 +25,17 @@ add_test(NAME app/demo
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/app_demo -P ${CMAKE_CURRENT_SOURCE_DIR}/app/demo_test.cmake)
 set_tests_properties(app/demo PROPERTIES TIMEOUT 900)
 
+# The detector on rendered frames, and the video pipeline (app/video_pipeline.h)
+# on a rendered walk: against a single-threaded run, truncated files, stage
+# errors, stop requests and SIGINT on the built hgptrack.
+add_executable(app_pipeline_test test_main.cc app/detector_render_test.cc app/video_pipeline_test.cc)
+target_link_libraries(app_pipeline_test PRIVATE hgpt_app_track hgpt_app_render GTest::gtest)
+target_compile_definitions(app_pipeline_test PRIVATE HGPT_DATA_DIR="${HGPT_DATA_DIR}"
+                           HGPTRACK_EXE="$<TARGET_FILE:hgptrack>")
+add_dependencies(app_pipeline_test hgptrack)
+add_test(NAME app/pipeline COMMAND app_pipeline_test)
+set_tests_properties(app/pipeline PROPERTIES TIMEOUT 900)
+
 # The app's settings files and the GUI's compute thread (no window).
 add_executable(app_test test_main.cc app/settings_io_test.cc app/gui_worker_test.cc)
 target_link_libraries(app_test PRIVATE hgpt_app_gui_worker GTest::gtest)

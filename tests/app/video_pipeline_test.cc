@@ -1,0 +1,434 @@
+// The threaded video pipeline (app/video_pipeline.h) on a rendered walk:
+// every frame once and in order, the same estimates as a single-threaded
+// detector -> tracker loop with the same seed, valid outputs; a clean stop on
+// a truncated file, on an error in a stage, on a stop request, and (through
+// the built hgptrack) on SIGINT.
+#include "app/video_pipeline.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/render_trial.h"
+#include "app/track_output.h"
+#include "core/common/error.h"
+#include "core/mocap/asf_amc.h"
+#include "core/mocap/bvh.h"
+#include "core/mocap/features.h"
+#include "core/tracking/model_set_io.h"
+#include "tests/test_data.h"
+#include "vision/video_source.h"
+
+extern char** environ;
+
+namespace hgpt::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kWarmup = 15;      // empty frames before the walk
+constexpr int kWalkFrames = 45;  // frames of 35_02 at 30 fps
+constexpr int kFrames = kWarmup + kWalkFrames;
+
+// Models trained on 35_01 (a small ring of views), and 35_02 rendered from
+// the side: written once as an MP4 (what render-mocap and demo write) and as
+// an MJPG AVI, whose frames can be read up to where the file is cut.
+struct Scene {
+  fs::path dir;
+  HierarchicalModelSet models;
+  std::string model_path;
+  std::string mp4;
+  std::string avi;
+  std::vector<cv::Mat> frames;
+  double focal_px = 0.0;
+};
+
+void WriteVideo(const std::string& path, int fourcc, const std::vector<cv::Mat>& frames) {
+  cv::VideoWriter writer(path, fourcc, 30.0, frames.front().size());
+  if (!writer.isOpened()) throw std::runtime_error("cannot write " + path);
+  for (const cv::Mat& f : frames) writer.write(f);
+}
+
+const Scene& TheScene() {
+  static const Scene scene = [] {
+    Scene s;
+    s.dir = fs::temp_directory_path() / "hgpt_tests" / ("video_pipeline." + std::to_string(getpid()));
+    fs::remove_all(s.dir);
+    fs::create_directories(s.dir);
+    const Skeleton skeleton = ReadAsf(testing::DataPath("mocap/cmu/35.asf"));
+    const Motion train = ReadAmc(testing::DataPath("mocap/cmu/35_01.amc"), skeleton);
+    ModelSetOptions mo;
+    mo.grid.theta_step_deg = 45.0;
+    mo.grid.phi_min_deg = mo.grid.phi_max_deg = 0.0;
+    mo.full_gpdm.minimize.max_iterations = 60;
+    mo.view_gpdm.minimize.max_iterations = 30;
+    mo.lift.num_restarts = 1;
+    mo.lift.minimize.max_iterations = 40;
+    s.models = TrainModelSet({{"35_01", train}}, mo);
+    s.model_path = (s.dir / "models.hgpm").string();
+    SaveModelSet(s.models, s.model_path);
+
+    const Motion test = Subsample(ReadAmc(testing::DataPath("mocap/cmu/35_02.amc"), skeleton), 30.0);
+    RenderTrialOptions ro;
+    ro.rig.view = {90.0, 10.0};
+    ro.rig.width = 320;
+    ro.rig.height = 240;
+    ro.rig.distance_m = 4.5;
+    ro.anchor_at_path_middle = true;
+    ro.max_frames = kWalkFrames;
+    ro.renderer.msaa_samples = 0;
+    BodyRenderer renderer(ro.renderer);
+    std::vector<cv::Mat> walk;
+    const TrialTruth truth = RenderMocapTrial(test, 4, ro, &renderer,
+                                              [&](const cv::Mat& image, const FrameTruth&) { walk.push_back(image.clone()); });
+    const cv::Mat empty = renderer.Render(BodyDrawList{}, truth.frames.front().camera);
+    for (int i = 0; i < kWarmup; ++i) s.frames.push_back(empty);
+    s.frames.insert(s.frames.end(), walk.begin(), walk.end());
+    s.focal_px = truth.frames.front().camera.Intrinsics()(0, 0);
+    s.mp4 = (s.dir / "walk.mp4").string();
+    s.avi = (s.dir / "walk.avi").string();
+    WriteVideo(s.mp4, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), s.frames);
+    WriteVideo(s.avi, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), s.frames);
+    return s;
+  }();
+  return scene;
+}
+
+VideoTrackOptions Options() {
+  VideoTrackOptions o;
+  o.tracker.num_particles = 200;
+  o.tracker.seed = 7;
+  o.tracker.initial_view = {90.0, 10.0};
+  o.tracker.initial_view_spread_deg = 15.0;
+  o.tracker.focal_px = TheScene().focal_px;
+  o.tracker.pelvis_anchor = false;
+  o.tracker.likelihood.sigma_px = 12.0;
+  o.tracker.max_threads = 2;
+  o.detector.warmup_frames = kWarmup;
+  return o;
+}
+
+// Frames of a video file as the product reads them; the file must be
+// complete (its stated frame count reached).
+int CountFrames(const std::string& path, cv::Size* size = nullptr) {
+  vision::VideoFileSource source(path);
+  int n = 0;
+  while (std::optional<vision::VideoFrame> f = source.Next()) {
+    EXPECT_EQ(f->status, vision::FrameStatus::kOk) << path << " frame " << n;
+    EXPECT_EQ(f->frame_index, static_cast<uint64_t>(n));
+    if (size) *size = f->image.size();
+    ++n;
+  }
+  EXPECT_EQ(source.FramesShortOfCount(), 0) << path;
+  return n;
+}
+
+void ExpectFramesInOrder(const VideoTrackResult& r) {
+  for (size_t i = 0; i < r.frames.size(); ++i) {
+    ASSERT_EQ(r.frames[i].estimate.frame_index, i);
+    ASSERT_EQ(r.frames[i].observation.frame_index, i);
+    ASSERT_EQ(r.detections[i].observation.frame_index, i);
+  }
+}
+
+std::string Truncate(const std::string& path, double fraction, const fs::path& dir) {
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const fs::path out = dir / ("cut_" + fs::path(path).filename().string());
+  std::ofstream(out, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() * fraction));
+  return out.string();
+}
+
+TEST(VideoPipeline, EveryFrameOnceInOrderAndEqualToTheSingleThreadedRun) {
+  const Scene& scene = TheScene();
+  const fs::path dir = testing::TempDir("out");
+  VideoTrackOptions o = Options();
+  o.overlay_mp4 = (dir / "overlay.mp4").string();
+  o.snapshot_png = (dir / "frame.png").string();
+  o.snapshot_frame = kWarmup + 20;
+  o.queue_capacity = 2;
+  vision::VideoFileSource source(scene.mp4);
+  const VideoTrackResult r = RunVideoTracking(source, scene.models, o);
+  ASSERT_EQ(r.frames.size(), static_cast<size_t>(kFrames));
+  ASSERT_EQ(r.detections.size(), r.frames.size());
+  ExpectFramesInOrder(r);
+  EXPECT_EQ(r.pipeline.num_source_items, static_cast<uint64_t>(kFrames));
+  EXPECT_EQ(r.pipeline.num_sink_items, static_cast<uint64_t>(kFrames));
+  EXPECT_EQ(r.pipeline.num_dropped, 0u);
+  EXPECT_FALSE(r.pipeline.stop_requested);
+  EXPECT_EQ(r.decode_failures, 0);
+  EXPECT_EQ(r.frames_short_of_count, 0);
+  for (const StageTiming& s : r.stages) EXPECT_EQ(s.frames, kFrames) << s.name;
+
+  // The reference: the same file, detector and tracker, one frame at a time
+  // on this thread, the filter on one thread.
+  vision::VideoFileSource again(scene.mp4);
+  vision::ExtremityDetector detector(o.detector);
+  TrackerOptions one_thread = o.tracker;
+  one_thread.max_threads = 1;
+  std::unique_ptr<Tracker> tracker = MakeTracker(o.kind, scene.models, one_thread);
+  int i = 0;
+  int person_frames = 0;
+  while (std::optional<vision::VideoFrame> f = again.Next()) {
+    ASSERT_LT(i, kFrames);
+    const vision::Detection d = detector.Process(std::move(*f));
+    const PoseEstimate e = tracker->Step(d.observation);
+    const TrackOutputFrame& got = r.frames[i];
+    person_frames += d.report.status == vision::DetectionStatus::kOk ? 1 : 0;
+    EXPECT_EQ(r.detections[i].report.status, d.report.status) << "frame " << i;
+    for (int j = 0; j < kNumTrackedPoints; ++j) {
+      EXPECT_EQ(got.observation.visible[j], d.observation.visible[j]) << "frame " << i << " point " << j;
+      EXPECT_EQ(got.observation.points_px[j], d.observation.points_px[j]) << "frame " << i << " point " << j;
+    }
+    // Bit for bit: the seed fixes every draw, whatever the threads.
+    EXPECT_EQ(got.estimate.y_all, e.y_all) << "frame " << i;
+    EXPECT_EQ(got.estimate.x_all, e.x_all) << "frame " << i;
+    EXPECT_EQ(got.estimate.view.theta_deg, e.view.theta_deg) << "frame " << i;
+    EXPECT_EQ(got.estimate.view.phi_deg, e.view.phi_deg) << "frame " << i;
+    EXPECT_EQ(got.estimate.scale_px_per_m, e.scale_px_per_m) << "frame " << i;
+    EXPECT_EQ(got.estimate.ess, e.ess) << "frame " << i;
+    ++i;
+  }
+  EXPECT_EQ(i, kFrames);
+  EXPECT_GE(person_frames, kWalkFrames - 2);  // the walk is seen, so the comparison is not on empty frames
+
+  // The outputs: an overlay of every frame (video | 3-D view, side by side),
+  // the PNG of the chosen frame, and the writers' files read back.
+  cv::Size overlay_size;
+  EXPECT_EQ(CountFrames(o.overlay_mp4, &overlay_size), kFrames);
+  EXPECT_GE(overlay_size.width, 2 * 320);
+  const cv::Mat png = cv::imread(o.snapshot_png);
+  ASSERT_FALSE(png.empty());
+  EXPECT_EQ(png.size(), overlay_size);
+  const std::string prefix = (dir / "track").string();
+  WriteTrackBvh(prefix + ".bvh", scene.models, r.frames, 30.0);
+  WriteTrackJson(prefix + ".json", scene.models, r.frames, 30.0, "hierarchical");
+  const Motion bvh = ReadBvh(prefix + ".bvh");
+  EXPECT_EQ(bvh.frames.rows(), kFrames);
+  std::ifstream json_in(prefix + ".json");
+  const nlohmann::json json = nlohmann::json::parse(json_in);
+  EXPECT_EQ(json["frames"].size(), static_cast<size_t>(kFrames));
+}
+
+TEST(VideoPipeline, TruncatedFileEndsCleanlyAndReportsTheShortfall) {
+  const Scene& scene = TheScene();
+  const fs::path dir = testing::TempDir("cut");
+  // An MP4 cut short loses its index (written last): it does not open, and
+  // the error names the file.
+  const std::string cut_mp4 = Truncate(scene.mp4, 0.6, dir);
+  try {
+    vision::VideoFileSource source(cut_mp4);
+    FAIL() << "a truncated MP4 opened";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(cut_mp4), std::string::npos) << e.what();
+  }
+  // An AVI decodes up to the cut, which then looks like the end of the
+  // stream: the pipeline finishes with the frames there are, in order, and
+  // says how many are missing.
+  const std::string cut_avi = Truncate(scene.avi, 0.6, dir);
+  vision::VideoFileSource source(cut_avi);
+  ASSERT_EQ(source.Info().frame_count, kFrames);
+  VideoTrackOptions o = Options();
+  o.overlay_mp4 = (dir / "overlay.mp4").string();
+  const VideoTrackResult r = RunVideoTracking(source, scene.models, o);
+  ASSERT_GT(r.frames.size(), static_cast<size_t>(kWarmup));
+  ASSERT_LT(r.frames.size(), static_cast<size_t>(kFrames));
+  ExpectFramesInOrder(r);
+  EXPECT_EQ(r.frames_short_of_count + static_cast<int64_t>(r.frames.size()), kFrames);
+  EXPECT_EQ(r.stated_frame_count, kFrames);
+  EXPECT_EQ(CountFrames(o.overlay_mp4), static_cast<int>(r.frames.size()));
+}
+
+// A source that fails like a camera unplugged at frame `fail_at`, or hands
+// over a two-channel frame (a broken source) that the detector rejects.
+class FaultySource : public vision::FrameSource {
+ public:
+  enum class Fault { kThrowOnRead, kTwoChannelImage };
+  FaultySource(const std::string& path, int fail_at, Fault fault) : inner_(path), fail_at_(fail_at), fault_(fault) {}
+  vision::FrameStatus Read(vision::VideoFrame* frame) override {
+    const vision::FrameStatus status = inner_.Read(frame);
+    if (static_cast<int>(frame->frame_index) == fail_at_ && status == vision::FrameStatus::kOk) {
+      if (fault_ == Fault::kThrowOnRead) throw InputError(Description(), "frame " + std::to_string(fail_at_) + ": injected read error");
+      frame->image = cv::Mat(frame->image.size(), CV_8UC2, cv::Scalar(0, 0));
+    }
+    return Count(status);
+  }
+  vision::FrameSourceInfo Info() const override { return inner_.Info(); }
+  std::string Description() const override { return inner_.Description(); }
+
+ private:
+  vision::VideoFileSource inner_;
+  int fail_at_;
+  Fault fault_;
+};
+
+TEST(VideoPipeline, AnErrorInAStageStopsEveryStageAndIsRethrown) {
+  const Scene& scene = TheScene();
+  const fs::path dir = testing::TempDir("err");
+  constexpr int kFailAt = kWarmup + 10;
+  {
+    // The source stage: the error reaches the caller; the overlay written so
+    // far is closed (the writer's Finish ran) and holds frames in order.
+    FaultySource source(scene.mp4, kFailAt, FaultySource::Fault::kThrowOnRead);
+    VideoTrackOptions o = Options();
+    o.overlay_mp4 = (dir / "source_error.mp4").string();
+    try {
+      RunVideoTracking(source, scene.models, o);
+      FAIL() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("injected read error"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(scene.mp4), std::string::npos) << e.what();
+    }
+    const int written = CountFrames(o.overlay_mp4);
+    EXPECT_GE(written, 1);
+    EXPECT_LE(written, kFailAt);
+  }
+  {
+    // The detector stage: a frame it cannot read.
+    FaultySource source(scene.mp4, kFailAt, FaultySource::Fault::kTwoChannelImage);
+    EXPECT_THROW(RunVideoTracking(source, scene.models, Options()), std::invalid_argument);
+  }
+  {
+    // The writer stage: the overlay cannot be created.
+    vision::VideoFileSource source(scene.mp4);
+    VideoTrackOptions o = Options();
+    o.overlay_mp4 = (dir / "no_such_folder" / "overlay.mp4").string();
+    try {
+      RunVideoTracking(source, scene.models, o);
+      FAIL() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(o.overlay_mp4), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(VideoPipeline, StopRequestEndsWithClosedOutputs) {
+  const Scene& scene = TheScene();
+  const fs::path dir = testing::TempDir("stop");
+  VideoTrackOptions o = Options();
+  o.overlay_mp4 = (dir / "overlay.mp4").string();
+  std::atomic<bool> stop{false};
+  constexpr int kStopAfter = kWarmup + 8;
+  vision::VideoFileSource source(scene.mp4);
+  const VideoTrackResult r = RunVideoTracking(source, scene.models, o, &stop, [&](const ProgressEvent& p) {
+    if (p.done >= kStopAfter) stop.store(true);
+  });
+  EXPECT_TRUE(r.pipeline.stop_requested);
+  // Frames already in flight are finished; the source reads no more.
+  EXPECT_GE(r.frames.size(), static_cast<size_t>(kStopAfter));
+  EXPECT_LT(r.frames.size(), static_cast<size_t>(kFrames));
+  ExpectFramesInOrder(r);
+  EXPECT_EQ(r.frames_short_of_count, 0);  // a stop is not a truncated file
+  EXPECT_EQ(CountFrames(o.overlay_mp4), static_cast<int>(r.frames.size()));
+}
+
+// Runs the built hgptrack with stdout and stderr to files; returns its pid.
+pid_t Spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<std::string> all{HGPTRACK_EXE};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, HGPTRACK_EXE, &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw std::runtime_error(std::string("cannot start ") + HGPTRACK_EXE);
+  return pid;
+}
+
+std::string ReadText(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Exit code of a child that exited (fails the test when it was killed).
+int ExitCode(pid_t pid, const fs::path& err) {
+  int status = 0;
+  EXPECT_EQ(waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFEXITED(status)) << "hgptrack did not exit normally (signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0)
+                                 << "); stderr: " << ReadText(err);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(TrackCommand, SigintLeavesValidClosedOutputs) {
+  const Scene& scene = TheScene();
+  const fs::path dir = testing::TempDir("sigint");
+  const std::string prefix = (dir / "track").string();
+  // Many particles make each frame slow enough to interrupt mid-video.
+  const pid_t pid = Spawn({"track", scene.mp4, "--model", scene.model_path, "-o", prefix, "--view", "90", "10",
+                           "--particles", "20000", "-q"},
+                          dir / "stdout.txt", dir / "stderr.txt");
+  // The overlay appears when the first frame reaches the writer, after the
+  // handler is installed.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+  bool exited = false;
+  while (!fs::exists(prefix + ".mp4") && std::chrono::steady_clock::now() < deadline) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      exited = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_FALSE(exited) << "hgptrack ended before the interrupt; stderr: " << ReadText(dir / "stderr.txt");
+  ASSERT_TRUE(fs::exists(prefix + ".mp4")) << "no overlay after 5 minutes";
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  EXPECT_EQ(ExitCode(pid, dir / "stderr.txt"), 130) << ReadText(dir / "stderr.txt");
+  EXPECT_NE(ReadText(dir / "stdout.txt").find("(interrupted)"), std::string::npos) << ReadText(dir / "stdout.txt");
+
+  // Every output is complete for the frames tracked, and they agree.
+  std::ifstream json_in(prefix + ".json");
+  const nlohmann::json json = nlohmann::json::parse(json_in);
+  const int n = static_cast<int>(json["frames"].size());
+  EXPECT_GT(n, 0);
+  EXPECT_LT(n, kFrames) << "the interrupt came after the last frame";
+  for (int i = 0; i < n; ++i) EXPECT_EQ(json["frames"][i]["frame"].get<int>(), i);
+  EXPECT_EQ(ReadBvh(prefix + ".bvh").frames.rows(), n);
+  const std::string csv = ReadText(prefix + ".csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), n + 1);
+  EXPECT_EQ(CountFrames(prefix + ".mp4"), n);
+}
+
+TEST(TrackCommand, TruncatedVideoFailsNamingTheFileAndKeepsTheFramesRead) {
+  const Scene& scene = TheScene();
+  const fs::path dir = testing::TempDir("cut");
+  const std::string cut = Truncate(scene.avi, 0.6, dir);
+  const std::string prefix = (dir / "track").string();
+  const pid_t pid = Spawn({"track", cut, "--model", scene.model_path, "-o", prefix, "--view", "90", "10", "-q"},
+                          dir / "stdout.txt", dir / "stderr.txt");
+  EXPECT_EQ(ExitCode(pid, dir / "stderr.txt"), 1);
+  const std::string err = ReadText(dir / "stderr.txt");
+  EXPECT_NE(err.find("hgptrack: error: " + cut + ": frame "), std::string::npos) << err;
+  EXPECT_NE(err.find("truncated"), std::string::npos) << err;
+  std::ifstream json_in(prefix + ".json");
+  const nlohmann::json json = nlohmann::json::parse(json_in);
+  EXPECT_GT(json["frames"].size(), static_cast<size_t>(kWarmup));
+  EXPECT_LT(json["frames"].size(), static_cast<size_t>(kFrames));
+}
+
+}  // namespace
+}  // namespace hgpt::app
