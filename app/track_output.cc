@@ -69,6 +69,7 @@ void WriteTrackJson(const std::string& path, const HierarchicalModelSet& models,
     o["scale_px_per_m"] = e.scale_px_per_m;
     o["ess"] = e.ess;
     o["resampled"] = e.resampled;
+    o["started"] = e.started;
     o["observed_points"] = e.observed_points;
     o["step_ms"] = f.step_ms;
     o["angles_deg"] = std::vector<double>(e.y_all.data(), e.y_all.data() + e.y_all.size());

@@ -26,7 +26,8 @@ void WriteTrackBvh(const std::string& path, const HierarchicalModelSet& models,
 
 // JSON: {"format": "hgptrack-track", "version": 1, "fps", "tracker", "columns": [...],
 //        "joints": [...], "frames": [{frame, time_ns, view: {theta_deg, phi_deg},
-//        scale_px_per_m, ess, resampled, observed_points, step_ms, angles_deg: [...],
+//        scale_px_per_m, ess, resampled, started (false: nothing seen yet, the filter waits),
+//        observed_points, step_ms, angles_deg: [...],
 //        joints_m: [[x, y, z], ...] (heading frame, pelvis at the origin),
 //        points_px: [[u, v, visible, confidence] x 6]}]}
 void WriteTrackJson(const std::string& path, const HierarchicalModelSet& models,

@@ -139,6 +139,11 @@ class ParticleTracker : public Tracker {
   }
 
   PoseEstimate Step(const FrameObservation& obs) override {
+    // Before anything is seen (an empty scene while a background model
+    // learns, a person not yet in view) the filter waits instead of
+    // diffusing away from the initial view; the first frame with a point
+    // starts it at step 0, so leading empty frames change nothing.
+    if (!initialized_ && obs.NumVisibleExtremities() == 0 && !obs.visible[kPelvisIndex]) return WaitingEstimate(obs);
     const bool pelvis_known = obs.visible[kPelvisIndex] && options_.pelvis_anchor;
     const Vec2 pelvis = obs.points_px[kPelvisIndex];
     const int n = options_.num_particles;
@@ -161,6 +166,7 @@ class ParticleTracker : public Tracker {
     initialized_ = true;
 
     PoseEstimate est;
+    est.started = true;
     est.frame_index = obs.frame_index;
     est.time_ns = obs.time_ns;
     est.observed_points = obs.NumVisibleExtremities();
@@ -199,6 +205,19 @@ class ParticleTracker : public Tracker {
   }
 
  private:
+  PoseEstimate WaitingEstimate(const FrameObservation& obs) const {
+    PoseEstimate est;
+    est.frame_index = obs.frame_index;
+    est.time_ns = obs.time_ns;
+    est.x_all = models_.full.TrainingLatent(0);
+    est.y_all.resize(models_.full.DataDim());
+    models_.full.MeanObservation(est.x_all, est.y_all);
+    est.view = options_.initial_view;
+    est.scale_px_per_m = options_.default_scale_px_per_m;
+    est.ess = options_.num_particles;
+    return est;
+  }
+
   const GpdmModel& TrackedModel(int view_index) const {
     return kind_ == TrackerKind::kHierarchical ? models_.views[view_index].gpdm : models_.full;
   }

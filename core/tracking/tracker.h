@@ -83,6 +83,10 @@ struct PoseEstimate {
   double log_evidence = 0.0;    // log mean likelihood of the particles
   int observed_points = 0;      // extremities seen in this frame
   int nearest_training_frame = 0;  // by y_all (drives the next view change)
+  // False until the first frame with a point seen: the filter waits (no
+  // particle moves, no random draw is used), the view is the initial view
+  // and the pose is the first training frame's.
+  bool started = false;
 };
 
 // A read-only copy of the particles (for the GUI and tests).
@@ -98,8 +102,9 @@ struct ParticleSnapshot {
 class Tracker {
  public:
   virtual ~Tracker() = default;
-  // Processes one frame; the first call (or the first after Reset) draws the
-  // particles from the prior and the frame's own observation.
+  // Processes one frame; the first call with a point seen (or the first
+  // after Reset) draws the particles from the prior and the frame's own
+  // observation. Frames before it give estimates with started = false.
   virtual PoseEstimate Step(const FrameObservation& obs) = 0;
   // Forgets every frame seen.
   virtual void Reset() = 0;

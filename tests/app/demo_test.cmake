@@ -1,9 +1,11 @@
 # CTest `app/demo`: the README's main job end to end with small settings
 # (coarse view grid): trains, renders an unseen trial, runs the pipeline on
 # the video and scores it. Fails unless it exits 0, writes every output, and
-# reports a joint-angle RMS error under a generous bound (measured: ~9-12
-# degrees; the bound leaves room for another machine's float rounding
-# but not for a broken tracker, whose error on a walk is 20+ degrees).
+# reports errors under generous bounds: joint-angle RMS under 18 degrees
+# (measured 8.1 with --quick), 2-D detection under 25 px (measured 9.0), view
+# under 30 degrees (measured 17.8). The bounds leave room for another
+# machine's float rounding but not for a broken tracker, whose joint error
+# on a walk is 20+ degrees.
 # cmake -DHGPTRACK=<exe> -DDATA_DIR=<shared data> -DWORK_DIR=<scratch> -P demo_test.cmake
 cmake_minimum_required(VERSION 3.25)
 foreach(var HGPTRACK DATA_DIR WORK_DIR)
@@ -40,4 +42,12 @@ if(NOT out MATCHES "2-D detection error \\[px\\] +([0-9.]+)")
 endif()
 if(CMAKE_MATCH_1 GREATER 25)
   message(FATAL_ERROR "demo 2-D detection error ${CMAKE_MATCH_1} px exceeds the bound of 25 px")
+endif()
+# Measured 17.8 deg with --quick (10.8 with the full settings); it was 30 deg
+# and more while the filter diffused through the empty warm-up frames.
+if(NOT out MATCHES "view error \\[deg\\] +([0-9.]+)")
+  message(FATAL_ERROR "no view error in the demo's report:\n${out}")
+endif()
+if(CMAKE_MATCH_1 GREATER 30)
+  message(FATAL_ERROR "demo view error ${CMAKE_MATCH_1} deg exceeds the bound of 30 deg")
 endif()

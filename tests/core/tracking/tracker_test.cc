@@ -84,18 +84,54 @@ TEST_F(TrackerTest, ConvergesToTheTruthOnTrainingObservationsAtAKnownView) {
 
 TEST_F(TrackerTest, AllObservationsMissingKeepsPredictingWithoutCollapse) {
   SyntheticClip clip = Clip(90.0);
-  for (FrameObservation& f : clip.observations.frames) f.visible.fill(false);
+  // Seen on the first frame only (which starts the filter), then lost.
+  for (size_t i = 1; i < clip.observations.frames.size(); ++i) clip.observations.frames[i].visible.fill(false);
   for (TrackerKind kind : {TrackerKind::kHierarchical, TrackerKind::kBaseline}) {
     TrackerOptions o;
     o.num_particles = 64;
     std::unique_ptr<Tracker> t = MakeTracker(kind, *models_, o);
-    for (const FrameObservation& f : clip.observations.frames) {
-      const PoseEstimate e = t->Step(f);
+    const PoseEstimate first = t->Step(clip.observations.frames[0]);
+    EXPECT_TRUE(first.started);
+    for (size_t i = 1; i < clip.observations.frames.size(); ++i) {
+      const PoseEstimate e = t->Step(clip.observations.frames[i]);
+      ASSERT_TRUE(e.started);
       ASSERT_TRUE(e.y_all.allFinite());
       ASSERT_TRUE(std::isfinite(e.view.theta_deg) && std::isfinite(e.view.phi_deg));
-      EXPECT_NEAR(e.ess, 64.0, 1e-9);  // no information: weights stay uniform
+      // No information: the weights stay uniform (the first frame resampled).
+      EXPECT_NEAR(e.ess, 64.0, 1e-9);
       EXPECT_FALSE(e.resampled);
       EXPECT_EQ(e.observed_points, 0);
+    }
+  }
+}
+
+TEST_F(TrackerTest, LeadingEmptyFramesWaitAndChangeNothing) {
+  const SyntheticClip clip = Clip(60.0, 0, 12);
+  TrackerOptions o;
+  o.num_particles = 100;
+  o.seed = 5;
+  o.initial_view = {70.0, 5.0};
+  for (TrackerKind kind : {TrackerKind::kHierarchical, TrackerKind::kBaseline}) {
+    std::unique_ptr<Tracker> direct = MakeTracker(kind, *models_, o);
+    std::unique_ptr<Tracker> delayed = MakeTracker(kind, *models_, o);
+    FrameObservation empty;
+    for (int k = 0; k < 7; ++k) {
+      empty.frame_index = k;
+      const PoseEstimate e = delayed->Step(empty);
+      EXPECT_FALSE(e.started);
+      EXPECT_EQ(e.frame_index, static_cast<uint64_t>(k));
+      EXPECT_EQ(e.view.theta_deg, 70.0);  // the prior, not a drifted view
+      EXPECT_EQ(e.view.phi_deg, 5.0);
+      EXPECT_EQ(e.y_all.size(), models_->y_all.cols());
+      EXPECT_TRUE(e.y_all.allFinite());
+    }
+    for (const FrameObservation& f : clip.observations.frames) {
+      const PoseEstimate a = direct->Step(f);
+      const PoseEstimate b = delayed->Step(f);
+      EXPECT_TRUE(b.started);
+      EXPECT_EQ(a.y_all, b.y_all) << TrackerKindName(kind) << " frame " << f.frame_index;
+      EXPECT_EQ(a.view.theta_deg, b.view.theta_deg);
+      EXPECT_EQ(a.ess, b.ess);
     }
   }
 }
