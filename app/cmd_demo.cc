@@ -16,6 +16,7 @@
 #include "app/commands.h"
 #include "app/progress_bar.h"
 #include "app/render_trial.h"
+#include "app/settings_io.h"
 #include "app/track_output.h"
 #include "app/trials.h"
 #include "app/video_pipeline.h"
@@ -203,11 +204,8 @@ void RegisterDemoCommand(CLI::App& app, CommandRunner* run) {
   cmd->add_option("--warmup", args->warmup_frames, "empty frames before the walk (background model)")
       ->capture_default_str();
   cmd->add_flag("--quick", args->quick, "small settings (CI): coarse view grid, fewer iterations and particles");
+  args->tracker = DetectorInputDefaults().tracker;
   args->tracker.num_particles = 300;
-  // Detector input: the silhouette pelvis is a heuristic, and detections are
-  // off by ~10 px (measured: the demo's own 2-D error).
-  args->tracker.pelvis_anchor = false;
-  args->tracker.likelihood.sigma_px = 12.0;
   AddTrackerOptions(cmd, &args->tracker);
   cmd->add_flag("-q,--quiet", args->quiet, "no progress bars");
   cmd->callback([run, args] { *run = [args] { return RunDemo(*args); }; });

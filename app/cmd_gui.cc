@@ -44,7 +44,7 @@ int RunGui(const GuiArgs& a) {
   const TrackerKind kind = a.tracker == "baseline" ? TrackerKind::kBaseline : TrackerKind::kHierarchical;
 
   // Defaults < settings file < explicit command-line options.
-  AppSettings settings;
+  AppSettings settings = DetectorInputDefaults();  // both clips track the detector's output
   std::unique_ptr<GuiClip> clip;
   if (a.video.empty()) {
     DemoClipOptions demo;

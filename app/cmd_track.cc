@@ -40,7 +40,6 @@ struct TrackArgs {
   std::string video;
   std::string points;
   bool no_overlay = false;
-  bool pelvis_set = false;
   std::string png;
   int64_t png_frame = 0;
   bool live = false;
@@ -66,14 +65,13 @@ void PrintStageStats(const VideoTrackResult& r) {
   }
 }
 
-int RunTrackVideo(TrackArgs a) {
-  if (!a.pelvis_set) a.options.pelvis_anchor = false;  // the detector's pelvis is a heuristic
+int RunTrackVideo(const TrackArgs& a, const vision::DetectorOptions& detector) {
   const HierarchicalModelSet models = LoadModelSet(a.model);
   std::unique_ptr<vision::FrameSource> source = vision::OpenFrameSource(a.video);
-  a.options.initial_view = {a.view[0], a.view[1]};
   VideoTrackOptions vo;
   vo.kind = a.tracker == "baseline" ? TrackerKind::kBaseline : TrackerKind::kHierarchical;
   vo.tracker = a.options;
+  vo.detector = detector;
   vo.live = a.live;
   vo.snapshot_png = a.png;
   vo.snapshot_frame = a.png_frame;
@@ -110,14 +108,15 @@ int RunTrackVideo(TrackArgs a) {
 }
 
 int RunTrack(TrackArgs a) {
-  if (!a.settings.empty()) {
-    TrackerOptions from_file = LoadSettings(a.settings).tracker;
-    ApplyExplicitTrackerOptions(*a.cmd, a.options, &from_file);
-    if (a.cmd->count("--view") == 0) a.view = {from_file.initial_view.theta_deg, from_file.initial_view.phi_deg};
-    a.options = from_file;
-  }
   if (!a.video.empty() && !a.points.empty()) throw InputError(a.video, "give either a VIDEO or --points, not both");
-  if (!a.video.empty()) return RunTrackVideo(a);
+  // Defaults (for detector input when tracking a video) < settings file <
+  // options given on the command line.
+  AppSettings settings = a.video.empty() ? AppSettings{} : DetectorInputDefaults();
+  if (!a.settings.empty()) settings = LoadSettings(a.settings, settings);
+  ApplyExplicitTrackerOptions(*a.cmd, a.options, &settings.tracker);
+  if (a.settings.empty() || a.cmd->count("--view") > 0) settings.tracker.initial_view = {a.view[0], a.view[1]};
+  a.options = settings.tracker;
+  if (!a.video.empty()) return RunTrackVideo(a, settings.detector);
   if (a.points.empty()) throw InputError("", "track needs a VIDEO (file, image folder or camera:N) or --points FILE");
   const HierarchicalModelSet models = LoadModelSet(a.model);
   const ObservationSequence seq = vision::ReadPoints(a.points);
@@ -125,7 +124,6 @@ int RunTrack(TrackArgs a) {
   if (std::abs(seq.fps - models.fps) > 1e-6 * models.fps)
     std::fprintf(stderr, "hgptrack: warning: %s is at %.3f fps but the models were trained at %.3f fps\n",
                  a.points.c_str(), seq.fps, models.fps);
-  a.options.initial_view = {a.view[0], a.view[1]};
   const TrackerKind kind = a.tracker == "baseline" ? TrackerKind::kBaseline : TrackerKind::kHierarchical;
   std::unique_ptr<Tracker> tracker = MakeTracker(kind, models, a.options);
 
@@ -233,10 +231,7 @@ void RegisterTrackCommand(CLI::App& app, CommandRunner* run) {
       ->check(CLI::ExistingFile);
   args->cmd = cmd;
   cmd->add_flag("-q,--quiet", args->quiet, "no progress bar");
-  cmd->callback([run, args, cmd] {
-    args->pelvis_set = cmd->count("--pelvis-anchor") > 0;
-    *run = [args] { return RunTrack(*args); };
-  });
+  cmd->callback([run, args] { *run = [args] { return RunTrack(*args); }; });
 }
 
 }  // namespace hgpt::app

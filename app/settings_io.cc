@@ -173,6 +173,13 @@ void ReadDetector(const ordered_json& object, SectionReader& r, vision::Detector
 
 }  // namespace
 
+AppSettings DetectorInputDefaults() {
+  AppSettings s;
+  s.tracker.pelvis_anchor = false;
+  s.tracker.likelihood.sigma_px = 12.0;
+  return s;
+}
+
 std::string FormatSettingsJson(const AppSettings& s) {
   ordered_json j;
   j["schema"] = "hgptrack-settings";

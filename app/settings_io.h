@@ -30,6 +30,12 @@ struct AppSettings {
   vision::DetectorOptions detector;
 };
 
+// Defaults for tracking the detector's output (track VIDEO, demo, gui): the
+// silhouette pelvis is a heuristic, so it is one more point under a free
+// translation (pelvis_anchor false), and sigma of eq. 23 is 12 px, against
+// the detector's measured 5-9 px mean error on rendered walks.
+AppSettings DetectorInputDefaults();
+
 // The JSON document of `settings` (pretty-printed, keys in a fixed order).
 std::string FormatSettingsJson(const AppSettings& settings);
 

@@ -430,5 +430,41 @@ TEST(TrackCommand, TruncatedVideoFailsNamingTheFileAndKeepsTheFramesRead) {
   EXPECT_LT(json["frames"].size(), static_cast<size_t>(kFrames));
 }
 
+// A settings file (the GUI's Save) reaches the detector of `track VIDEO`,
+// not only the tracker: the warm-up decides the first frame the filter sees.
+TEST(TrackCommand, SettingsFileReachesTheDetector) {
+  const Scene& scene = TheScene();
+  const fs::path dir = testing::TempDir("settings");
+  // Frames started: the default warm-up (30) hides the walk's first frames;
+  // a warm-up of kWarmup shows all of it; one longer than the video none.
+  const int default_warmup = vision::DetectorOptions{}.warmup_frames;
+  ASSERT_GT(default_warmup, kWarmup);
+  struct Case {
+    int warmup;  // 0: no settings file
+    int min_started, max_started;
+  };
+  for (const Case c : {Case{0, 1, kFrames - default_warmup}, Case{kWarmup, kWalkFrames - 2, kWalkFrames},
+                       Case{1000, 0, 0}}) {
+    SCOPED_TRACE("warm-up " + std::to_string(c.warmup));
+    const std::string prefix = (dir / ("w" + std::to_string(c.warmup))).string();
+    std::vector<std::string> args{"track", scene.mp4, "--model", scene.model_path, "-o", prefix, "--no-overlay", "-q"};
+    if (c.warmup > 0) {
+      const fs::path settings = dir / ("settings" + std::to_string(c.warmup) + ".json");
+      std::ofstream(settings) << R"({"schema": "hgptrack-settings", "version": 1, "detector": {"warmup_frames": )"
+                              << c.warmup << "}}";
+      args.insert(args.end(), {"--settings", settings.string()});
+    }
+    const pid_t pid = Spawn(args, dir / "stdout.txt", dir / "stderr.txt");
+    ASSERT_EQ(ExitCode(pid, dir / "stderr.txt"), 0) << ReadText(dir / "stderr.txt");
+    std::ifstream json_in(prefix + ".json");
+    const nlohmann::json json = nlohmann::json::parse(json_in);
+    ASSERT_EQ(json["frames"].size(), static_cast<size_t>(kFrames));
+    int started = 0;
+    for (const auto& f : json["frames"]) started += f["started"].get<bool>() ? 1 : 0;
+    EXPECT_GE(started, c.min_started);
+    EXPECT_LE(started, c.max_started);
+  }
+}
+
 }  // namespace
 }  // namespace hgpt::app
