@@ -39,7 +39,8 @@ void DrawDetection(cv::Mat& image, const Detection& detection) {
   }
   const std::string status = "frame " + std::to_string(obs.frame_index) + "  " +
                              DetectionStatusName(report.status) + "  blobs " + std::to_string(report.num_blobs);
-  cv::putText(image, status, cv::Point(8, 8 + cvRound(20 * font_scale)), cv::FONT_HERSHEY_SIMPLEX, font_scale,
+  // Bottom left: the top edge carries the panel titles of the side-by-side overlay.
+  cv::putText(image, status, cv::Point(8, image.rows - 8), cv::FONT_HERSHEY_SIMPLEX, font_scale,
               cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
 }
 
