@@ -14,3 +14,9 @@ add_executable(fuzz_points fuzz_points.cc)
 target_link_libraries(fuzz_points PRIVATE hgpt::vision)
 target_compile_options(fuzz_points PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_options(fuzz_points PRIVATE -fsanitize=fuzzer,address,undefined)
+
+# The settings reader (track --settings, the GUI's Load).
+add_executable(fuzz_settings fuzz_settings.cc)
+target_link_libraries(fuzz_settings PRIVATE hgpt_app_settings)
+target_compile_options(fuzz_settings PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_options(fuzz_settings PRIVATE -fsanitize=fuzzer,address,undefined)
