@@ -72,6 +72,7 @@ PipelineStats Pipeline::Run(const std::atomic<bool>* stop_requested) {
   for (std::thread& t : threads) t.join();
 
   if (std::exception_ptr error = state_.FirstError()) std::rethrow_exception(error);
+  if (source_error_) std::rethrow_exception(source_error_);
   PipelineStats stats;
   stats.num_source_items = num_source_items_;
   stats.num_dropped = num_dropped_ ? num_dropped_() : 0;

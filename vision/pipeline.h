@@ -28,10 +28,13 @@
 // set, checked before every Next()) the source closes its output; each stage
 // drains its input, closes its output, runs Finish() and its thread ends.
 // Offline mode loses no item and keeps the order. Live mode drops the oldest
-// queued item at the source hand-off instead of blocking the source. When any
-// Next/Process/Finish throws, the first exception is kept, every queue is
-// closed and cleared so the other stages stop at their next hand-off, all
-// threads are joined, and Run() rethrows that exception.
+// queued item at the source hand-off instead of blocking the source. When the
+// source's Next() throws (a camera unplugged, a read error), the stream ends
+// there: the items already read go on through every stage (so the outputs
+// hold every frame before the failure), then Run() rethrows the exception.
+// When a stage's Process or any Finish throws, the first exception is kept,
+// every queue is closed and cleared so the other stages stop at their next
+// hand-off, all threads are joined, and Run() rethrows that exception.
 
 #include <atomic>
 #include <concepts>
@@ -184,6 +187,7 @@ class Pipeline {
   RunState state_;
   const std::atomic<bool>* stop_requested_ = nullptr;
   bool stopped_by_request_ = false;
+  std::exception_ptr source_error_;  // written by the source thread, read after join
   uint64_t num_source_items_ = 0;
   uint64_t num_sink_items_ = 0;
   std::function<uint64_t()> num_dropped_;
@@ -252,7 +256,13 @@ PipelinePort<SourceItemType<Source>> Pipeline::AddSource(Source& source) {
         stopped_by_request_ = true;
         break;
       }
-      std::optional<T> item = source.Next();
+      std::optional<T> item;
+      try {
+        item = source.Next();
+      } catch (...) {
+        source_error_ = std::current_exception();  // rethrown by Run() once the stages have drained
+        break;
+      }
       if (!item) break;
       ++num_source_items_;
       const bool pushed = live ? out->PushDropOldest(std::move(*item)) : out->Push(std::move(*item));

@@ -173,6 +173,8 @@ TEST(Pipeline, ExceptionInASourceOrFinishIsRethrown) {
   pipeline.AddSink(sink, pipeline.AddSource(source));
   EXPECT_THROW(pipeline.Run(), InputError);
   EXPECT_TRUE(sink.finished);
+  // The items read before the failure all reached the sink.
+  EXPECT_EQ(sink.received.size(), 4u);
 
   struct ThrowingFinish {
     void Process(Item) {}
