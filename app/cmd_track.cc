@@ -81,16 +81,32 @@ int RunTrackVideo(const TrackArgs& a, const vision::DetectorOptions& detector) {
   ConfigureMallocForSoftwareRendering();
   std::signal(SIGINT, OnInterrupt);
   ProgressBar bar(a.quiet);
-  const VideoTrackResult r = RunVideoTracking(*source, models, vo, &g_stop, bar.Callback());
+  const double fps = source->Info().fps > 0 ? source->Info().fps : models.fps;
+  const auto write_outputs = [&](const VideoTrackResult& r) {
+    WriteTrackBvh(a.output + ".bvh", models, r.frames, fps);
+    WriteTrackJson(a.output + ".json", models, r.frames, fps, TrackerKindName(vo.kind));
+    WriteTrackCsv(a.output + ".csv", models, r.frames);
+  };
+  VideoTrackResult r;
+  try {
+    RunVideoTracking(*source, models, vo, &r, &g_stop, bar.Callback());
+  } catch (...) {
+    // A stage failed (a camera gone, a file that cannot be written): keep
+    // what was tracked before the error, then report the error.
+    bar.Finish();
+    if (!r.frames.empty()) {
+      write_outputs(r);
+      std::printf("tracked %zu frames of %s before the error -> %s.{bvh,json,csv%s}\n", r.frames.size(),
+                  a.video.c_str(), a.output.c_str(), a.no_overlay ? "" : ",mp4");
+    }
+    throw;
+  }
   bar.Finish();
   if (r.frames.empty()) throw InputError(a.video, "no frame could be read");
-  const double fps = source->Info().fps > 0 ? source->Info().fps : models.fps;
   if (std::abs(fps - models.fps) > 0.05 * models.fps)
     std::fprintf(stderr, "hgptrack: warning: %s is at %.3f fps but the models were trained at %.3f fps\n",
                  a.video.c_str(), fps, models.fps);
-  WriteTrackBvh(a.output + ".bvh", models, r.frames, fps);
-  WriteTrackJson(a.output + ".json", models, r.frames, fps, TrackerKindName(vo.kind));
-  WriteTrackCsv(a.output + ".csv", models, r.frames);
+  write_outputs(r);
   std::printf("tracked %zu frames of %s -> %s.{bvh,json,csv%s}%s\n", r.frames.size(), a.video.c_str(), a.output.c_str(),
               a.no_overlay ? "" : ",mp4", g_stop.load() ? " (interrupted)" : "");
   if (a.stats) PrintStageStats(r);

@@ -169,8 +169,16 @@ bool VideoTrackOptions::Check(std::string* error) const {
 VideoTrackResult RunVideoTracking(vision::FrameSource& source, const HierarchicalModelSet& models,
                                   const VideoTrackOptions& options, const std::atomic<bool>* stop,
                                   const ProgressCallback& progress) {
-  ThrowIfInvalid(options);
   VideoTrackResult result;
+  RunVideoTracking(source, models, options, &result, stop, progress);
+  return result;
+}
+
+void RunVideoTracking(vision::FrameSource& source, const HierarchicalModelSet& models, const VideoTrackOptions& options,
+                      VideoTrackResult* result_out, const std::atomic<bool>* stop, const ProgressCallback& progress) {
+  ThrowIfInvalid(options);
+  VideoTrackResult& result = *result_out;
+  result = VideoTrackResult{};
   result.stages = {{"detect"}, {"track"}, {"overlay"}, {"write"}};
   const vision::FrameSourceInfo info = source.Info();
   const double fps = info.fps > 0 ? info.fps : models.fps;
@@ -187,12 +195,17 @@ VideoTrackResult RunVideoTracking(vision::FrameSource& source, const Hierarchica
   vision::Pipeline pipeline(po);
   pipeline.AddSink(write, pipeline.AddStage(overlay, pipeline.AddStage(track, pipeline.AddStage(detect, pipeline.AddSource(source)))));
   const auto t0 = Clock::now();
-  result.pipeline = pipeline.Run(stop);
+  result.stated_frame_count = info.frame_count;
+  try {
+    result.pipeline = pipeline.Run(stop);
+  } catch (...) {
+    result.wall_s = MsSince(t0) / 1000.0;
+    result.decode_failures = static_cast<int64_t>(source.NumDecodeFailures());
+    throw;
+  }
   result.wall_s = MsSince(t0) / 1000.0;
   result.decode_failures = static_cast<int64_t>(source.NumDecodeFailures());
-  result.stated_frame_count = info.frame_count;
   if (!result.pipeline.stop_requested) result.frames_short_of_count = source.FramesShortOfCount();
-  return result;
 }
 
 }  // namespace hgpt::app

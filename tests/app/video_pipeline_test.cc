@@ -289,16 +289,19 @@ TEST(VideoPipeline, AnErrorInAStageStopsEveryStageAndIsRethrown) {
     FaultySource source(scene.mp4, kFailAt, FaultySource::Fault::kThrowOnRead);
     VideoTrackOptions o = Options();
     o.overlay_mp4 = (dir / "source_error.mp4").string();
+    VideoTrackResult partial;
     try {
-      RunVideoTracking(source, scene.models, o);
+      RunVideoTracking(source, scene.models, o, &partial);
       FAIL() << "no error";
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find("injected read error"), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find(scene.mp4), std::string::npos) << e.what();
     }
-    const int written = CountFrames(o.overlay_mp4);
-    EXPECT_GE(written, 1);
-    EXPECT_LE(written, kFailAt);
+    // Every frame read before the failing read went through all stages
+    // (vision/pipeline.h), in order, and the overlay holds exactly those.
+    ExpectFramesInOrder(partial);
+    EXPECT_EQ(partial.frames.size(), static_cast<size_t>(kFailAt));
+    EXPECT_EQ(CountFrames(o.overlay_mp4), static_cast<int>(partial.frames.size()));
   }
   {
     // The detector stage: a frame it cannot read.
