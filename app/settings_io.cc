@@ -192,13 +192,27 @@ std::string FormatSettingsJson(const AppSettings& s) {
   return j.dump(2) + "\n";
 }
 
+namespace {
+AppSettings ParseSettingsDocument(const ordered_json& j, const std::string& source, const AppSettings& defaults);
+}  // namespace
+
 AppSettings ParseSettingsJson(const std::string& text, const std::string& source, const AppSettings& defaults) {
   ordered_json j;
   try {
     j = ordered_json::parse(text);
-  } catch (const ordered_json::parse_error& e) {
+  } catch (const ordered_json::exception& e) {  // parse_error, or out_of_range for a number too large
     throw InputError(source, "not valid JSON (" + std::string(e.what()) + ")");
   }
+  try {
+    return ParseSettingsDocument(j, source, defaults);
+  } catch (const ordered_json::exception& e) {
+    throw InputError(source, "bad settings file: " + std::string(e.what()));
+  }
+}
+
+namespace {
+
+AppSettings ParseSettingsDocument(const ordered_json& j, const std::string& source, const AppSettings& defaults) {
   if (!j.is_object()) throw InputError(source, "a settings file is a JSON object");
   if (const auto it = j.find("schema"); it != j.end() && *it != "hgptrack-settings")
     throw InputError(source, "schema is " + it->dump() + ", expected \"hgptrack-settings\"");
@@ -233,6 +247,8 @@ AppSettings ParseSettingsJson(const std::string& text, const std::string& source
   if (!s.detector.Check(&error)) throw InputError(source, "detector: " + error);
   return s;
 }
+
+}  // namespace
 
 void SaveSettings(const AppSettings& settings, const std::string& path) {
   std::ofstream out(path, std::ios::binary);

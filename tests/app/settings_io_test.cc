@@ -84,6 +84,9 @@ TEST(SettingsIo, BadInputNamesFileAndKey) {
   EXPECT_NE(ErrorOf(R"({"version": 99})").find("version 99"), std::string::npos);
   EXPECT_NE(ErrorOf(R"({"schema": "hgptrack-points"})").find("schema"), std::string::npos);
   EXPECT_NE(ErrorOf("{not json").find("s.json: not valid JSON"), std::string::npos);
+  // A number beyond double: nlohmann throws out_of_range, not parse_error (found by fuzz_settings).
+  EXPECT_NE(ErrorOf(R"({"tracker": {"seed": 8282222354062110000000000e828222235406211}})").find("s.json: not valid JSON"),
+            std::string::npos);
   EXPECT_THROW(LoadSettings("/nonexistent/settings.json"), InputError);
 }
 
