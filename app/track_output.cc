@@ -100,12 +100,25 @@ void WriteTrackCsv(const std::string& path, const HierarchicalModelSet& models,
   out << std::setprecision(8);
   out << "frame,time_ns,theta_deg,phi_deg,scale_px_per_m,ess,observed_points,step_ms";
   for (const std::string& c : models.layout.names) out << "," << c;
+  out << ",started";
+  for (const char* p : kExtremityNames) out << "," << p << "_u_px," << p << "_v_px," << p << "_visible," << p << "_confidence";
+  for (const Joint& j : models.skeleton.joints()) out << "," << j.name << "_x_m," << j.name << "_y_m," << j.name << "_z_m";
   out << "\n";
   for (const TrackOutputFrame& f : frames) {
     const PoseEstimate& e = f.estimate;
     out << e.frame_index << "," << e.time_ns << "," << e.view.theta_deg << "," << e.view.phi_deg << ","
         << e.scale_px_per_m << "," << e.ess << "," << e.observed_points << "," << f.step_ms;
     for (int c = 0; c < e.y_all.size(); ++c) out << "," << e.y_all(c);
+    out << "," << (e.started ? 1 : 0);
+    const FrameObservation& o = f.observation;
+    for (int j = 0; j < kNumTrackedPoints; ++j)
+      out << "," << o.points_px[j].x() << "," << o.points_px[j].y() << "," << (o.visible[j] ? 1 : 0) << ","
+          << o.confidence[j];
+    const SkeletonPose pose = ReconstructPose(models, e.y_all);
+    for (const Vec3& q : pose.position_m) {
+      const Vec3 p = q - pose.position_m[0];
+      out << "," << p.x() << "," << p.y() << "," << p.z();
+    }
     out << "\n";
   }
   if (!out) throw InputError(path, "write error");

@@ -34,7 +34,10 @@ void WriteTrackJson(const std::string& path, const HierarchicalModelSet& models,
                     const std::vector<TrackOutputFrame>& frames, double fps, const std::string& tracker_name);
 
 // CSV: one row per frame: frame, time_ns, theta_deg, phi_deg, scale_px_per_m,
-// ess, observed_points, step_ms, then one column per joint angle.
+// ess, observed_points, step_ms, one column per joint angle, started (0/1),
+// the 2-D input as <point>_u_px, <point>_v_px, <point>_visible,
+// <point>_confidence for the six points, and the 3-D joints (heading frame,
+// pelvis at the origin, as in the JSON) as <joint>_x_m, <joint>_y_m, <joint>_z_m.
 void WriteTrackCsv(const std::string& path, const HierarchicalModelSet& models,
                    const std::vector<TrackOutputFrame>& frames);
 

@@ -225,6 +225,37 @@ TEST(VideoPipeline, EveryFrameOnceInOrderAndEqualToTheSingleThreadedRun) {
   std::ifstream json_in(prefix + ".json");
   const nlohmann::json json = nlohmann::json::parse(json_in);
   EXPECT_EQ(json["frames"].size(), static_cast<size_t>(kFrames));
+
+  // The CSV: a rectangular table whose 2-D and 3-D columns agree with the
+  // JSON (the same frames, written independently).
+  WriteTrackCsv(prefix + ".csv", scene.models, r.frames);
+  std::ifstream csv_in(prefix + ".csv");
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(csv_in, line);) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  ASSERT_EQ(rows.size(), static_cast<size_t>(kFrames + 1));
+  const std::vector<std::string>& header = rows[0];
+  for (const auto& row : rows) ASSERT_EQ(row.size(), header.size());
+  const auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(it, header.end()) << name;
+    return static_cast<size_t>(it - header.begin());
+  };
+  const size_t head_u = column("head_u_px"), pelvis_visible = column("pelvis_visible"), started = column("started");
+  const std::string last_joint = scene.models.skeleton.joints().back().name;
+  const size_t last_joint_y = column(last_joint + "_y_m");
+  for (int f = 0; f < kFrames; ++f) {
+    const auto& row = rows[f + 1];
+    const nlohmann::json& jf = json["frames"][f];
+    EXPECT_NEAR(std::stod(row[head_u]), jf["points_px"][0][0].get<double>(), 1e-4);
+    EXPECT_EQ(std::stoi(row[pelvis_visible]), jf["points_px"][kPelvisIndex][2].get<int>());
+    EXPECT_EQ(std::stoi(row[started]), jf["started"].get<bool>() ? 1 : 0);
+    EXPECT_NEAR(std::stod(row[last_joint_y]), jf["joints_m"].back()[1].get<double>(), 1e-6);
+  }
 }
 
 TEST(VideoPipeline, TruncatedFileEndsCleanlyAndReportsTheShortfall) {
