@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <type_traits>
@@ -33,7 +34,17 @@ class SectionReader {
     if constexpr (std::is_same_v<T, bool>) {
       ok = v.is_boolean();
     } else if constexpr (std::is_integral_v<T>) {
-      ok = v.is_number_integer() && (std::is_signed_v<T> || v.get<int64_t>() >= 0);
+      ok = v.is_number_integer();
+      // In range of the field: a value that does not fit is an error, never wrapped.
+      bool fits = false;
+      if (v.is_number_unsigned()) {
+        fits = v.get<uint64_t>() <= static_cast<uint64_t>(std::numeric_limits<T>::max());
+      } else if (ok) {
+        const int64_t x = v.get<int64_t>();
+        fits = x >= 0 ? static_cast<uint64_t>(x) <= static_cast<uint64_t>(std::numeric_limits<T>::max())
+                      : std::is_signed_v<T> && x >= static_cast<int64_t>(std::numeric_limits<T>::min());
+      }
+      if (ok && !fits) throw InputError(source_, Where(key) + " is out of range (" + v.dump() + ")");
     } else {
       ok = v.is_number();
     }
@@ -75,6 +86,7 @@ ordered_json TrackerJson(const TrackerOptions& t) {
   j["swap_hands"] = t.likelihood.swap_hands;
   j["swap_feet"] = t.likelihood.swap_feet;
   j["resample_threshold"] = t.resample_threshold;
+  j["min_points_to_start"] = t.min_points_to_start;
   j["fixed_view"] = t.fixed_view;
   j["view_dynamics"] = t.view_dynamics;
   j["focal_px"] = t.focal_px;
@@ -94,6 +106,7 @@ void ReadTracker(SectionReader& r, TrackerOptions* t) {
   r.Field("swap_hands", &t->likelihood.swap_hands);
   r.Field("swap_feet", &t->likelihood.swap_feet);
   r.Field("resample_threshold", &t->resample_threshold);
+  r.Field("min_points_to_start", &t->min_points_to_start);
   r.Field("fixed_view", &t->fixed_view);
   r.Field("view_dynamics", &t->view_dynamics);
   r.Field("focal_px", &t->focal_px);

@@ -31,6 +31,8 @@ bool TrackerOptions::Check(std::string* error) const {
     return fail("initial_latent_noise must be >= 0 (got " + std::to_string(initial_latent_noise) + ")");
   if (!(view_noise_deg >= 0.0)) return fail("view_noise_deg must be >= 0 (got " + std::to_string(view_noise_deg) + ")");
   if (!(scale_noise >= 0.0)) return fail("scale_noise must be >= 0 (got " + std::to_string(scale_noise) + ")");
+  if (min_points_to_start < 1 || min_points_to_start > kNumTrackedPoints)
+    return fail("min_points_to_start must be in [1, 6] (got " + std::to_string(min_points_to_start) + ")");
   if (!(resample_threshold >= 0.0 && resample_threshold <= 1.0))
     return fail("resample_threshold must be in [0, 1] (got " + std::to_string(resample_threshold) + ")");
   if (!(focal_px >= 0.0)) return fail("focal_px must be >= 0 (got " + std::to_string(focal_px) + ")");
@@ -111,9 +113,12 @@ class ParticleTracker : public Tracker {
     const int n = options_.num_particles;
     view_.resize(n);
     view_index_.resize(n);
-    x_.resize(n);
-    x_all_.resize(n);
-    log_scale_.resize(n);
+    // Zeros, not Eigen's uninitialised values: Snapshot() may be called
+    // while the filter waits for its first frame.
+    x_.assign(n, LatentPoint::Zero());
+    x_all_.assign(n, LatentPoint::Zero());
+    log_scale_.assign(n, std::log(options_.default_scale_px_per_m));
+    for (int i = 0; i < n; ++i) view_[i] = options_.initial_view;
     log_w_.resize(n);
     w_.assign(n, 1.0 / n);
   }
@@ -139,11 +144,13 @@ class ParticleTracker : public Tracker {
   }
 
   PoseEstimate Step(const FrameObservation& obs) override {
-    // Before anything is seen (an empty scene while a background model
+    // Before the person is seen (an empty scene while a background model
     // learns, a person not yet in view) the filter waits instead of
-    // diffusing away from the initial view; the first frame with a point
-    // starts it at step 0, so leading empty frames change nothing.
-    if (!initialized_ && obs.NumVisibleExtremities() == 0 && !obs.visible[kPelvisIndex]) return WaitingEstimate(obs);
+    // diffusing away from the initial view; the first frame with enough
+    // points starts it at step 0, so leading empty frames change nothing.
+    if (!initialized_ &&
+        obs.NumVisibleExtremities() + (obs.visible[kPelvisIndex] ? 1 : 0) < options_.min_points_to_start)
+      return WaitingEstimate(obs);
     const bool pelvis_known = obs.visible[kPelvisIndex] && options_.pelvis_anchor;
     const Vec2 pelvis = obs.points_px[kPelvisIndex];
     const int n = options_.num_particles;

@@ -63,6 +63,10 @@ struct TrackerOptions {
   ViewAngles initial_view{0.0, 0.0};
   // Std of that prior, degrees.
   double initial_view_spread_deg = 10.0;
+  // The filter starts at the first frame showing at least this many points
+  // (extremities and pelvis), in [1, 6]: one point fixes neither the scale
+  // nor, with a free pelvis, anything at all. Frames before it wait.
+  int min_points_to_start = 2;
   // Scale used when the first frame shows fewer than two extremities.
   double default_scale_px_per_m = 200.0;
   // Threads of the particle loop (0: all cores). Results do not depend on it.
@@ -83,9 +87,9 @@ struct PoseEstimate {
   double log_evidence = 0.0;    // log mean likelihood of the particles
   int observed_points = 0;      // extremities seen in this frame
   int nearest_training_frame = 0;  // by y_all (drives the next view change)
-  // False until the first frame with a point seen: the filter waits (no
-  // particle moves, no random draw is used), the view is the initial view
-  // and the pose is the first training frame's.
+  // False until the first frame with min_points_to_start points seen: the
+  // filter waits (no particle moves, no random draw is used), the view is
+  // the initial view and the pose is the first training frame's.
   bool started = false;
 };
 
@@ -102,9 +106,9 @@ struct ParticleSnapshot {
 class Tracker {
  public:
   virtual ~Tracker() = default;
-  // Processes one frame; the first call with a point seen (or the first
-  // after Reset) draws the particles from the prior and the frame's own
-  // observation. Frames before it give estimates with started = false.
+  // Processes one frame; the first call with min_points_to_start points seen
+  // (counting from Reset) draws the particles from the prior and the frame's
+  // own observation. Frames before it give estimates with started = false.
   virtual PoseEstimate Step(const FrameObservation& obs) = 0;
   // Forgets every frame seen.
   virtual void Reset() = 0;

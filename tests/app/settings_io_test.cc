@@ -84,6 +84,9 @@ TEST(SettingsIo, BadInputNamesFileAndKey) {
   EXPECT_NE(ErrorOf(R"({"version": 99})").find("version 99"), std::string::npos);
   EXPECT_NE(ErrorOf(R"({"schema": "hgptrack-points"})").find("schema"), std::string::npos);
   EXPECT_NE(ErrorOf("{not json").find("s.json: not valid JSON"), std::string::npos);
+  // An integer that does not fit its field is an error, not a wrapped value.
+  EXPECT_NE(ErrorOf(R"({"tracker": {"num_particles": 4294967396}})").find("num_particles"), std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"tracker": {"seed": -1}})").find("seed"), std::string::npos);
   // A number beyond double: nlohmann throws out_of_range, not parse_error (found by fuzz_settings).
   EXPECT_NE(ErrorOf(R"({"tracker": {"seed": 8282222354062110000000000e828222235406211}})").find("s.json: not valid JSON"),
             std::string::npos);
