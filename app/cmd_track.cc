@@ -65,6 +65,14 @@ void PrintStageStats(const VideoTrackResult& r) {
   }
 }
 
+// The dynamics were learned at the models' rate: another rate plays them
+// faster or slower than the person moves.
+void WarnOnFpsMismatch(const std::string& input, double fps, double model_fps) {
+  if (std::abs(fps - model_fps) > 0.01 * model_fps)
+    std::fprintf(stderr, "hgptrack: warning: %s is at %.3f fps but the models were trained at %.3f fps\n",
+                 input.c_str(), fps, model_fps);
+}
+
 int RunTrackVideo(const TrackArgs& a, const vision::DetectorOptions& detector) {
   const HierarchicalModelSet models = LoadModelSet(a.model);
   std::unique_ptr<vision::FrameSource> source = vision::OpenFrameSource(a.video);
@@ -82,6 +90,7 @@ int RunTrackVideo(const TrackArgs& a, const vision::DetectorOptions& detector) {
   std::signal(SIGINT, OnInterrupt);
   ProgressBar bar(a.quiet);
   const double fps = source->Info().fps > 0 ? source->Info().fps : models.fps;
+  WarnOnFpsMismatch(a.video, fps, models.fps);
   const auto write_outputs = [&](const VideoTrackResult& r) {
     WriteTrackBvh(a.output + ".bvh", models, r.frames, fps);
     WriteTrackJson(a.output + ".json", models, r.frames, fps, TrackerKindName(vo.kind));
@@ -89,23 +98,25 @@ int RunTrackVideo(const TrackArgs& a, const vision::DetectorOptions& detector) {
   };
   VideoTrackResult r;
   try {
-    RunVideoTracking(*source, models, vo, &r, &g_stop, bar.Callback());
+    RunVideoTrackingInto(*source, models, vo, &r, &g_stop, bar.Callback());
   } catch (...) {
-    // A stage failed (a camera gone, a file that cannot be written): keep
-    // what was tracked before the error, then report the error.
+    // A stage failed (a read error, a file that cannot be written): keep
+    // what was tracked before the error, then report the error. A failure
+    // to write those outputs is said, but the first error is the one reported.
     bar.Finish();
     if (!r.frames.empty()) {
-      write_outputs(r);
-      std::printf("tracked %zu frames of %s before the error -> %s.{bvh,json,csv%s}\n", r.frames.size(),
-                  a.video.c_str(), a.output.c_str(), a.no_overlay ? "" : ",mp4");
+      try {
+        write_outputs(r);
+        std::printf("tracked %zu frames of %s before the error -> %s.{bvh,json,csv}\n", r.frames.size(),
+                    a.video.c_str(), a.output.c_str());
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "hgptrack: also failed to write the frames tracked so far: %s\n", e.what());
+      }
     }
     throw;
   }
   bar.Finish();
   if (r.frames.empty()) throw InputError(a.video, "no frame could be read");
-  if (std::abs(fps - models.fps) > 0.05 * models.fps)
-    std::fprintf(stderr, "hgptrack: warning: %s is at %.3f fps but the models were trained at %.3f fps\n",
-                 a.video.c_str(), fps, models.fps);
   write_outputs(r);
   std::printf("tracked %zu frames of %s -> %s.{bvh,json,csv%s}%s\n", r.frames.size(), a.video.c_str(), a.output.c_str(),
               a.no_overlay ? "" : ",mp4", g_stop.load() ? " (interrupted)" : "");
@@ -114,12 +125,28 @@ int RunTrackVideo(const TrackArgs& a, const vision::DetectorOptions& detector) {
     std::fprintf(stderr, "hgptrack: warning: %s: %lld frames could not be decoded (tracked as frames with no point seen)\n",
                  a.video.c_str(), static_cast<long long>(r.decode_failures));
   // A truncated file decodes up to where it was cut and then looks like its
-  // end: the outputs are valid for the frames read, but the run failed.
-  if (r.frames_short_of_count > 0)
-    throw InputError(a.video, "frame " + std::to_string(r.frames.size()) + ": the video ends " +
-                                  std::to_string(r.frames_short_of_count) + " frames before its stated " +
-                                  std::to_string(r.stated_frame_count) +
-                                  " (truncated or damaged file); the outputs hold the frames read");
+  // end: the outputs are valid for the frames read, but the run failed. The
+  // stated count of some containers (MKV, WebM, variable frame rate) is
+  // duration x fps, which can be a frame or two off: a shortfall that small
+  // is only a warning.
+  if (r.frames_short_of_count > 0) {
+    const int64_t read = r.stated_frame_count - r.frames_short_of_count;
+    const std::string what = "the video ends " + std::to_string(r.frames_short_of_count) +
+                             " frames before its stated " + std::to_string(r.stated_frame_count);
+    const int64_t tolerance = std::max<int64_t>(2, r.stated_frame_count / 100);
+    if (r.frames_short_of_count > tolerance)
+      throw InputError(a.video, "frame " + std::to_string(read) + ": " + what +
+                                    " (truncated or damaged file); the outputs hold the frames read");
+    std::fprintf(stderr, "hgptrack: warning: %s: %s (an estimated count?)\n", a.video.c_str(), what.c_str());
+  }
+  // Nobody in any frame: the outputs are the waiting placeholder only.
+  const bool any_started = std::any_of(r.frames.begin(), r.frames.end(),
+                                       [](const TrackOutputFrame& f) { return f.estimate.started; });
+  if (!any_started && !g_stop.load())
+    throw InputError(a.video, "no frame showed a person (" + std::to_string(r.frames.size()) +
+                                  " frames; the detector learns the background from the first " +
+                                  std::to_string(vo.detector.warmup_frames) +
+                                  ", so the video should start on the empty scene)");
   return g_stop.load() ? 130 : 0;
 }
 
@@ -137,9 +164,7 @@ int RunTrack(TrackArgs a) {
   const HierarchicalModelSet models = LoadModelSet(a.model);
   const ObservationSequence seq = vision::ReadPoints(a.points);
   if (seq.frames.empty()) throw InputError(a.points, "no frames to track");
-  if (std::abs(seq.fps - models.fps) > 1e-6 * models.fps)
-    std::fprintf(stderr, "hgptrack: warning: %s is at %.3f fps but the models were trained at %.3f fps\n",
-                 a.points.c_str(), seq.fps, models.fps);
+  WarnOnFpsMismatch(a.points, seq.fps, models.fps);
   const TrackerKind kind = a.tracker == "baseline" ? TrackerKind::kBaseline : TrackerKind::kHierarchical;
   std::unique_ptr<Tracker> tracker = MakeTracker(kind, models, a.options);
 
@@ -237,13 +262,22 @@ void RegisterTrackCommand(CLI::App& app, CommandRunner* run) {
       ->expected(2)
       ->capture_default_str();
   AddTrackerOptions(cmd, &args->options);
+  // The defaults shown are those of --points; a VIDEO starts from the
+  // detector-input defaults (app/settings_io.h).
+  const TrackerOptions video = DetectorInputDefaults().tracker;
+  cmd->get_option("--sigma")->description("likelihood sigma of eq. 23, pixels (VIDEO: " +
+                                          std::to_string(static_cast<int>(video.likelihood.sigma_px)) + ")");
+  cmd->get_option("--pelvis-anchor")
+      ->description(std::string("measure points from the observed pelvis (paper eq. 23); false: pelvis as one more "
+                                "point (VIDEO: ") +
+                    (video.pelvis_anchor ? "true" : "false") + ")");
   cmd->add_flag("--no-overlay", args->no_overlay, "do not write the overlay video PREFIX.mp4");
   cmd->add_option("--png", args->png, "save the overlay of --frame as a PNG");
   cmd->add_option("--frame", args->png_frame, "frame index for --png")->capture_default_str();
   cmd->add_flag("--live", args->live, "drop stale frames instead of falling behind (cameras)");
   cmd->add_flag("--stats", args->stats, "print per-stage time and throughput");
   cmd->add_option("--settings", args->settings,
-                  "settings JSON (hgptrack gui's Save): tracker options and view prior; explicit options win")
+                  "settings JSON (hgptrack gui's Save): tracker, view prior and detector options; explicit options win")
       ->check(CLI::ExistingFile);
   args->cmd = cmd;
   cmd->add_flag("-q,--quiet", args->quiet, "no progress bar");

@@ -19,6 +19,15 @@ std::ofstream OpenOut(const std::string& path) {
   return out;
 }
 
+// The estimate's joints in the heading frame with the pelvis at the origin.
+std::vector<Vec3> PelvisRelativeJoints(const HierarchicalModelSet& models, const VecX& y_all) {
+  const SkeletonPose pose = ReconstructPose(models, y_all);
+  std::vector<Vec3> joints;
+  joints.reserve(pose.position_m.size());
+  for (const Vec3& q : pose.position_m) joints.push_back(q - pose.position_m[0]);
+  return joints;
+}
+
 }  // namespace
 
 void WriteTrackBvh(const std::string& path, const HierarchicalModelSet& models,
@@ -33,9 +42,10 @@ void WriteTrackBvh(const std::string& path, const HierarchicalModelSet& models,
   for (size_t n = 0; n < frames.size(); ++n) {
     const PoseEstimate& e = frames[n].estimate;
     const double heading = -e.view.theta_deg;
-    if (n > 0) {
+    if (n > 0 && frames[n - 1].estimate.started) {
       // The training step of the frame nearest to the previous estimate,
-      // turned into the world by the previous heading.
+      // turned into the world by the previous heading (the body stands
+      // still while the filter waits).
       const RootMotion& step = models.NextStep(frames[n - 1].estimate.nearest_training_frame);
       const double h = -frames[n - 1].estimate.view.theta_deg * M_PI / 180.0;
       position.x() += std::cos(h) * step.d_ground_m.x() + std::sin(h) * step.d_ground_m.y();
@@ -73,12 +83,8 @@ void WriteTrackJson(const std::string& path, const HierarchicalModelSet& models,
     o["observed_points"] = e.observed_points;
     o["step_ms"] = f.step_ms;
     o["angles_deg"] = std::vector<double>(e.y_all.data(), e.y_all.data() + e.y_all.size());
-    const SkeletonPose pose = ReconstructPose(models, e.y_all);
     json pts = json::array();
-    for (size_t j = 0; j < pose.position_m.size(); ++j) {
-      const Vec3 p = pose.position_m[j] - pose.position_m[0];
-      pts.push_back({p.x(), p.y(), p.z()});
-    }
+    for (const Vec3& p : PelvisRelativeJoints(models, e.y_all)) pts.push_back({p.x(), p.y(), p.z()});
     o["joints_m"] = pts;
     json obs = json::array();
     for (int j = 0; j < kNumTrackedPoints; ++j) {
@@ -114,11 +120,7 @@ void WriteTrackCsv(const std::string& path, const HierarchicalModelSet& models,
     for (int j = 0; j < kNumTrackedPoints; ++j)
       out << "," << o.points_px[j].x() << "," << o.points_px[j].y() << "," << (o.visible[j] ? 1 : 0) << ","
           << o.confidence[j];
-    const SkeletonPose pose = ReconstructPose(models, e.y_all);
-    for (const Vec3& q : pose.position_m) {
-      const Vec3 p = q - pose.position_m[0];
-      out << "," << p.x() << "," << p.y() << "," << p.z();
-    }
+    for (const Vec3& p : PelvisRelativeJoints(models, e.y_all)) out << "," << p.x() << "," << p.y() << "," << p.z();
     out << "\n";
   }
   if (!out) throw InputError(path, "write error");

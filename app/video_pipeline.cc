@@ -70,6 +70,26 @@ struct OverlayStage {
     const auto t0 = Clock::now();
     cv::Mat left = f.detection.image.clone();
     vision::DrawDetection(left, f.detection);
+    if (!renderer) {
+      BodyRendererOptions ro;
+      ro.msaa_samples = 0;  // a preview panel: speed over smooth edges
+      renderer = std::make_unique<BodyRenderer>(ro);
+    }
+    const Camera cam = MakeLookAtCamera(Vec3(2.4, 1.6, 3.0), Vec3(0, 0.9, 0), left.cols, left.rows, 45.0);
+    SideBySideOptions so;
+    so.left_title = "video: detections + reprojected estimate";
+    so.right_title = "3-D estimate";
+    if (!f.estimate.started) {
+      // Nothing to show until the filter starts (the background is still
+      // being learned, or the person is not in view yet).
+      cv::Mat right = renderer->Render(BodyDrawList{}, cam);
+      cv::putText(right, "waiting for the person", cv::Point(16, right.rows / 2), cv::FONT_HERSHEY_SIMPLEX, 0.8,
+                  cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
+      f.composed = ComposeSideBySide(left, right, so);
+      timing->total_ms += MsSince(t0);
+      ++timing->frames;
+      return f;
+    }
     const SkeletonPose pose = ReconstructPose(models, f.estimate.y_all);
     const Mat23 p = ProjectionRows(f.estimate.view);
     const FrameObservation& obs = f.detection.observation;
@@ -82,12 +102,6 @@ struct OverlayStage {
     for (int j = 0; j < static_cast<int>(pose.position_m.size()); ++j) {
       cv::line(left, px(pose.position_m[j]), px(pose.tip_m[j]), cv::Scalar(40, 220, 40), 2, cv::LINE_AA);
     }
-    if (!renderer) {
-      BodyRendererOptions ro;
-      ro.msaa_samples = 0;  // a preview panel: speed over smooth edges
-      renderer = std::make_unique<BodyRenderer>(ro);
-    }
-    const Camera cam = MakeLookAtCamera(Vec3(2.4, 1.6, 3.0), Vec3(0, 0.9, 0), left.cols, left.rows, 45.0);
     SkeletonPose centred = pose;
     // The heading-frame pose has the pelvis at the origin: stand it on the
     // renderer's ground plane (y = 0) at the training pelvis height.
@@ -95,9 +109,6 @@ struct OverlayStage {
     for (auto& q : centred.position_m) q += lift;
     for (auto& q : centred.tip_m) q += lift;
     const cv::Mat right = renderer->Render(BuildBodyDrawList(centred, topology), cam);
-    SideBySideOptions so;
-    so.left_title = "video: detections + reprojected estimate";
-    so.right_title = "3-D estimate";
     f.composed = ComposeSideBySide(left, right, so);
     timing->total_ms += MsSince(t0);
     ++timing->frames;
@@ -170,15 +181,16 @@ VideoTrackResult RunVideoTracking(vision::FrameSource& source, const Hierarchica
                                   const VideoTrackOptions& options, const std::atomic<bool>* stop,
                                   const ProgressCallback& progress) {
   VideoTrackResult result;
-  RunVideoTracking(source, models, options, &result, stop, progress);
+  RunVideoTrackingInto(source, models, options, &result, stop, progress);
   return result;
 }
 
-void RunVideoTracking(vision::FrameSource& source, const HierarchicalModelSet& models, const VideoTrackOptions& options,
-                      VideoTrackResult* result_out, const std::atomic<bool>* stop, const ProgressCallback& progress) {
-  ThrowIfInvalid(options);
+void RunVideoTrackingInto(vision::FrameSource& source, const HierarchicalModelSet& models,
+                          const VideoTrackOptions& options, VideoTrackResult* result_out,
+                          const std::atomic<bool>* stop, const ProgressCallback& progress) {
   VideoTrackResult& result = *result_out;
   result = VideoTrackResult{};
+  ThrowIfInvalid(options);
   result.stages = {{"detect"}, {"track"}, {"overlay"}, {"write"}};
   const vision::FrameSourceInfo info = source.Info();
   const double fps = info.fps > 0 ? info.fps : models.fps;

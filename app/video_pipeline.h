@@ -55,11 +55,12 @@ VideoTrackResult RunVideoTracking(vision::FrameSource& source, const Hierarchica
                                   const VideoTrackOptions& options, const std::atomic<bool>* stop = nullptr,
                                   const ProgressCallback& progress = {});
 
-// The same, filling *result as frames leave the pipeline: when it throws,
-// *result still holds every frame that reached the writer, in order (the
-// outputs of a run that failed half-way).
-void RunVideoTracking(vision::FrameSource& source, const HierarchicalModelSet& models, const VideoTrackOptions& options,
-                      VideoTrackResult* result, const std::atomic<bool>* stop = nullptr,
-                      const ProgressCallback& progress = {});
+// The same, filling *result (cleared first) as frames leave the pipeline:
+// when it throws, *result still holds every frame that reached the writer,
+// in order (the outputs of a run that failed half-way). The writer's thread
+// fills it, so read it only after the call has returned or thrown.
+void RunVideoTrackingInto(vision::FrameSource& source, const HierarchicalModelSet& models,
+                          const VideoTrackOptions& options, VideoTrackResult* result,
+                          const std::atomic<bool>* stop = nullptr, const ProgressCallback& progress = {});
 
 }  // namespace hgpt::app

@@ -29,7 +29,7 @@ set_tests_properties(app/demo PROPERTIES TIMEOUT 900)
 # on a rendered walk: against a single-threaded run, truncated files, stage
 # errors, stop requests and SIGINT on the built hgptrack.
 add_executable(app_pipeline_test test_main.cc app/detector_render_test.cc app/video_pipeline_test.cc)
-target_link_libraries(app_pipeline_test PRIVATE hgpt_app_track hgpt_app_render GTest::gtest)
+target_link_libraries(app_pipeline_test PRIVATE hgpt_app_track hgpt_app_render hgpt_app_settings GTest::gtest)
 target_compile_definitions(app_pipeline_test PRIVATE HGPT_DATA_DIR="${HGPT_DATA_DIR}"
                            HGPTRACK_EXE="$<TARGET_FILE:hgptrack>")
 add_dependencies(app_pipeline_test hgptrack)

@@ -248,7 +248,7 @@ void GuiWorker::Run() {
 
   GuiControls c;
   uint64_t applied_settings = 0, applied_seek = 0, applied_steps = 0;
-  bool first = true, ended = false, tracking = false;
+  bool first = true, ended = false;
   uint64_t since_start = 0;
   uint64_t current_frame = 0;
   std::string detector_key;
@@ -284,7 +284,6 @@ void GuiWorker::Run() {
     int64_t restart_at = c.seek_generation != applied_seek ? c.seek_frame : 0;
     if (first || c.settings_generation != applied_settings) {
       tracker = MakeTracker(kind_, models_, c.settings.tracker);
-      tracking = false;
       const std::string key = DetectorKey(c.settings.detector);
       if (!first && key != detector_key && !restart) {
         // A new background model must learn again: restart where we are.
@@ -309,7 +308,6 @@ void GuiWorker::Run() {
       if (!empty.empty())
         for (int i = 0; i < c.settings.detector.warmup_frames; ++i) detector->LearnBackground(empty);
       tracker->Reset();
-      tracking = false;
       // Skip to the frame; the detector warms up on the first frames it passes.
       vision::VideoFrame skipped;
       for (int64_t k = 0; k < restart_at; ++k) {
@@ -346,16 +344,15 @@ void GuiWorker::Run() {
     r.detect_ms = MsSince(t0);
     r.detection_status = detection.report.status;
     r.observation = detection.observation;
-    // The filter starts at the first frame that shows enough of the person
-    // to fix its scale, then steps on every frame (prediction only when
-    // nothing is seen).
-    if (!tracking && detection.observation.NumVisibleExtremities() >= 2) tracking = true;
-    if (tracking) {
-      t0 = Clock::now();
-      r.estimate = tracker->Step(detection.observation);
+    // The filter waits for the first frame that shows enough of the person
+    // (TrackerOptions::min_points_to_start), then steps on every frame
+    // (prediction only when nothing is seen).
+    t0 = Clock::now();
+    r.estimate = tracker->Step(detection.observation);
+    r.track_ms = MsSince(t0);
+    r.tracked = r.estimate.started;
+    if (r.tracked) {
       r.particles = tracker->Snapshot();
-      r.track_ms = MsSince(t0);
-      r.tracked = true;
       r.body = BuildBodyDrawList(ReconstructPose(models_, r.estimate.y_all), topology_);
     }
     r.true_view = clip_->TrueView(r.frame_index);

@@ -1,6 +1,7 @@
 // The extremity detector (vision/detector.h) on frames of the off-screen
 // renderer (render/, through app/render_trial.h): an unseen CMU walk (35_02)
-// seen by a static camera from eight azimuths and two elevations, after the
+// seen by a static camera from eleven views (eight azimuths at 10 degrees of
+// elevation, two at 35, one on a checker background), after the
 // empty scene has trained the background model. The truth is the renderer's
 // own projection of the tracked points (render/ground_truth.h), so the bound
 // is on what the detector adds: silhouette, star skeleton, labels.
@@ -100,6 +101,7 @@ TEST(DetectorOnRenderedFrames, ExtremityErrorIsBoundedAtEveryView) {
     EXPECT_LT(s.error.MeanPx(), 10.0);
     EXPECT_LT(s.error.max_px, 50.0);
     EXPECT_GT(s.error.Recall(), 0.55);
+    EXPECT_LE(s.error.spurious, 2);  // points reported where the truth has none in the image (measured 0)
   }
 }
 

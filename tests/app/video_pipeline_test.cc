@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "app/render_trial.h"
+#include "app/settings_io.h"
 #include "app/track_output.h"
 #include "core/common/error.h"
 #include "core/mocap/asf_amc.h"
@@ -56,6 +57,7 @@ struct Scene {
   std::string model_path;
   std::string mp4;
   std::string avi;
+  std::string long_mp4;  // the walk four times over, for the SIGINT test
   std::vector<cv::Mat> frames;
   double focal_px = 0.0;
 };
@@ -106,20 +108,24 @@ const Scene& TheScene() {
     s.avi = (s.dir / "walk.avi").string();
     WriteVideo(s.mp4, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), s.frames);
     WriteVideo(s.avi, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), s.frames);
+    std::vector<cv::Mat> long_frames(s.frames.begin(), s.frames.begin() + kWarmup);
+    for (int k = 0; k < 4; ++k) long_frames.insert(long_frames.end(), walk.begin(), walk.end());
+    s.long_mp4 = (s.dir / "long.mp4").string();
+    WriteVideo(s.long_mp4, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), long_frames);
     return s;
   }();
   return scene;
 }
 
+// What `track VIDEO` uses (DetectorInputDefaults), on this scene.
 VideoTrackOptions Options() {
   VideoTrackOptions o;
+  o.tracker = DetectorInputDefaults().tracker;
   o.tracker.num_particles = 200;
   o.tracker.seed = 7;
   o.tracker.initial_view = {90.0, 10.0};
   o.tracker.initial_view_spread_deg = 15.0;
   o.tracker.focal_px = TheScene().focal_px;
-  o.tracker.pelvis_anchor = false;
-  o.tracker.likelihood.sigma_px = 12.0;
   o.tracker.max_threads = 2;
   o.detector.warmup_frames = kWarmup;
   return o;
@@ -322,7 +328,7 @@ TEST(VideoPipeline, AnErrorInAStageStopsEveryStageAndIsRethrown) {
     o.overlay_mp4 = (dir / "source_error.mp4").string();
     VideoTrackResult partial;
     try {
-      RunVideoTracking(source, scene.models, o, &partial);
+      RunVideoTrackingInto(source, scene.models, o, &partial);
       FAIL() << "no error";
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find("injected read error"), std::string::npos) << e.what();
@@ -384,8 +390,20 @@ pid_t Spawn(const std::vector<std::string>& args, const fs::path& out, const fs:
   std::vector<char*> argv;
   for (std::string& a : all) argv.push_back(a.data());
   argv.push_back(nullptr);
+  // SIGINT unblocked and at its default in the child, whatever this
+  // process (or the CI runner) inherited.
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none, sigint;
+  sigemptyset(&none);
+  sigemptyset(&sigint);
+  sigaddset(&sigint, SIGINT);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setsigdefault(&attr, &sigint);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, HGPTRACK_EXE, &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, HGPTRACK_EXE, &actions, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) throw std::runtime_error(std::string("cannot start ") + HGPTRACK_EXE);
   return pid;
@@ -398,10 +416,21 @@ std::string ReadText(const fs::path& path) {
   return s.str();
 }
 
-// Exit code of a child that exited (fails the test when it was killed).
+// Exit code of a child that exited (fails the test when it was killed, or
+// kills it and fails after ten minutes).
 int ExitCode(pid_t pid, const fs::path& err) {
   int status = 0;
-  EXPECT_EQ(waitpid(pid, &status, 0), pid);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(10);
+  pid_t got = 0;
+  while ((got = waitpid(pid, &status, WNOHANG)) == 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (got == 0) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    ADD_FAILURE() << "hgptrack still running after 10 minutes; stderr: " << ReadText(err);
+    return -1;
+  }
+  EXPECT_EQ(got, pid);
   EXPECT_TRUE(WIFEXITED(status)) << "hgptrack did not exit normally (signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0)
                                  << "); stderr: " << ReadText(err);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -411,9 +440,13 @@ TEST(TrackCommand, SigintLeavesValidClosedOutputs) {
   const Scene& scene = TheScene();
   const fs::path dir = testing::TempDir("sigint");
   const std::string prefix = (dir / "track").string();
-  // Many particles make each frame slow enough to interrupt mid-video.
-  const pid_t pid = Spawn({"track", scene.mp4, "--model", scene.model_path, "-o", prefix, "--view", "90", "10",
-                           "--particles", "20000", "-q"},
+  // Many particles on one thread make every walk frame slow (the warm-up
+  // frames, where the filter waits, are quick), and the video is long, so
+  // the interrupt lands mid-video.
+  const fs::path settings = dir / "settings.json";
+  std::ofstream(settings) << R"({"detector": {"warmup_frames": )" << kWarmup << "}}";
+  const pid_t pid = Spawn({"track", scene.long_mp4, "--model", scene.model_path, "-o", prefix, "--view", "90", "10",
+                           "--particles", "20000", "--threads", "1", "--settings", settings.string(), "-q"},
                           dir / "stdout.txt", dir / "stderr.txt");
   // The overlay appears when the first frame reaches the writer, after the
   // handler is installed.
@@ -429,7 +462,6 @@ TEST(TrackCommand, SigintLeavesValidClosedOutputs) {
   }
   ASSERT_FALSE(exited) << "hgptrack ended before the interrupt; stderr: " << ReadText(dir / "stderr.txt");
   ASSERT_TRUE(fs::exists(prefix + ".mp4")) << "no overlay after 5 minutes";
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_EQ(kill(pid, SIGINT), 0);
   EXPECT_EQ(ExitCode(pid, dir / "stderr.txt"), 130) << ReadText(dir / "stderr.txt");
   EXPECT_NE(ReadText(dir / "stdout.txt").find("(interrupted)"), std::string::npos) << ReadText(dir / "stdout.txt");
@@ -439,7 +471,7 @@ TEST(TrackCommand, SigintLeavesValidClosedOutputs) {
   const nlohmann::json json = nlohmann::json::parse(json_in);
   const int n = static_cast<int>(json["frames"].size());
   EXPECT_GT(n, 0);
-  EXPECT_LT(n, kFrames) << "the interrupt came after the last frame";
+  EXPECT_LT(n, kWarmup + 4 * kWalkFrames) << "the interrupt came after the last frame";
   for (int i = 0; i < n; ++i) EXPECT_EQ(json["frames"][i]["frame"].get<int>(), i);
   EXPECT_EQ(ReadBvh(prefix + ".bvh").frames.rows(), n);
   const std::string csv = ReadText(prefix + ".csv");
@@ -479,6 +511,7 @@ TEST(TrackCommand, SettingsFileReachesTheDetector) {
   };
   for (const Case c : {Case{0, 1, kFrames - default_warmup}, Case{kWarmup, kWalkFrames - 2, kWalkFrames},
                        Case{1000, 0, 0}}) {
+    const bool nobody = c.max_started == 0;  // an error naming the file, the outputs still written
     SCOPED_TRACE("warm-up " + std::to_string(c.warmup));
     const std::string prefix = (dir / ("w" + std::to_string(c.warmup))).string();
     std::vector<std::string> args{"track", scene.mp4, "--model", scene.model_path, "-o", prefix, "--no-overlay", "-q"};
@@ -489,7 +522,12 @@ TEST(TrackCommand, SettingsFileReachesTheDetector) {
       args.insert(args.end(), {"--settings", settings.string()});
     }
     const pid_t pid = Spawn(args, dir / "stdout.txt", dir / "stderr.txt");
-    ASSERT_EQ(ExitCode(pid, dir / "stderr.txt"), 0) << ReadText(dir / "stderr.txt");
+    const int code = ExitCode(pid, dir / "stderr.txt");
+    const std::string err = ReadText(dir / "stderr.txt");
+    ASSERT_EQ(code, nobody ? 1 : 0) << err;
+    if (nobody) {
+      EXPECT_NE(err.find(scene.mp4 + ": no frame showed a person"), std::string::npos) << err;
+    }
     std::ifstream json_in(prefix + ".json");
     const nlohmann::json json = nlohmann::json::parse(json_in);
     ASSERT_EQ(json["frames"].size(), static_cast<size_t>(kFrames));

@@ -92,6 +92,7 @@ TEST_F(TrackerTest, AllObservationsMissingKeepsPredictingWithoutCollapse) {
     std::unique_ptr<Tracker> t = MakeTracker(kind, *models_, o);
     const PoseEstimate first = t->Step(clip.observations.frames[0]);
     EXPECT_TRUE(first.started);
+    EXPECT_TRUE(first.resampled);  // so the weights below start uniform
     for (size_t i = 1; i < clip.observations.frames.size(); ++i) {
       const PoseEstimate e = t->Step(clip.observations.frames[i]);
       ASSERT_TRUE(e.started);
