@@ -29,12 +29,14 @@
 // drains its input, closes its output, runs Finish() and its thread ends.
 // Offline mode loses no item and keeps the order. Live mode drops the oldest
 // queued item at the source hand-off instead of blocking the source. When the
-// source's Next() throws (a camera unplugged, a read error), the stream ends
-// there: the items already read go on through every stage (so the outputs
-// hold every frame before the failure), then Run() rethrows the exception.
-// When a stage's Process or any Finish throws, the first exception is kept,
-// every queue is closed and cleared so the other stages stop at their next
-// hand-off, all threads are joined, and Run() rethrows that exception.
+// source's Next() throws (a read error), the stream ends there: the items
+// already read go on through every stage (so the outputs hold every frame
+// before the failure), then Run() rethrows the exception. When a stage's
+// Process or any Finish throws, the first exception is kept, every queue is
+// closed and cleared so the other stages stop at their next hand-off, all
+// threads are joined, and Run() rethrows that exception; it wins over a
+// source error, since it means the frames before that error were not all
+// processed.
 
 #include <atomic>
 #include <concepts>
