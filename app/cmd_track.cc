@@ -6,6 +6,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,11 @@ void PrintStageStats(const VideoTrackResult& r) {
   std::printf("pipeline: %zu frames in %.2f s (%.1f frames/s), %llu dropped, %lld decode failures\n", r.frames.size(),
               r.wall_s, r.frames.size() / std::max(1e-9, r.wall_s), static_cast<unsigned long long>(r.pipeline.num_dropped),
               static_cast<long long>(r.decode_failures));
+  std::map<std::string, int> statuses;
+  for (const TrackOutputFrame& f : r.frames) ++statuses[f.detection];
+  std::printf("detector:");
+  for (const auto& [status, count] : statuses) std::printf(" %s %d", status.c_str(), count);
+  std::printf("\n");
   for (const StageTiming& s : r.stages) {
     if (s.frames == 0) continue;
     std::printf("  %-8s %8.2f ms/frame  %8.1f frames/s\n", s.name.c_str(), s.total_ms / s.frames,

@@ -80,6 +80,7 @@ void WriteTrackJson(const std::string& path, const HierarchicalModelSet& models,
     o["ess"] = e.ess;
     o["resampled"] = e.resampled;
     o["started"] = e.started;
+    if (!f.detection.empty()) o["detection"] = f.detection;
     o["observed_points"] = e.observed_points;
     o["step_ms"] = f.step_ms;
     o["angles_deg"] = std::vector<double>(e.y_all.data(), e.y_all.data() + e.y_all.size());
@@ -106,7 +107,7 @@ void WriteTrackCsv(const std::string& path, const HierarchicalModelSet& models,
   out << std::setprecision(8);
   out << "frame,time_ns,theta_deg,phi_deg,scale_px_per_m,ess,observed_points,step_ms";
   for (const std::string& c : models.layout.names) out << "," << c;
-  out << ",started";
+  out << ",started,detection";
   for (const char* p : kExtremityNames) out << "," << p << "_u_px," << p << "_v_px," << p << "_visible," << p << "_confidence";
   for (const Joint& j : models.skeleton.joints()) out << "," << j.name << "_x_m," << j.name << "_y_m," << j.name << "_z_m";
   out << "\n";
@@ -115,7 +116,7 @@ void WriteTrackCsv(const std::string& path, const HierarchicalModelSet& models,
     out << e.frame_index << "," << e.time_ns << "," << e.view.theta_deg << "," << e.view.phi_deg << ","
         << e.scale_px_per_m << "," << e.ess << "," << e.observed_points << "," << f.step_ms;
     for (int c = 0; c < e.y_all.size(); ++c) out << "," << e.y_all(c);
-    out << "," << (e.started ? 1 : 0);
+    out << "," << (e.started ? 1 : 0) << "," << f.detection;
     const FrameObservation& o = f.observation;
     for (int j = 0; j < kNumTrackedPoints; ++j)
       out << "," << o.points_px[j].x() << "," << o.points_px[j].y() << "," << (o.visible[j] ? 1 : 0) << ","

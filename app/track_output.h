@@ -15,6 +15,9 @@ struct TrackOutputFrame {
   PoseEstimate estimate;
   FrameObservation observation;  // the 2-D input of the frame
   double step_ms = 0.0;          // filter time of the frame
+  // The detector's verdict on the frame ("ok", "several_blobs", "no_person",
+  // "decode_failure", "warming_up"); empty for --points input.
+  std::string detection;
 };
 
 // BVH of the estimated motion on the model set's skeleton. The body is placed
@@ -27,7 +30,7 @@ void WriteTrackBvh(const std::string& path, const HierarchicalModelSet& models,
 // JSON: {"format": "hgptrack-track", "version": 1, "fps", "tracker", "columns": [...],
 //        "joints": [...], "frames": [{frame, time_ns, view: {theta_deg, phi_deg},
 //        scale_px_per_m, ess, resampled, started (false: nothing seen yet, the filter waits),
-//        observed_points, step_ms, angles_deg: [...],
+//        detection (the detector's status, video input only), observed_points, step_ms, angles_deg: [...],
 //        joints_m: [[x, y, z], ...] (heading frame, pelvis at the origin),
 //        points_px: [[u, v, visible, confidence] x 6]}]}
 void WriteTrackJson(const std::string& path, const HierarchicalModelSet& models,
@@ -35,6 +38,7 @@ void WriteTrackJson(const std::string& path, const HierarchicalModelSet& models,
 
 // CSV: one row per frame: frame, time_ns, theta_deg, phi_deg, scale_px_per_m,
 // ess, observed_points, step_ms, one column per joint angle, started (0/1),
+// detection (the detector's status; empty for --points input),
 // the 2-D input as <point>_u_px, <point>_v_px, <point>_visible,
 // <point>_confidence for the six points, and the 3-D joints (heading frame,
 // pelvis at the origin, as in the JSON) as <joint>_x_m, <joint>_y_m, <joint>_z_m.

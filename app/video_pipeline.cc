@@ -143,6 +143,7 @@ struct WriteSink {
     out.estimate = f.estimate;
     out.observation = f.detection.observation;
     out.step_ms = f.track_ms;
+    out.detection = vision::DetectionStatusName(f.detection.report.status);
     result->frames.push_back(out);
     vision::Detection light = f.detection;
     light.image.release();

@@ -260,6 +260,11 @@ TEST(VideoPipeline, EveryFrameOnceInOrderAndEqualToTheSingleThreadedRun) {
     EXPECT_NEAR(std::stod(row[head_u]), jf["points_px"][0][0].get<double>(), 1e-4);
     EXPECT_EQ(std::stoi(row[pelvis_visible]), jf["points_px"][kPelvisIndex][2].get<int>());
     EXPECT_EQ(std::stoi(row[started]), jf["started"].get<bool>() ? 1 : 0);
+    EXPECT_EQ(row[column("detection")], jf["detection"].get<std::string>());
+    EXPECT_EQ(jf["detection"].get<std::string>(), vision::DetectionStatusName(r.detections[f].report.status));
+    if (f < kWarmup) {
+      EXPECT_EQ(jf["detection"].get<std::string>(), "warming_up");
+    }
     EXPECT_NEAR(std::stod(row[last_joint_y]), jf["joints_m"].back()[1].get<double>(), 1e-6);
   }
 }
