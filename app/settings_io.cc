@@ -3,10 +3,10 @@
 #include <nlohmann/json.hpp>
 
 #include <fstream>
-#include <limits>
 #include <set>
 #include <sstream>
 #include <type_traits>
+#include <utility>
 
 #include "core/common/error.h"
 
@@ -36,14 +36,8 @@ class SectionReader {
     } else if constexpr (std::is_integral_v<T>) {
       ok = v.is_number_integer();
       // In range of the field: a value that does not fit is an error, never wrapped.
-      bool fits = false;
-      if (v.is_number_unsigned()) {
-        fits = v.get<uint64_t>() <= static_cast<uint64_t>(std::numeric_limits<T>::max());
-      } else if (ok) {
-        const int64_t x = v.get<int64_t>();
-        fits = x >= 0 ? static_cast<uint64_t>(x) <= static_cast<uint64_t>(std::numeric_limits<T>::max())
-                      : std::is_signed_v<T> && x >= static_cast<int64_t>(std::numeric_limits<T>::min());
-      }
+      const bool fits =
+          ok && (v.is_number_unsigned() ? std::in_range<T>(v.get<uint64_t>()) : std::in_range<T>(v.get<int64_t>()));
       if (ok && !fits) throw InputError(source_, Where(key) + " is out of range (" + v.dump() + ")");
     } else {
       ok = v.is_number();

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <memory>
 
 #include "core/common/error.h"
@@ -209,15 +210,15 @@ void RunVideoTrackingInto(vision::FrameSource& source, const HierarchicalModelSe
   pipeline.AddSink(write, pipeline.AddStage(overlay, pipeline.AddStage(track, pipeline.AddStage(detect, pipeline.AddSource(source)))));
   const auto t0 = Clock::now();
   result.stated_frame_count = info.frame_count;
+  std::exception_ptr error;
   try {
     result.pipeline = pipeline.Run(stop);
   } catch (...) {
-    result.wall_s = MsSince(t0) / 1000.0;
-    result.decode_failures = static_cast<int64_t>(source.NumDecodeFailures());
-    throw;
+    error = std::current_exception();  // rethrown once the figures of the partial run are in
   }
   result.wall_s = MsSince(t0) / 1000.0;
   result.decode_failures = static_cast<int64_t>(source.NumDecodeFailures());
+  if (error) std::rethrow_exception(error);
   if (!result.pipeline.stop_requested) result.frames_short_of_count = source.FramesShortOfCount();
 }
 
