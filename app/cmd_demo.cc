@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/output_files.h"
 #include "app/progress_bar.h"
 #include "app/render_trial.h"
 #include "app/settings_io.h"
@@ -80,8 +81,7 @@ int RunDemo(DemoArgs a) {
     }
     const std::string asf = SubjectAsf(a.data, a.train);
     const auto trials = LoadTrials(asf, {DataFile(a.data, "mocap/cmu/" + a.train + ".amc")});
-    const std::filesystem::path mp(a.model);
-    if (mp.has_parent_path()) std::filesystem::create_directories(mp.parent_path());
+    MakeParentDirectories(a.model);
     models = TrainModelSet(trials, mo, bar.Callback(), [&](const HierarchicalModelSet& p) { SaveModelSet(p, a.model); });
     bar.Finish();
     SaveModelSet(models, a.model);
@@ -108,8 +108,7 @@ int RunDemo(DemoArgs a) {
                                             [&](const cv::Mat& image, const FrameTruth&) { frames.push_back(image.clone()); },
                                             bar.Callback());
   bar.Finish();
-  const std::filesystem::path out(a.output);
-  if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
+  MakeParentDirectories(a.output);
   WriteTruthFiles(truth, a.output + "_truth.json", "");
   const std::string input_video = a.output + "_input.mp4";
   {

@@ -8,13 +8,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "app/commands.h"
+#include "app/output_files.h"
 #include "app/latent_plot.h"
 #include "app/progress_bar.h"
 #include "app/trials.h"
@@ -218,11 +217,7 @@ int RunEvalRegression(EvalRegressionArgs a) {
                               {"simulated_partial_latent", MatrixJson(r.simulated_partial_latent)},
                               {"kernels", kernels}});
   }
-  const std::filesystem::path out(a.json);
-  if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
-  std::ofstream f(a.json);
-  if (!f) throw InputError(a.json, "cannot create file");
-  f << doc.dump(1) << "\n";
+  WriteTextFile(a.json, doc.dump(1) + "\n");
   std::printf("\nwrote %s\n", a.json.c_str());
 
   if (!a.png.empty()) {

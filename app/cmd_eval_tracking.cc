@@ -5,12 +5,11 @@
 
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <string>
 #include <vector>
 
 #include "app/commands.h"
+#include "app/output_files.h"
 #include "app/progress_bar.h"
 #include "app/trials.h"
 #include "core/common/error.h"
@@ -199,11 +198,7 @@ int RunEvalTracking(EvalTrackingArgs a) {
   doc["quick"] = a.quick;
   doc["rows"] = nlohmann::json::array();
   for (const TrackingRow& r : rows) doc["rows"].push_back(RowJson(r));
-  const std::filesystem::path out(a.json);
-  if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
-  std::ofstream f(a.json);
-  if (!f) throw InputError(a.json, "cannot create file");
-  f << doc.dump(1) << "\n";
+  WriteTextFile(a.json, doc.dump(1) + "\n");
   std::printf("\nwrote %s\n", a.json.c_str());
   return 0;
 }

@@ -5,19 +5,16 @@
 #include <nlohmann/json.hpp>
 
 #include <cctype>
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iostream>
 #include <memory>
 #include <optional>
-#include <stdexcept>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "app/commands.h"
+#include "app/output_files.h"
 #include "core/common/error.h"
 #include "core/mocap/asf_amc.h"
 #include "core/mocap/bvh.h"
@@ -168,8 +165,7 @@ int RunInfo(const InfoOptions& options) {
 
 // y_all with its column names, then the root motion (method.md 2).
 void WriteFeaturesCsv(const Motion& motion, const FeatureSet& features, const std::string& path) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));
+  std::ostringstream out;
   out << "frame,time_s";
   for (const std::string& name : features.names) out << ',' << name;
   out << ",heading_deg,d_heading_deg,d_ground_left_m,d_ground_forward_m,height_m,root_x_m,root_y_m,root_z_m\n";
@@ -191,8 +187,7 @@ void WriteFeaturesCsv(const Motion& motion, const FeatureSet& features, const st
     for (int i = 0; i < 3; ++i) number(root.position_m(i));
     out << '\n';
   }
-  out.close();
-  if (!out) throw std::runtime_error(path + ": write failed");
+  WriteTextFile(path, out.str());
 }
 
 int RunConvert(const ConvertOptions& options) {

@@ -5,12 +5,12 @@
 
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "app/commands.h"
+#include "app/output_files.h"
 #include "app/progress_bar.h"
 #include "app/render_trial.h"
 #include "core/common/error.h"
@@ -109,8 +109,7 @@ int RunRenderMocap(const RenderArgs& a) {
   BodyRenderer renderer(options.renderer);
   cv::VideoWriter writer;
   if (!a.output.empty()) {
-    const std::filesystem::path p(a.output);
-    if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
+    MakeParentDirectories(a.output);
     writer.open(a.output, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), motion.fps,
                 cv::Size(options.rig.width, options.rig.height));
     if (!writer.isOpened()) throw InputError(a.output, "OpenCV cannot open an 'mp4v' video writer");
@@ -120,8 +119,7 @@ int RunRenderMocap(const RenderArgs& a) {
     const cv::Mat shown = a.overlay ? WithOverlay(image, t) : image;
     if (writer.isOpened()) writer.write(shown);
     if (!a.png.empty() && static_cast<int>(t.frame) == a.png_frame) {
-      const std::filesystem::path p(a.png);
-      if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
+      MakeParentDirectories(a.png);
       if (!cv::imwrite(a.png, shown)) throw InputError(a.png, "cannot write PNG");
       png_written = true;
     }

@@ -5,12 +5,12 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "app/commands.h"
+#include "app/output_files.h"
 #include "app/progress_bar.h"
 #include "app/settings_io.h"
 #include "app/track_output.h"
@@ -89,8 +89,7 @@ int RunTrackVideo(const TrackArgs& a, const vision::DetectorOptions& detector) {
   vo.live = a.live;
   vo.snapshot_png = a.png;
   vo.snapshot_frame = a.png_frame;
-  const std::filesystem::path prefix(a.output);
-  if (prefix.has_parent_path()) std::filesystem::create_directories(prefix.parent_path());
+  MakeParentDirectories(a.output);
   if (!a.no_overlay) vo.overlay_mp4 = a.output + ".mp4";
   ConfigureMallocForSoftwareRendering();
   std::signal(SIGINT, OnInterrupt);
@@ -190,8 +189,7 @@ int RunTrack(TrackArgs a) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bar.Finish();
 
-  const std::filesystem::path prefix(a.output);
-  if (prefix.has_parent_path()) std::filesystem::create_directories(prefix.parent_path());
+  MakeParentDirectories(a.output);
   WriteTrackBvh(a.output + ".bvh", models, frames, seq.fps);
   WriteTrackJson(a.output + ".json", models, frames, seq.fps, TrackerKindName(kind));
   WriteTrackCsv(a.output + ".csv", models, frames);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/output_files.h"
 #include "app/progress_bar.h"
 #include "app/trials.h"
 #include "core/tracking/model_set.h"
@@ -53,8 +54,7 @@ int RunTrain(const TrainArgs& a) {
   const std::vector<TrainingTrial> trials = LoadTrials(a.asf, a.motions);
   ProgressBar bar(a.quiet);
   const auto t0 = std::chrono::steady_clock::now();
-  const std::filesystem::path out(a.output);
-  if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
+  MakeParentDirectories(a.output);
   HierarchicalModelSet previous;
   const HierarchicalModelSet* resume = nullptr;
   if (a.resume && std::filesystem::exists(a.output)) {

@@ -1,11 +1,11 @@
 #include "app/latent_plot.h"
+#include "app/output_files.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <limits>
 
 #include "core/common/error.h"
@@ -97,8 +97,7 @@ cv::Mat DrawLatentPanels(const std::vector<std::vector<LatentPanel>>& rows, cons
 }
 
 void WritePng(const cv::Mat& image, const std::string& path) {
-  const std::filesystem::path out(path);
-  if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
+  MakeParentDirectories(path);
   bool ok = false;
   try {
     ok = cv::imwrite(path, image);

@@ -1,10 +1,10 @@
 #include "app/render_trial.h"
+#include "app/output_files.h"
 
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -22,15 +22,6 @@ using nlohmann::json;
 json Vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 const char* ModeName(CameraRigMode mode) { return mode == CameraRigMode::kStatic ? "static" : "follow"; }
-
-void WriteText(const std::string& path, const std::string& text) {
-  const std::filesystem::path p(path);
-  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw InputError(path, "cannot create file");
-  out << text;
-  if (!out) throw InputError(path, "write error");
-}
 
 }  // namespace
 
@@ -212,10 +203,10 @@ std::string Truth3dCsvPath(const std::string& points_csv_path) {
 }
 
 void WriteTruthFiles(const TrialTruth& truth, const std::string& json_path, const std::string& csv_path) {
-  if (!json_path.empty()) WriteText(json_path, FormatTruthJson(truth));
+  if (!json_path.empty()) WriteTextFile(json_path, FormatTruthJson(truth));
   if (!csv_path.empty()) {
-    WriteText(csv_path, vision::FormatPointsCsv(ToObservations(truth)));
-    WriteText(Truth3dCsvPath(csv_path), FormatTruthCsv3d(truth));
+    WriteTextFile(csv_path, vision::FormatPointsCsv(ToObservations(truth)));
+    WriteTextFile(Truth3dCsvPath(csv_path), FormatTruthCsv3d(truth));
   }
 }
 

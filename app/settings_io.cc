@@ -1,4 +1,5 @@
 #include "app/settings_io.h"
+#include "app/output_files.h"
 
 #include <nlohmann/json.hpp>
 
@@ -258,11 +259,7 @@ AppSettings ParseSettingsDocument(const ordered_json& j, const std::string& sour
 }  // namespace
 
 void SaveSettings(const AppSettings& settings, const std::string& path) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw InputError(path, "cannot open for writing");
-  out << FormatSettingsJson(settings);
-  out.close();
-  if (!out) throw InputError(path, "cannot write");
+  WriteTextFile(path, FormatSettingsJson(settings));
 }
 
 AppSettings LoadSettings(const std::string& path, const AppSettings& defaults) {

@@ -3,21 +3,16 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <fstream>
 #include <iomanip>
+#include <sstream>
 
+#include "app/output_files.h"
 #include "core/common/error.h"
 #include "core/mocap/bvh.h"
 #include "core/mocap/extremities.h"
 
 namespace hgpt::app {
 namespace {
-
-std::ofstream OpenOut(const std::string& path) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw InputError(path, "cannot create output file");
-  return out;
-}
 
 // The estimate's joints in the heading frame with the pelvis at the origin.
 std::vector<Vec3> PelvisRelativeJoints(const HierarchicalModelSet& models, const VecX& y_all) {
@@ -96,14 +91,12 @@ void WriteTrackJson(const std::string& path, const HierarchicalModelSet& models,
     jf.push_back(o);
   }
   doc["frames"] = jf;
-  std::ofstream out = OpenOut(path);
-  out << doc.dump(1) << "\n";
-  if (!out) throw InputError(path, "write error");
+  WriteTextFile(path, doc.dump(1) + "\n");
 }
 
 void WriteTrackCsv(const std::string& path, const HierarchicalModelSet& models,
                    const std::vector<TrackOutputFrame>& frames) {
-  std::ofstream out = OpenOut(path);
+  std::ostringstream out;
   out << std::setprecision(8);
   out << "frame,time_ns,theta_deg,phi_deg,scale_px_per_m,ess,observed_points,step_ms";
   for (const std::string& c : models.layout.names) out << "," << c;
@@ -124,7 +117,7 @@ void WriteTrackCsv(const std::string& path, const HierarchicalModelSet& models,
     for (const Vec3& p : PelvisRelativeJoints(models, e.y_all)) out << "," << p.x() << "," << p.y() << "," << p.z();
     out << "\n";
   }
-  if (!out) throw InputError(path, "write error");
+  WriteTextFile(path, out.str());
 }
 
 }  // namespace hgpt::app

@@ -37,8 +37,9 @@ add_test(NAME app/pipeline COMMAND app_pipeline_test)
 set_tests_properties(app/pipeline PROPERTIES TIMEOUT 900)
 
 # The app's settings files and the GUI's compute thread (no window).
-add_executable(app_test test_main.cc app/settings_io_test.cc app/gui_worker_test.cc)
+add_executable(app_test test_main.cc app/settings_io_test.cc app/gui_worker_test.cc app/output_files_test.cc)
 target_link_libraries(app_test PRIVATE hgpt_app_gui_worker GTest::gtest)
+target_compile_definitions(app_test PRIVATE HGPT_DATA_DIR="${HGPT_DATA_DIR}")
 add_test(NAME app/test COMMAND app_test)
 set_tests_properties(app/test PROPERTIES TIMEOUT 120)
 

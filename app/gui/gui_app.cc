@@ -1,11 +1,11 @@
 #include "app/gui/gui_app.h"
+#include "app/output_files.h"
 
 #include <imgui.h>
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <cstdio>
-#include <filesystem>
 #include <optional>
 
 #include "core/common/error.h"
@@ -289,8 +289,7 @@ void RunGuiApp(const HierarchicalModelSet& models, GuiWorker* worker, const GuiA
         if (done && ++frames_after_done >= 3) {
           cv::Mat shot;
           window.EndFrame(&shot);
-          const std::filesystem::path p(options.screenshot_path);
-          if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
+          MakeParentDirectories(options.screenshot_path);
           if (!cv::imwrite(options.screenshot_path, shot)) throw InputError(options.screenshot_path, "cannot write PNG");
           break;
         }
