@@ -4,6 +4,7 @@ target_link_libraries(hgpt_vision PUBLIC hgpt::core nlohmann_json::nlohmann_json
                       opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_video)
 target_sources(hgpt_vision PRIVATE
   detector.cc
+  detector_fields.cc
   io/points_io.cc
   overlay.cc
   pipeline.cc

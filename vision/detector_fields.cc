@@ -1,0 +1,83 @@
+#include "vision/detector_fields.h"
+
+namespace hgpt::vision {
+namespace {
+
+OptionTable<DetectorOptions> BuildDetectorFields() {
+  using O = DetectorOptions;
+  OptionTable<O> t;
+  const std::string s = "detector";
+  // The flag of every field is --detector-<key with dashes>.
+  auto add = [&](const char* key, const char* help, auto access, OptionGuiRange gui = {}) {
+    std::string flag = std::string("detector-") + key;
+    for (char& c : flag) c = c == '_' ? '-' : c;
+    t.fields.push_back(MakeOptionField<O>(s, key, flag, help, access, gui));
+  };
+  t.fields.push_back(MakeChoiceField<O>(s, "background_method", "detector-background-method",
+                                        "background subtraction: mog2 or knn",
+                                        [](auto& o) -> auto& { return o.background_method; },
+                                        {{"mog2", static_cast<int>(BackgroundMethod::kMog2)},
+                                         {"knn", static_cast<int>(BackgroundMethod::kKnn)}}));
+  add("history", "frames of history of the background model", [](auto& o) -> auto& { return o.history; });
+  add("mog2_var_threshold", "MOG2: squared Mahalanobis distance to match the model",
+      [](auto& o) -> auto& { return o.mog2_var_threshold; }, {1.0, 100.0});
+  add("knn_dist2_threshold", "KNN: squared distance to match a sample",
+      [](auto& o) -> auto& { return o.knn_dist2_threshold; });
+  add("detect_shadows", "mark shadows so that they are dropped", [](auto& o) -> auto& { return o.detect_shadows; },
+      {0, 1});
+  add("warmup_frames", "first frames that only train the background (start on the empty scene)",
+      [](auto& o) -> auto& { return o.warmup_frames; }, {0, 200});
+  add("warmup_learning_rate", "learning rate during the warm-up (-1: automatic)",
+      [](auto& o) -> auto& { return o.warmup_learning_rate; });
+  add("learning_rate", "learning rate after the warm-up (-1: automatic)",
+      [](auto& o) -> auto& { return o.learning_rate; });
+  add("compensate_exposure", "undo global brightness changes before subtraction",
+      [](auto& o) -> auto& { return o.compensate_exposure; }, {0, 1});
+  add("foreground_threshold", "raw-mask values of at least this are foreground (1-255)",
+      [](auto& o) -> auto& { return o.foreground_threshold; }, {1, 255});
+  add("open_kernel_px", "opening kernel side that removes specks, px (0: off)",
+      [](auto& o) -> auto& { return o.open_kernel_px; }, {0, 15});
+  add("close_kernel_px", "closing kernel side that joins fragments, px (0: off)",
+      [](auto& o) -> auto& { return o.close_kernel_px; }, {0, 31});
+  add("fill_holes", "fill holes inside blobs", [](auto& o) -> auto& { return o.fill_holes; }, {0, 1});
+  add("min_blob_area_px", "blobs smaller than this are noise, px",
+      [](auto& o) -> auto& { return o.min_blob_area_px; }, {10.0, 10000.0, true});
+  add("several_blobs_min_fraction", "a second blob this large (fraction of the largest) is another person",
+      [](auto& o) -> auto& { return o.several_blobs_min_fraction; });
+  add("contour_samples", "contour points resampled for the star skeleton",
+      [](auto& o) -> auto& { return o.contour_samples; });
+  add("smoothing_window", "moving average on the distance signal, samples (odd)",
+      [](auto& o) -> auto& { return o.smoothing_window; });
+  add("min_peak_prominence", "a star-skeleton peak's prominence, fraction of the blob height",
+      [](auto& o) -> auto& { return o.min_peak_prominence; }, {0.005, 0.3});
+  add("full_confidence_prominence", "prominence that gives confidence 1, fraction of the blob height",
+      [](auto& o) -> auto& { return o.full_confidence_prominence; });
+  add("head_min_above_centroid", "head at least this far above the centroid (blob heights)",
+      [](auto& o) -> auto& { return o.head_min_above_centroid; });
+  add("head_max_axis_offset", "head within this distance of the body axis (blob heights)",
+      [](auto& o) -> auto& { return o.head_max_axis_offset; });
+  add("head_max_below_top", "head within this distance of the blob top (blob heights)",
+      [](auto& o) -> auto& { return o.head_max_below_top; });
+  add("feet_min_below_centroid", "feet at least this far below the centroid (blob heights)",
+      [](auto& o) -> auto& { return o.feet_min_below_centroid; });
+  add("hand_min_distance", "hands at least this far from the centroid (blob heights)",
+      [](auto& o) -> auto& { return o.hand_min_distance; });
+  add("hand_min_distance_from_head", "hands at least this far from the head (blob heights; 0: off)",
+      [](auto& o) -> auto& { return o.hand_min_distance_from_head; });
+  add("pelvis_height_fraction", "pelvis this fraction of the way from the head top to the blob bottom",
+      [](auto& o) -> auto& { return o.pelvis_height_fraction; }, {0.3, 0.7});
+  add("max_jump", "a point farther than this from its prediction is another point (blob heights)",
+      [](auto& o) -> auto& { return o.max_jump; }, {0.05, 1.0});
+  add("max_track_gap_frames", "a label unseen this many frames is assigned afresh",
+      [](auto& o) -> auto& { return o.max_track_gap_frames; });
+  return t;
+}
+
+}  // namespace
+
+const OptionTable<DetectorOptions>& DetectorFields() {
+  static const OptionTable<DetectorOptions> table = BuildDetectorFields();
+  return table;
+}
+
+}  // namespace hgpt::vision
