@@ -136,6 +136,7 @@ enum class DetectionStatus {
   kNoPerson,       // no blob of at least min_blob_area_px
   kDecodeFailure,  // the frame could not be decoded (VideoFrame status)
   kWarmingUp,      // the frame trained the background model only
+  kGiven,          // the points were given (a points file), not detected
 };
 
 // Short name of a status ("ok", "several_blobs", "no_person", ...).
@@ -174,8 +175,21 @@ struct Detection {
 std::vector<StarPeak> StarSkeletonPeaks(const std::vector<cv::Point>& contour, const cv::Point2d& center,
                                         int num_samples, int smoothing_window, double min_prominence_px);
 
-class ExtremityDetector {
+// TEMPORARY SHIM until the vision-detector branch lands: the interface.
+class Detector {
  public:
+  virtual ~Detector() = default;
+  virtual Detection Process(VideoFrame frame) = 0;
+  virtual void LearnEmptyScene(const cv::Mat& image) {}
+  virtual bool IsWarmedUp() const { return true; }
+  virtual void Reset() = 0;
+  virtual std::string Name() const = 0;
+};
+
+class ExtremityDetector : public Detector {
+ public:
+  void LearnEmptyScene(const cv::Mat& image) override { LearnBackground(image); }
+  std::string Name() const override { return "silhouette"; }
   // Throws OptionsError when options.Check() fails.
   explicit ExtremityDetector(const DetectorOptions& options = {});
   ~ExtremityDetector();
@@ -190,7 +204,7 @@ class ExtremityDetector {
 
   // Pipeline stage: Detect() on a decoded frame; a frame that failed to
   // decode gives kDecodeFailure with no visible point.
-  Detection Process(VideoFrame frame);
+  Detection Process(VideoFrame frame) override;
 
   // Skips background subtraction: `mask` is a foreground mask (non-zero =
   // person, any depth, 1-4 channels), e.g. from a renderer with a known
@@ -202,10 +216,10 @@ class ExtremityDetector {
   void LearnBackground(const cv::Mat& image, double learning_rate = -1.0);
 
   // Forgets the background model, the warm-up count and the label history.
-  void Reset();
+  void Reset() override;
 
   // True once warmup_frames frames have trained the background.
-  bool IsWarmedUp() const;
+  bool IsWarmedUp() const override;
 
   const DetectorOptions& options() const { return options_; }
 
