@@ -27,6 +27,7 @@ set(HGPT_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
 add_subdirectory(core)
 add_subdirectory(vision)
 add_subdirectory(render)
+add_subdirectory(pipeline)
 add_subdirectory(app)
 
 if(HGPT_BUILD_TESTS)

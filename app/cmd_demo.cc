@@ -10,17 +10,21 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "app/commands.h"
-#include "app/output_files.h"
+#include "app/option_cli.h"
+#include "pipeline/output_files.h"
 #include "app/progress_bar.h"
-#include "app/render_trial.h"
-#include "app/settings_io.h"
-#include "app/track_output.h"
-#include "app/trials.h"
-#include "app/video_pipeline.h"
+#include "pipeline/render_trial.h"
+#include "pipeline/settings_io.h"
+#include "pipeline/track_output.h"
+#include "pipeline/trials.h"
+#include "pipeline/scoring.h"
+#include "pipeline/video_pipeline.h"
+#include "pipeline/video_writer.h"
 #include "core/common/error.h"
 #include "core/eval/metrics.h"
 #include "core/mocap/asf_amc.h"
@@ -30,8 +34,6 @@
 #include "vision/video_source.h"
 
 namespace hgpt::app {
-
-void AddTrackerOptions(CLI::App* cmd, TrackerOptions* o);
 
 namespace {
 
@@ -49,6 +51,7 @@ struct DemoArgs {
   bool retrain = false;
   bool quiet = false;
   TrackerOptions tracker;
+  std::shared_ptr<SettingsFlags> flags;
 };
 
 std::string SubjectAsf(const std::string& data, const std::string& trial) {
@@ -103,66 +106,68 @@ int RunDemo(DemoArgs a) {
   ro.anchor_at_path_middle = true;
   ro.renderer.msaa_samples = 2;
   BodyRenderer renderer(ro.renderer);
-  std::vector<cv::Mat> frames;
-  const TrialTruth truth = RenderMocapTrial(motion, step, ro, &renderer,
-                                            [&](const cv::Mat& image, const FrameTruth&) { frames.push_back(image.clone()); },
-                                            bar.Callback());
-  bar.Finish();
   MakeParentDirectories(a.output);
-  WriteTruthFiles(truth, a.output + "_truth.json", "");
   const std::string input_video = a.output + "_input.mp4";
-  {
-    const cv::Mat empty = renderer.Render(BodyDrawList{}, truth.frames.front().camera);
-    cv::VideoWriter w(input_video, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), models.fps, empty.size());
-    if (!w.isOpened()) throw InputError(input_video, "cannot open for writing");
-    for (int i = 0; i < a.warmup_frames; ++i) w.write(empty);
-    for (const cv::Mat& f : frames) w.write(f);
-  }
+  Mp4Writer input(input_video, models.fps);
+  cv::Size size;
+  int rendered = 0;
+  const TrialTruth truth = RenderMocapTrial(
+      motion, step, ro, &renderer,
+      [&](const cv::Mat& image, const FrameTruth& t) {
+        if (rendered++ == 0) {
+          const cv::Mat empty = renderer.Render(BodyDrawList{}, t.camera);
+          for (int i = 0; i < a.warmup_frames; ++i) input.Write(empty);
+          size = image.size();
+        }
+        input.Write(image);
+      },
+      bar.Callback());
+  bar.Finish();
+  input.Close();
+  WriteTruthFiles(truth, a.output + "_truth.json", "");
   std::printf("video       %s: %d empty + %zu frames of %s, %dx%d, static camera at view (%.0f, %.0f), %.1f m\n",
-              input_video.c_str(), a.warmup_frames, frames.size(), a.test.c_str(), frames.front().cols,
-              frames.front().rows, a.view[0], a.view[1], a.distance_m);
+              input_video.c_str(), a.warmup_frames, truth.frames.size(), a.test.c_str(), size.width, size.height,
+              a.view[0], a.view[1], a.distance_m);
 
-  // 3. The whole pipeline on the video file.
+  // 3. The whole pipeline on the video file. The view is "given roughly"
+  // (paper 5.3): the true start view is the prior unless the command line
+  // says otherwise.
+  AppSettings defaults = DetectorInputDefaults();
+  defaults.tracker = a.tracker;
+  defaults.tracker.initial_view = truth.frames.front().view;
+  defaults.tracker.initial_view_spread_deg = 15.0;
+  defaults.tracker.focal_px = truth.frames.front().camera.Intrinsics()(0, 0);
+  defaults.detector.warmup_frames = a.warmup_frames;
+  ExplicitSettings given = a.flags->Explicit();
+  std::erase_if(given.given, [](const std::string& p) { return p.rfind("tracker.", 0) == 0; });  // in a.tracker
+  const AppSettings settings = ResolveSettings(defaults, "", given);
   std::unique_ptr<vision::FrameSource> source = vision::OpenFrameSource(input_video);
   VideoTrackOptions vo;
-  vo.tracker = a.tracker;
-  vo.tracker.initial_view = truth.frames.front().view;  // "given roughly" (paper 5.3): the true start view
-  vo.tracker.initial_view_spread_deg = 15.0;
-  vo.tracker.focal_px = truth.frames.front().camera.Intrinsics()(0, 0);
-  vo.detector.warmup_frames = a.warmup_frames;
+  vo.tracker = settings.tracker;
+  vo.detector = settings.detector;
   vo.overlay_mp4 = a.output + ".mp4";
   vo.snapshot_png = a.output + ".png";
-  vo.snapshot_frame = a.warmup_frames + static_cast<int64_t>(frames.size()) / 2;
-  const VideoTrackResult r = RunVideoTracking(*source, models, vo, nullptr, bar.Callback());
+  vo.snapshot_frame = a.warmup_frames + static_cast<int64_t>(truth.frames.size()) / 2;
+  // The tracker starts on the first frame with a person: the files leave the
+  // empty opening out, so they hold the walk only.
+  const std::string name = TrackerKindName(vo.kind);
+  const auto first = static_cast<uint64_t>(a.warmup_frames);
+  TrackFileSink bvh(TrackFileSink::Format::kBvh, a.output + ".bvh", models, models.fps, name, first);
+  TrackFileSink json(TrackFileSink::Format::kJson, a.output + ".json", models, models.fps, name, first);
+  TrackFileSink csv(TrackFileSink::Format::kCsv, a.output + ".csv", models, models.fps, name, first);
+  VideoTrackResult r;
+  RunVideoTrackingInto(*source, nullptr, models, vo, {&bvh, &json, &csv}, &r, nullptr, bar.Callback());
   bar.Finish();
-
-  // The tracker starts on the first frame with a person: drop the empty ones
-  // from the outputs so they hold the walk only.
-  std::vector<TrackOutputFrame> walk(r.frames.begin() + std::min<size_t>(a.warmup_frames, r.frames.size()),
-                                     r.frames.end());
+  const std::vector<TrackOutputFrame>& walk = bvh.frames();
   if (walk.size() != truth.frames.size())
     throw InputError(input_video, "read back " + std::to_string(walk.size()) + " walk frames, rendered " +
                                       std::to_string(truth.frames.size()));
-  WriteTrackBvh(a.output + ".bvh", models, walk, models.fps);
-  WriteTrackJson(a.output + ".json", models, walk, models.fps, TrackerKindName(vo.kind));
-  WriteTrackCsv(a.output + ".csv", models, walk);
 
   // 4. Score against the truth.
-  const FeatureSet truth_features = ExtractFeatures(motion);
-  const int n = static_cast<int>(walk.size());
-  MatX est(n, models.y_all.cols()), ref(n, models.y_all.cols());
-  std::vector<ViewAngles> est_views, true_views;
-  DetectionError det;
-  const ObservationSequence truth_points = ToObservations(truth);
-  for (int i = 0; i < n; ++i) {
-    est.row(i) = walk[i].estimate.y_all.transpose();
-    ref.row(i) = truth_features.y_all.row(truth.frames[i].source_frame / step).transpose();
-    est_views.push_back(walk[i].estimate.view);
-    true_views.push_back(truth.frames[i].view);
-    AccumulateDetectionError(walk[i].observation, truth_points.frames[i], &det);
-  }
-  const double rms = RmsAngleErrorDeg(est, ref, MovingColumns(models.y_all));
-  const double view_err = MeanViewErrorDeg(est_views, true_views);
+  const TruthScore score = ScoreAgainstTruth(walk, truth, motion, step, models);
+  const double rms = score.angle_rms_deg;
+  const double view_err = score.view_error_deg;
+  const DetectionError& det = score.detection;
   double track_ms = 0.0;
   for (const StageTiming& s : r.stages) if (s.name == "track") track_ms = s.total_ms / std::max<int64_t>(1, s.frames);
 
@@ -172,7 +177,7 @@ int RunDemo(DemoArgs a) {
   std::printf("%-40s %10.2f\n", "2-D detection error [px]", det.MeanPx());
   std::printf("%-40s %9.0f%%\n", "points detected (of those in view)",
               100.0 * det.Recall());
-  std::printf("%-40s %10.1f\n", "pipeline frames per second", r.frames.size() / std::max(1e-9, r.wall_s));
+  std::printf("%-40s %10.1f\n", "pipeline frames per second", r.frames_written / std::max(1e-9, r.wall_s));
   std::printf("%-40s %10.1f\n", "particle filter frames per second", 1000.0 / std::max(1e-9, track_ms));
   std::printf("%-40s %10d\n", "particles", vo.tracker.num_particles);
   std::printf("\noutputs     %s.{bvh,json,csv} (the estimate), %s.mp4 (overlay), %s.png (one overlay frame),\n"
@@ -203,11 +208,14 @@ void RegisterDemoCommand(CLI::App& app, CommandRunner* run) {
   cmd->add_option("--warmup", args->warmup_frames, "empty frames before the walk (background model)")
       ->capture_default_str();
   cmd->add_flag("--quick", args->quick, "small settings (CI): coarse view grid, fewer iterations and particles");
-  args->tracker = DetectorInputDefaults().tracker;
-  args->tracker.num_particles = 300;
-  AddTrackerOptions(cmd, &args->tracker);
+  AppSettings shown = DetectorInputDefaults();
+  shown.tracker.num_particles = 300;
+  args->flags = std::make_shared<SettingsFlags>(cmd, shown, std::vector<std::string>{"tracker", "view_prior"});
   cmd->add_flag("-q,--quiet", args->quiet, "no progress bars");
-  cmd->callback([run, args] { *run = [args] { return RunDemo(*args); }; });
+  cmd->callback([run, args, shown] {
+    args->tracker = ResolveSettings(shown, "", args->flags->Explicit()).tracker;
+    *run = [args] { return RunDemo(*args); };
+  });
 }
 
 }  // namespace hgpt::app

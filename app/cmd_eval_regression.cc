@@ -13,10 +13,10 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "app/output_files.h"
-#include "app/latent_plot.h"
+#include "pipeline/output_files.h"
+#include "pipeline/latent_plot.h"
 #include "app/progress_bar.h"
-#include "app/trials.h"
+#include "pipeline/trials.h"
 #include "core/common/error.h"
 #include "core/eval/regression_eval.h"
 #include "core/mocap/asf_amc.h"

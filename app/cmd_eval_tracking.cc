@@ -4,22 +4,22 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <memory>
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include "app/commands.h"
-#include "app/output_files.h"
+#include "app/option_cli.h"
+#include "pipeline/output_files.h"
 #include "app/progress_bar.h"
-#include "app/trials.h"
+#include "pipeline/trials.h"
 #include "core/common/error.h"
 #include "core/eval/tracking_eval.h"
 #include "core/mocap/asf_amc.h"
 #include "core/tracking/model_set_io.h"
 
 namespace hgpt::app {
-
-void AddTrackerOptions(CLI::App* cmd, TrackerOptions* o);
 
 namespace {
 
@@ -39,6 +39,7 @@ struct EvalTrackingArgs {
   TrackerOptions tracker;
   int threads = 0;
   bool quiet = false;
+  std::shared_ptr<SettingsFlags> flags;
 };
 
 ModelSetOptions TrainOptions(const EvalTrackingArgs& a) {
@@ -221,9 +222,11 @@ void RegisterEvalTrackingCommand(CLI::App& eval, CommandRunner* run) {
   cmd->add_option("--trials-e3", args->trials_e3, "trials of E3 (paper: 10)")->capture_default_str();
   cmd->add_option("--trials", args->trials_e4, "trials of E4 and the other rows (paper: 5)")->capture_default_str();
   cmd->add_flag("--quick", args->quick, "small settings (CI): coarse grid, few trials and frames");
-  AddTrackerOptions(cmd, &args->tracker);
+  // The view prior is each scenario's own.
+  args->flags = std::make_shared<SettingsFlags>(cmd, AppSettings{}, std::vector<std::string>{"tracker"});
   cmd->add_flag("-q,--quiet", args->quiet, "no progress bar");
   cmd->callback([run, args] {
+    args->tracker = ResolveSettings(AppSettings{}, "", args->flags->Explicit()).tracker;
     args->threads = args->tracker.max_threads;
     *run = [args] { return RunEvalTracking(*args); };
   });

@@ -6,18 +6,16 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/option_cli.h"
 #include "app/gui/gui_app.h"
-#include "app/gui/gui_worker.h"
-#include "app/settings_io.h"
-#include "app/trials.h"
+#include "pipeline/gui_worker.h"
+#include "pipeline/settings_io.h"
+#include "pipeline/trials.h"
 #include "core/common/error.h"
 #include "core/tracking/model_set_io.h"
 #include "render/osmesa_context.h"
 
 namespace hgpt::app {
-
-void AddTrackerOptions(CLI::App* cmd, TrackerOptions* o);
-void ApplyExplicitTrackerOptions(const CLI::App& cmd, const TrackerOptions& given, TrackerOptions* target);
 
 namespace {
 
@@ -30,7 +28,7 @@ struct GuiArgs {
   std::string trial = "07_01";
   std::vector<double> demo_view{90.0, 10.0};
   std::vector<double> view;
-  TrackerOptions options;
+  std::shared_ptr<SettingsFlags> flags;
   int width = 1600;
   int height = 900;
   std::string screenshot;
@@ -60,10 +58,12 @@ int RunGui(const GuiArgs& a) {
   } else {
     clip = MakeVideoClip(a.video);
   }
-  if (!a.settings.empty()) settings = LoadSettings(a.settings, settings);
-  ApplyExplicitTrackerOptions(*a.cmd, a.options, &settings.tracker);
-  if (!a.view.empty()) settings.tracker.initial_view = {a.view[0], a.view[1]};
-  ThrowIfInvalid(settings.tracker);
+  ExplicitSettings given = a.flags->Explicit();
+  if (!a.view.empty()) {
+    given.Set("view_prior.theta_deg", a.view[0]);
+    given.Set("view_prior.phi_deg", a.view[1]);
+  }
+  settings = ResolveSettings(settings, a.settings, given);
 
   GuiControls controls;
   controls.settings = settings;
@@ -116,7 +116,8 @@ void RegisterGuiCommand(CLI::App& app, CommandRunner* run) {
       ->capture_default_str();
   cmd->add_option("--view", a->view, "initial view THETA PHI in degrees (default: the demo's view, or 0 0)")
       ->expected(2);
-  AddTrackerOptions(cmd, &a->options);
+  a->flags = std::make_shared<SettingsFlags>(cmd, DetectorInputDefaults(),
+                                             std::vector<std::string>{"tracker", "view_prior", "detector"});
   cmd->add_option("--data", a->data, "demo: folder holding mocap/cmu/")->capture_default_str();
   cmd->add_option("--trial", a->trial, "demo: CMU trial SUBJECT_TRIAL to render")->capture_default_str();
   cmd->add_option("--demo-view", a->demo_view, "demo: camera view THETA PHI relative to the walker, degrees")

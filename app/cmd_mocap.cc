@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "app/output_files.h"
+#include "pipeline/output_files.h"
 #include "core/common/error.h"
 #include "core/mocap/asf_amc.h"
 #include "core/mocap/bvh.h"

@@ -10,9 +10,10 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "app/output_files.h"
+#include "pipeline/video_writer.h"
+#include "pipeline/output_files.h"
 #include "app/progress_bar.h"
-#include "app/render_trial.h"
+#include "pipeline/render_trial.h"
 #include "core/common/error.h"
 #include "core/mocap/asf_amc.h"
 #include "render/osmesa_context.h"
@@ -107,17 +108,15 @@ int RunRenderMocap(const RenderArgs& a) {
   const int step = kept.size() > 1 ? kept[1] - kept[0] : 1;
 
   BodyRenderer renderer(options.renderer);
-  cv::VideoWriter writer;
+  std::unique_ptr<Mp4Writer> writer;
   if (!a.output.empty()) {
     MakeParentDirectories(a.output);
-    writer.open(a.output, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), motion.fps,
-                cv::Size(options.rig.width, options.rig.height));
-    if (!writer.isOpened()) throw InputError(a.output, "OpenCV cannot open an 'mp4v' video writer");
+    writer = std::make_unique<Mp4Writer>(a.output, motion.fps);
   }
   bool png_written = false;
-  const FrameSink sink = [&](const cv::Mat& image, const FrameTruth& t) {
+  const RenderedFrameSink sink = [&](const cv::Mat& image, const FrameTruth& t) {
     const cv::Mat shown = a.overlay ? WithOverlay(image, t) : image;
-    if (writer.isOpened()) writer.write(shown);
+    if (writer) writer->Write(shown);
     if (!a.png.empty() && static_cast<int>(t.frame) == a.png_frame) {
       MakeParentDirectories(a.png);
       if (!cv::imwrite(a.png, shown)) throw InputError(a.png, "cannot write PNG");
@@ -130,7 +129,7 @@ int RunRenderMocap(const RenderArgs& a) {
   TrialTruth truth = RenderMocapTrial(motion, step, options, &renderer, sink, bar.Callback());
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bar.Finish();
-  writer.release();
+  if (writer) writer->Close();
   if (!a.png.empty() && !png_written)
     throw OptionsError("--frame " + std::to_string(a.png_frame) + " is past the last rendered frame " +
                        std::to_string(truth.frames.size() - 1));

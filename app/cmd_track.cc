@@ -1,30 +1,28 @@
-// hgptrack track: 2-D observations -> per-frame 3-D pose (BVH, JSON, CSV).
+// hgptrack track: a video or 2-D points -> per-frame 3-D pose (BVH, JSON,
+// CSV) and an overlay video, through the pipeline library's one frame path.
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "app/commands.h"
-#include "app/output_files.h"
+#include "app/option_cli.h"
 #include "app/progress_bar.h"
-#include "app/settings_io.h"
-#include "app/track_output.h"
-#include "app/video_pipeline.h"
-#include "render/osmesa_context.h"
 #include "core/common/error.h"
 #include "core/tracking/model_set_io.h"
-#include "core/tracking/tracker.h"
+#include "pipeline/output_files.h"
+#include "pipeline/settings_io.h"
+#include "pipeline/video_pipeline.h"
+#include "render/osmesa_context.h"
 #include "vision/io/points_io.h"
+#include "vision/points_detector.h"
+#include "vision/silhouette_detector.h"
 
 namespace hgpt::app {
-
-void ApplyExplicitTrackerOptions(const CLI::App& cmd, const TrackerOptions& given, TrackerOptions* target);
-
 namespace {
 
 // Set by SIGINT: the pipeline stops from the source and closes its outputs.
@@ -47,23 +45,23 @@ struct TrackArgs {
   std::string model;
   std::string output = "out/track";
   std::string tracker = "hierarchical";
-  TrackerOptions options;
   std::vector<double> view{0.0, 0.0};
   bool stats = false;
   bool quiet = false;
   std::string settings;     // settings file: defaults that explicit options override
   CLI::App* cmd = nullptr;  // to tell explicit options from defaults
+  std::shared_ptr<SettingsFlags> flags;
 };
 
 void PrintStageStats(const VideoTrackResult& r) {
-  std::printf("pipeline: %zu frames in %.2f s (%.1f frames/s), %llu dropped, %lld decode failures\n", r.frames.size(),
-              r.wall_s, r.frames.size() / std::max(1e-9, r.wall_s), static_cast<unsigned long long>(r.pipeline.num_dropped),
-              static_cast<long long>(r.decode_failures));
-  std::map<std::string, int> statuses;
-  for (const TrackOutputFrame& f : r.frames) ++statuses[f.detection];
+  std::printf("pipeline: %lld frames in %.2f s (%.1f frames/s), %llu dropped, %lld decode failures\n",
+              static_cast<long long>(r.frames_written), r.wall_s, r.frames_written / std::max(1e-9, r.wall_s),
+              static_cast<unsigned long long>(r.pipeline.num_dropped), static_cast<long long>(r.decode_failures));
   std::printf("detector:");
-  for (const auto& [status, count] : statuses) std::printf(" %s %d", status.c_str(), count);
+  for (const auto& [status, count] : r.detection_counts) std::printf(" %s %lld", status.c_str(), static_cast<long long>(count));
   std::printf("\n");
+  std::printf("filter: mean ESS %.1f, resampled %lld of %lld frames\n", r.mean_ess,
+              static_cast<long long>(r.resampled_frames), static_cast<long long>(r.frames_written));
   for (const StageTiming& s : r.stages) {
     if (s.frames == 0) continue;
     std::printf("  %-8s %8.2f ms/frame  %8.1f frames/s\n", s.name.c_str(), s.total_ms / s.frames,
@@ -79,56 +77,75 @@ void WarnOnFpsMismatch(const std::string& input, double fps, double model_fps) {
                  input.c_str(), fps, model_fps);
 }
 
-int RunTrackVideo(const TrackArgs& a, const vision::DetectorOptions& detector) {
+int RunTrack(const TrackArgs& a) {
+  if (a.video.empty() && a.points.empty())
+    throw InputError("", "track needs a VIDEO (file, image folder or camera:N), --points FILE, or both");
+  // A video alone is tracked from the silhouette detector's output; given
+  // points (hand-marked or another tool's) anchor eq. 23 on their pelvis.
+  const bool detected = a.points.empty();
+  ExplicitSettings given = a.flags->Explicit();
+  if (a.cmd->count("--view") > 0) {
+    given.Set("view_prior.theta_deg", a.view[0]);
+    given.Set("view_prior.phi_deg", a.view[1]);
+  }
+  const AppSettings settings =
+      ResolveSettings(detected ? DetectorInputDefaults() : AppSettings{}, a.settings, given);
+
   const HierarchicalModelSet models = LoadModelSet(a.model);
-  std::unique_ptr<vision::FrameSource> source = vision::OpenFrameSource(a.video);
+  const std::string input = a.video.empty() ? a.points : a.video;
+  std::unique_ptr<vision::FrameSource> source;
+  std::unique_ptr<vision::Detector> detector;
+  if (!a.points.empty()) {
+    ObservationSequence seq = vision::ReadPoints(a.points);
+    if (seq.frames.empty()) throw InputError(a.points, "no frames to track");
+    if (a.video.empty()) source = std::make_unique<vision::PointsFrameSource>(seq, a.points);
+    detector = std::make_unique<vision::PointsDetector>(std::move(seq));
+  } else {
+    detector = std::make_unique<vision::SilhouetteDetector>(settings.detector);
+  }
+  if (!source) source = vision::OpenFrameSource(a.video);
+
   VideoTrackOptions vo;
   vo.kind = a.tracker == "baseline" ? TrackerKind::kBaseline : TrackerKind::kHierarchical;
-  vo.tracker = a.options;
-  vo.detector = detector;
+  vo.tracker = settings.tracker;
+  vo.detector = settings.detector;
   vo.live = a.live;
+  vo.keep_frames = false;  // the sinks write as they go
   vo.snapshot_png = a.png;
   vo.snapshot_frame = a.png_frame;
   MakeParentDirectories(a.output);
-  if (!a.no_overlay) vo.overlay_mp4 = a.output + ".mp4";
+  if (!a.no_overlay && !a.video.empty()) vo.overlay_mp4 = a.output + ".mp4";
+  const double fps = source->Info().fps > 0 ? source->Info().fps : models.fps;
+  WarnOnFpsMismatch(input, fps, models.fps);
+  const std::string name = TrackerKindName(vo.kind);
+  TrackFileSink bvh(TrackFileSink::Format::kBvh, a.output + ".bvh", models, fps, name);
+  TrackFileSink json(TrackFileSink::Format::kJson, a.output + ".json", models, fps, name);
+  TrackFileSink csv(TrackFileSink::Format::kCsv, a.output + ".csv", models, fps, name);
+
   ConfigureMallocForSoftwareRendering();
   std::signal(SIGINT, OnInterrupt);
   ProgressBar bar(a.quiet);
-  const double fps = source->Info().fps > 0 ? source->Info().fps : models.fps;
-  WarnOnFpsMismatch(a.video, fps, models.fps);
-  const auto write_outputs = [&](const VideoTrackResult& r) {
-    WriteTrackBvh(a.output + ".bvh", models, r.frames, fps);
-    WriteTrackJson(a.output + ".json", models, r.frames, fps, TrackerKindName(vo.kind));
-    WriteTrackCsv(a.output + ".csv", models, r.frames);
-  };
   VideoTrackResult r;
   try {
-    RunVideoTrackingInto(*source, models, vo, &r, &g_stop, bar.Callback());
+    RunVideoTrackingInto(*source, detector.get(), models, vo, {&bvh, &json, &csv}, &r, &g_stop, bar.Callback());
   } catch (...) {
-    // A stage failed (a read error, a file that cannot be written): keep
-    // what was tracked before the error, then report the error. A failure
-    // to write those outputs is said, but the first error is the one reported.
+    // A stage failed (a read error, a file that cannot be written): the sinks
+    // were closed with the frames tracked before the error; report the error.
     bar.Finish();
-    if (!r.frames.empty()) {
-      try {
-        write_outputs(r);
-        std::printf("tracked %zu frames of %s before the error -> %s.{bvh,json,csv}\n", r.frames.size(),
-                    a.video.c_str(), a.output.c_str());
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "hgptrack: also failed to write the frames tracked so far: %s\n", e.what());
-      }
-    }
+    if (r.frames_written > 0)
+      std::printf("tracked %lld frames of %s before the error -> %s.{bvh,json,csv}\n",
+                  static_cast<long long>(r.frames_written), input.c_str(), a.output.c_str());
     throw;
   }
   bar.Finish();
-  if (r.frames.empty()) throw InputError(a.video, "no frame could be read");
-  write_outputs(r);
-  std::printf("tracked %zu frames of %s -> %s.{bvh,json,csv%s}%s\n", r.frames.size(), a.video.c_str(), a.output.c_str(),
-              a.no_overlay ? "" : ",mp4", g_stop.load() ? " (interrupted)" : "");
+  if (r.frames_written == 0) throw InputError(input, "no frame could be read");
+  std::printf("tracked %lld frames of %s with the %s tracker (%d particles) -> %s.{bvh,json,csv%s}%s\n",
+              static_cast<long long>(r.frames_written), input.c_str(), name.c_str(), vo.tracker.num_particles,
+              a.output.c_str(), vo.overlay_mp4.empty() ? "" : ",mp4", g_stop.load() ? " (interrupted)" : "");
   if (a.stats) PrintStageStats(r);
   if (r.decode_failures > 0)
     std::fprintf(stderr, "hgptrack: warning: %s: %lld frames could not be decoded (tracked as frames with no point seen)\n",
-                 a.video.c_str(), static_cast<long long>(r.decode_failures));
+                 input.c_str(), static_cast<long long>(r.decode_failures));
   // A truncated file decodes up to where it was cut and then looks like its
   // end: the outputs are valid for the frames read, but the run failed. The
   // stated count of some containers (MKV, WebM, variable frame rate) is
@@ -140,121 +157,34 @@ int RunTrackVideo(const TrackArgs& a, const vision::DetectorOptions& detector) {
                              " frames before its stated " + std::to_string(r.stated_frame_count);
     const int64_t tolerance = std::max<int64_t>(2, r.stated_frame_count / 100);
     if (r.frames_short_of_count > tolerance)
-      throw InputError(a.video, "frame " + std::to_string(read) + ": " + what +
-                                    " (truncated or damaged file); the outputs hold the frames read");
-    std::fprintf(stderr, "hgptrack: warning: %s: %s (an estimated count?)\n", a.video.c_str(), what.c_str());
+      throw InputError(input, "frame " + std::to_string(read) + ": " + what +
+                                  " (truncated or damaged file); the outputs hold the frames read");
+    std::fprintf(stderr, "hgptrack: warning: %s: %s (an estimated count?)\n", input.c_str(), what.c_str());
   }
   // Nobody in any frame: the outputs are the waiting placeholder only.
-  const bool any_started = std::any_of(r.frames.begin(), r.frames.end(),
-                                       [](const TrackOutputFrame& f) { return f.estimate.started; });
-  if (!any_started && !g_stop.load())
-    throw InputError(a.video, "no frame showed a person (" + std::to_string(r.frames.size()) +
+  if (!r.any_started && !g_stop.load()) {
+    if (detected)
+      throw InputError(input, "no frame showed a person (" + std::to_string(r.frames_written) +
                                   " frames; the detector learns the background from the first " +
                                   std::to_string(vo.detector.warmup_frames) +
                                   ", so the video should start on the empty scene)");
+    throw InputError(a.points, "no frame has the " + std::to_string(vo.tracker.min_points_to_start) +
+                                   " visible points the filter needs to start (" +
+                                   std::to_string(r.frames_written) + " frames)");
+  }
   return g_stop.load() ? 130 : 0;
 }
 
-int RunTrack(TrackArgs a) {
-  if (!a.video.empty() && !a.points.empty()) throw InputError(a.video, "give either a VIDEO or --points, not both");
-  // Defaults (for detector input when tracking a video) < settings file <
-  // options given on the command line.
-  AppSettings settings = a.video.empty() ? AppSettings{} : DetectorInputDefaults();
-  if (!a.settings.empty()) settings = LoadSettings(a.settings, settings);
-  ApplyExplicitTrackerOptions(*a.cmd, a.options, &settings.tracker);
-  if (a.settings.empty() || a.cmd->count("--view") > 0) settings.tracker.initial_view = {a.view[0], a.view[1]};
-  a.options = settings.tracker;
-  if (!a.video.empty()) return RunTrackVideo(a, settings.detector);
-  if (a.points.empty()) throw InputError("", "track needs a VIDEO (file, image folder or camera:N) or --points FILE");
-  const HierarchicalModelSet models = LoadModelSet(a.model);
-  const ObservationSequence seq = vision::ReadPoints(a.points);
-  if (seq.frames.empty()) throw InputError(a.points, "no frames to track");
-  WarnOnFpsMismatch(a.points, seq.fps, models.fps);
-  const TrackerKind kind = a.tracker == "baseline" ? TrackerKind::kBaseline : TrackerKind::kHierarchical;
-  std::unique_ptr<Tracker> tracker = MakeTracker(kind, models, a.options);
-
-  ProgressBar bar(a.quiet);
-  std::vector<TrackOutputFrame> frames;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (size_t i = 0; i < seq.frames.size(); ++i) {
-    const auto s0 = std::chrono::steady_clock::now();
-    TrackOutputFrame f;
-    f.estimate = tracker->Step(seq.frames[i]);
-    f.observation = seq.frames[i];
-    f.step_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - s0).count();
-    frames.push_back(f);
-    bar.Update({"tracking", static_cast<int64_t>(i + 1), static_cast<int64_t>(seq.frames.size()), f.estimate.ess,
-                "ess"});
-  }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  bar.Finish();
-
-  MakeParentDirectories(a.output);
-  WriteTrackBvh(a.output + ".bvh", models, frames, seq.fps);
-  WriteTrackJson(a.output + ".json", models, frames, seq.fps, TrackerKindName(kind));
-  WriteTrackCsv(a.output + ".csv", models, frames);
-  std::printf("tracked %zu frames with the %s tracker (%d particles) -> %s.{bvh,json,csv}\n", frames.size(),
-              TrackerKindName(kind).c_str(), a.options.num_particles, a.output.c_str());
-  if (a.stats) {
-    double mean_ess = 0.0;
-    int resampled = 0;
-    for (const TrackOutputFrame& f : frames) {
-      mean_ess += f.estimate.ess;
-      resampled += f.estimate.resampled ? 1 : 0;
-    }
-    std::printf("filter: %.1f frames/s (%.3f ms/frame), mean ESS %.1f, resampled %d of %zu frames\n",
-                frames.size() / seconds, 1000.0 * seconds / frames.size(), mean_ess / frames.size(), resampled,
-                frames.size());
-  }
-  return 0;
-}
-
 }  // namespace
-
-// Adds the tracker's options to a command (shared by track, eval and demo).
-void AddTrackerOptions(CLI::App* cmd, TrackerOptions* o) {
-  cmd->add_option("--particles", o->num_particles, "number of particles N")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "seed of every random draw")->capture_default_str();
-  cmd->add_option("--latent-noise", o->latent_noise, "latent transition noise (x mean training step)")
-      ->capture_default_str();
-  cmd->add_option("--view-noise", o->view_noise_deg, "view random walk per frame, degrees")->capture_default_str();
-  cmd->add_option("--scale-noise", o->scale_noise, "random walk of ln S per frame")->capture_default_str();
-  cmd->add_option("--sigma", o->likelihood.sigma_px, "likelihood sigma of eq. 23, pixels")->capture_default_str();
-  cmd->add_option("--view-spread", o->initial_view_spread_deg, "std of the initial view prior, degrees")
-      ->capture_default_str();
-  cmd->add_flag("--fixed-view", o->fixed_view, "keep the initial view (camera that follows the person)");
-  cmd->add_option("--focal", o->focal_px, "camera focal length in pixels (translation part of the view change)")
-      ->capture_default_str();
-  cmd->add_option("--pelvis-anchor", o->pelvis_anchor,
-                  "measure points from the observed pelvis (paper eq. 23); false: pelvis as one more point")
-      ->capture_default_str();
-  cmd->add_option("--threads", o->max_threads, "particle threads (0: all cores; results do not depend on it)")
-      ->capture_default_str();
-}
-
-// Copies into *target each tracker option given explicitly on cmd's command
-// line (the ones AddTrackerOptions adds), so a settings file can supply the rest.
-void ApplyExplicitTrackerOptions(const CLI::App& cmd, const TrackerOptions& given, TrackerOptions* target) {
-  auto given_on = [&cmd](const char* name) { return cmd.count(name) > 0; };
-  if (given_on("--particles")) target->num_particles = given.num_particles;
-  if (given_on("--seed")) target->seed = given.seed;
-  if (given_on("--latent-noise")) target->latent_noise = given.latent_noise;
-  if (given_on("--view-noise")) target->view_noise_deg = given.view_noise_deg;
-  if (given_on("--scale-noise")) target->scale_noise = given.scale_noise;
-  if (given_on("--sigma")) target->likelihood.sigma_px = given.likelihood.sigma_px;
-  if (given_on("--view-spread")) target->initial_view_spread_deg = given.initial_view_spread_deg;
-  if (given_on("--fixed-view")) target->fixed_view = given.fixed_view;
-  if (given_on("--focal")) target->focal_px = given.focal_px;
-  if (given_on("--threads")) target->max_threads = given.max_threads;
-  if (given_on("--pelvis-anchor")) target->pelvis_anchor = given.pelvis_anchor;
-}
 
 void RegisterTrackCommand(CLI::App& app, CommandRunner* run) {
   auto args = std::make_shared<TrackArgs>();
   CLI::App* cmd = app.add_subcommand(
       "track", "Estimate full-body 3-D pose from a video (detector + tracker) or from 2-D extremity observations");
   cmd->add_option("video", args->video, "video file, folder of images, or camera:N");
-  cmd->add_option("--points", args->points, "JSON/CSV file of per-frame 2-D points (hgptrack-points schema)")
+  cmd->add_option("--points", args->points,
+                  "JSON/CSV file of per-frame 2-D points (hgptrack-points schema); with a VIDEO, they replace the "
+                  "detector and are drawn on it")
       ->check(CLI::ExistingFile);
   cmd->add_option("--model", args->model, "model set file from `hgptrack train`")->required()->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->output, "output prefix: writes PREFIX.bvh, PREFIX.json, PREFIX.csv")
@@ -265,16 +195,14 @@ void RegisterTrackCommand(CLI::App& app, CommandRunner* run) {
   cmd->add_option("--view", args->view, "initial view THETA PHI in degrees (0 = front, 180 = back)")
       ->expected(2)
       ->capture_default_str();
-  AddTrackerOptions(cmd, &args->options);
-  // The defaults shown are those of --points; a VIDEO starts from the
-  // detector-input defaults (app/settings_io.h).
+  // The defaults shown are those of --points; a VIDEO alone starts from the
+  // detector-input defaults (pipeline/settings_io.h).
+  args->flags = std::make_shared<SettingsFlags>(cmd, AppSettings{}, std::vector<std::string>{"tracker", "view_prior", "detector"});
   const TrackerOptions video = DetectorInputDefaults().tracker;
-  cmd->get_option("--sigma")->description("likelihood sigma of eq. 23, pixels (VIDEO: " +
-                                          std::to_string(static_cast<int>(video.likelihood.sigma_px)) + ")");
-  cmd->get_option("--pelvis-anchor")
-      ->description(std::string("measure points from the observed pelvis (paper eq. 23); false: pelvis as one more "
-                                "point (VIDEO: ") +
-                    (video.pelvis_anchor ? "true" : "false") + ")");
+  CLI::Option* sigma = args->flags->OptionOf("tracker.sigma_px");
+  sigma->description(sigma->get_description() + " (VIDEO: " + FormatNumber(video.likelihood.sigma_px) + ")");
+  CLI::Option* anchor = args->flags->OptionOf("tracker.pelvis_anchor");
+  anchor->description(anchor->get_description() + " (VIDEO: " + (video.pelvis_anchor ? "true" : "false") + ")");
   cmd->add_flag("--no-overlay", args->no_overlay, "do not write the overlay video PREFIX.mp4");
   cmd->add_option("--png", args->png, "save the overlay of --frame as a PNG");
   cmd->add_option("--frame", args->png_frame, "frame index for --png")->capture_default_str();

@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "app/output_files.h"
+#include "pipeline/output_files.h"
 #include "app/progress_bar.h"
-#include "app/trials.h"
+#include "pipeline/trials.h"
 #include "core/tracking/model_set.h"
 #include "core/tracking/model_set_io.h"
 

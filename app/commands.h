@@ -6,7 +6,13 @@
 
 #include <functional>
 
+namespace hgpt::pipeline {}
+
 namespace hgpt::app {
+
+// app/ is the command line over the pipeline library (docs/architecture.md):
+// its names are used here unqualified.
+using namespace hgpt::pipeline;
 
 using CommandRunner = std::function<int()>;
 

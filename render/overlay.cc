@@ -10,6 +10,7 @@
 
 #include "core/common/error.h"
 #include "core/mocap/extremities.h"
+#include "core/tracking/observation.h"
 
 namespace hgpt {
 namespace {
@@ -41,14 +42,8 @@ void DrawTextWithShadow(cv::Mat* image, const std::string& text, cv::Point origi
 const char* TrackedPointName(int i) { return kExtremityNames.at(i); }
 
 cv::Scalar TrackedPointColor(int i) {
-  static const std::array<cv::Scalar, kNumTrackedPoints> colors = {
-      cv::Scalar(0, 255, 255),   // head: yellow
-      cv::Scalar(0, 96, 255),    // left hand: orange
-      cv::Scalar(255, 128, 0),   // right hand: blue
-      cv::Scalar(64, 0, 224),    // left foot: red
-      cv::Scalar(224, 64, 160),  // right foot: purple
-      cv::Scalar(0, 224, 0)};    // pelvis: green
-  return colors.at(i);
+  const std::array<int, 3>& c = kTrackedPointColorsBgr.at(static_cast<size_t>(i));
+  return cv::Scalar(c[0], c[1], c[2]);
 }
 
 bool PointOverlayOptions::Check(std::string* error) const {

@@ -2,6 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <array>
 #include <stdexcept>
 #include <string>
 
@@ -14,9 +15,11 @@ void DrawDetection(cv::Mat& image, const Detection& detection) {
     throw std::invalid_argument("DrawDetection: expected a non-empty CV_8UC3 image");
   const DetectorReport& report = detection.report;
   const FrameObservation& obs = detection.observation;
-  // BGR: head yellow, left points green, right points red/orange, pelvis magenta.
-  static const cv::Scalar kColors[kNumTrackedPoints] = {
-      {0, 255, 255}, {0, 200, 0}, {0, 0, 255}, {120, 255, 120}, {0, 140, 255}, {255, 0, 255}};
+  // The product's one palette (core/tracking/observation.h).
+  auto color = [](int j) {
+    const std::array<int, 3>& c = kTrackedPointColorsBgr[static_cast<size_t>(j)];
+    return cv::Scalar(c[0], c[1], c[2]);
+  };
   if (!report.contour.empty()) {
     cv::polylines(image, std::vector<std::vector<cv::Point>>{report.contour}, true, cv::Scalar(255, 255, 0), 2,
                   cv::LINE_AA);
@@ -32,10 +35,10 @@ void DrawDetection(cv::Mat& image, const Detection& detection) {
   for (int j = 0; j < kNumTrackedPoints; ++j) {
     if (!obs.visible[j]) continue;
     const cv::Point p(cvRound(obs.points_px[j].x()), cvRound(obs.points_px[j].y()));
-    cv::circle(image, p, radius, kColors[j], cv::FILLED, cv::LINE_AA);
+    cv::circle(image, p, radius, color(j), cv::FILLED, cv::LINE_AA);
     cv::circle(image, p, radius, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     cv::putText(image, kExtremityNames[j], p + cv::Point(radius + 2, -radius), cv::FONT_HERSHEY_SIMPLEX, font_scale,
-                kColors[j], 1, cv::LINE_AA);
+                color(j), 1, cv::LINE_AA);
   }
   const std::string status = "frame " + std::to_string(obs.frame_index) + "  " +
                              DetectionStatusName(report.status) + "  blobs " + std::to_string(report.num_blobs);

@@ -1,5 +1,4 @@
 #include "app/gui/gui_app.h"
-#include "app/output_files.h"
 
 #include <imgui.h>
 #include <opencv2/imgcodecs.hpp>
@@ -9,10 +8,15 @@
 #include <optional>
 
 #include "core/common/error.h"
+#include "pipeline/output_files.h"
+#include "pipeline/settings_io.h"
 #include "render/gui/gl_texture.h"
 #include "render/gui/panels.h"
 
 namespace hgpt::app {
+
+using namespace hgpt::pipeline;
+
 namespace {
 
 constexpr ImGuiWindowFlags kPanelFlags =
@@ -38,6 +42,36 @@ struct ControlState {
 
 // A slider row that reports true when the user finished an edit.
 bool Edited() { return ImGui::IsItemDeactivatedAfterEdit(); }
+
+// The control of one field: a checkbox, or an int or float slider over the
+// table's GUI range; true when an edit finished. Fields without a range have
+// no control (they stay reachable through the settings file).
+bool DrawField(const OptionField<AppSettings>& f, AppSettings* s) {
+  const OptionStorage storage = f.storage(*s);
+  const std::string label = f.key;
+  if (bool* const* b = std::get_if<bool*>(&storage)) {
+    if (!f.gui_checkbox) return false;
+    const bool changed = ImGui::Checkbox(label.c_str(), *b);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", f.help.c_str());
+    return changed;
+  }
+  if (!(f.gui.max > f.gui.min)) return false;
+  const ImGuiSliderFlags flags = f.gui.logarithmic ? ImGuiSliderFlags_Logarithmic : ImGuiSliderFlags_None;
+  if (int* const* i = std::get_if<int*>(&storage)) {
+    ImGui::SliderInt(label.c_str(), *i, static_cast<int>(f.gui.min), static_cast<int>(f.gui.max), "%d", flags);
+  } else if (double* const* d = std::get_if<double*>(&storage)) {
+    float v = static_cast<float>(**d);
+    const double span = f.gui.max - f.gui.min;
+    const char* format = span >= 100.0 ? "%.0f" : span >= 10.0 ? "%.1f" : span >= 1.0 ? "%.2f" : "%.3f";
+    if (ImGui::SliderFloat(label.c_str(), &v, static_cast<float>(f.gui.min), static_cast<float>(f.gui.max), format,
+                           flags))
+      **d = v;
+  } else {
+    return false;
+  }
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", f.help.c_str());
+  return Edited();
+}
 
 // The controls panel; returns true when the edited settings should be applied.
 bool DrawControls(GuiWorker* worker, const GuiWorkerState& state, const GuiFrameResult* last, ControlState* cs) {
@@ -70,62 +104,17 @@ bool DrawControls(GuiWorker* worker, const GuiWorkerState& state, const GuiFrame
     });
   }
 
-  TrackerOptions& t = cs->edit.tracker;
-  if (ImGui::CollapsingHeader("Tracker", ImGuiTreeNodeFlags_DefaultOpen)) {
-    ImGui::SliderInt("particles", &t.num_particles, 10, 2000);
-    apply |= Edited();
-    float f = static_cast<float>(t.latent_noise);
-    if (ImGui::SliderFloat("latent noise", &f, 0.0f, 3.0f, "%.2f")) t.latent_noise = f;
-    apply |= Edited();
-    f = static_cast<float>(t.view_noise_deg);
-    if (ImGui::SliderFloat("view noise deg", &f, 0.0f, 20.0f, "%.1f")) t.view_noise_deg = f;
-    apply |= Edited();
-    f = static_cast<float>(t.scale_noise);
-    if (ImGui::SliderFloat("scale noise", &f, 0.0f, 0.2f, "%.3f")) t.scale_noise = f;
-    apply |= Edited();
-    f = static_cast<float>(t.likelihood.sigma_px);
-    if (ImGui::SliderFloat("sigma px", &f, 0.5f, 40.0f, "%.1f")) t.likelihood.sigma_px = f;
-    apply |= Edited();
-    apply |= ImGui::Checkbox("fixed view", &t.fixed_view);
-    ImGui::SameLine();
-    apply |= ImGui::Checkbox("view dynamics", &t.view_dynamics);
-  }
-  if (ImGui::CollapsingHeader("View prior", ImGuiTreeNodeFlags_DefaultOpen)) {
-    float theta = static_cast<float>(t.initial_view.theta_deg), phi = static_cast<float>(t.initial_view.phi_deg);
-    if (ImGui::SliderFloat("theta deg", &theta, 0.0f, 359.0f, "%.0f")) t.initial_view.theta_deg = theta;
-    apply |= Edited();
-    if (ImGui::SliderFloat("phi deg", &phi, -90.0f, 90.0f, "%.0f")) t.initial_view.phi_deg = phi;
-    apply |= Edited();
-    float spread = static_cast<float>(t.initial_view_spread_deg);
-    if (ImGui::SliderFloat("spread deg", &spread, 0.0f, 90.0f, "%.1f")) t.initial_view_spread_deg = spread;
-    apply |= Edited();
-  }
-  vision::DetectorOptions& d = cs->edit.detector;
-  if (ImGui::CollapsingHeader("Detector")) {
-    ImGui::TextDisabled("changes restart the background model");
-    float f = static_cast<float>(d.mog2_var_threshold);
-    if (ImGui::SliderFloat("MOG2 threshold", &f, 1.0f, 100.0f, "%.1f")) d.mog2_var_threshold = f;
-    apply |= Edited();
-    ImGui::SliderInt("foreground thr", &d.foreground_threshold, 1, 255);
-    apply |= Edited();
-    ImGui::SliderInt("open kernel px", &d.open_kernel_px, 0, 15);
-    apply |= Edited();
-    ImGui::SliderInt("close kernel px", &d.close_kernel_px, 0, 31);
-    apply |= Edited();
-    f = static_cast<float>(d.min_blob_area_px);
-    if (ImGui::SliderFloat("min blob px", &f, 10.0f, 10000.0f, "%.0f", ImGuiSliderFlags_Logarithmic)) d.min_blob_area_px = f;
-    apply |= Edited();
-    f = static_cast<float>(d.min_peak_prominence);
-    if (ImGui::SliderFloat("peak prominence", &f, 0.005f, 0.3f, "%.3f")) d.min_peak_prominence = f;
-    apply |= Edited();
-    f = static_cast<float>(d.pelvis_height_fraction);
-    if (ImGui::SliderFloat("pelvis height", &f, 0.3f, 0.7f, "%.2f")) d.pelvis_height_fraction = f;
-    apply |= Edited();
-    f = static_cast<float>(d.max_jump);
-    if (ImGui::SliderFloat("max jump", &f, 0.05f, 1.0f, "%.2f")) d.max_jump = f;
-    apply |= Edited();
-    ImGui::SliderInt("warm-up frames", &d.warmup_frames, 0, 200);
-    apply |= Edited();
+  // One control per settings field that the field tables give a GUI range
+  // (core/common/option_table.h), under a header per section.
+  const char* headers[][2] = {{"tracker", "Tracker"}, {"view_prior", "View prior"}, {"detector", "Detector"}};
+  for (const auto& [section, header] : headers) {
+    const bool detector = std::string(section) == "detector";
+    if (!ImGui::CollapsingHeader(header, detector ? 0 : ImGuiTreeNodeFlags_DefaultOpen)) continue;
+    if (detector) ImGui::TextDisabled("changes restart the background model");
+    for (const auto& f : SettingsFields().fields) {
+      if (f.section != section) continue;
+      apply |= DrawField(f, &cs->edit);
+    }
   }
   if (ImGui::CollapsingHeader("Settings file", ImGuiTreeNodeFlags_DefaultOpen)) {
     ImGui::SetNextItemWidth(-1.0f);

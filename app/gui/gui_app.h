@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <string>
 
-#include "app/gui/gui_worker.h"
+#include "pipeline/gui_worker.h"
 #include "render/gui/gui_window.h"
 
 namespace hgpt::app {
@@ -26,6 +26,6 @@ struct GuiAppOptions {
 // Runs the window until it is closed (or the screenshot is written), with
 // `worker` already started; stops the worker before returning and rethrows
 // its error. Throws InputError when the screenshot cannot be written.
-void RunGuiApp(const HierarchicalModelSet& models, GuiWorker* worker, const GuiAppOptions& options);
+void RunGuiApp(const HierarchicalModelSet& models, pipeline::GuiWorker* worker, const GuiAppOptions& options);
 
 }  // namespace hgpt::app

@@ -5,5 +5,6 @@ target_sources(hgpt_core PRIVATE
   model_set_io.cc
   resampling.cc
   tracker.cc
+  tracker_fields.cc
   view_transition.cc
 )

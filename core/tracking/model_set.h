@@ -91,6 +91,10 @@ class HierarchicalModelSet {
   // Root motion from training frame k to the next one (within its sequence;
   // the last frame of a sequence repeats its own step).
   const RootMotion& NextStep(int k) const;
+  // Pelvis height above the ground of the first training frame, metres (where
+  // outputs stand the heading-frame pose); kDefaultPelvisHeightM with no root motion.
+  double PelvisHeightM() const { return root.empty() ? kDefaultPelvisHeightM : root.front().height_m; }
+  static constexpr double kDefaultPelvisHeightM = 0.95;
 };
 
 // Per-view training data: the projections of the training extremities for a

@@ -19,6 +19,12 @@ inline constexpr int kLeftFootIndex = 3;
 inline constexpr int kRightFootIndex = 4;
 inline constexpr int kPelvisIndex = 5;
 
+// The product's one palette of the six points, BGR 0-255, in index order
+// (detections, rendered truth, the GUI): head yellow, left hand orange, right
+// hand blue, left foot red, right foot purple, pelvis green.
+inline constexpr std::array<std::array<int, 3>, kNumTrackedPoints> kTrackedPointColorsBgr = {{
+    {0, 255, 255}, {0, 96, 255}, {255, 128, 0}, {64, 0, 224}, {224, 64, 160}, {0, 224, 0}}};
+
 // Six image points at (0, 0): Eigen's vectors are not zeroed by `{}`.
 inline std::array<Vec2, kNumTrackedPoints> ZeroTrackedPoints() {
   std::array<Vec2, kNumTrackedPoints> points;

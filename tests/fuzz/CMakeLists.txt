@@ -17,6 +17,6 @@ target_link_options(fuzz_points PRIVATE -fsanitize=fuzzer,address,undefined)
 
 # The settings reader (track --settings, the GUI's Load).
 add_executable(fuzz_settings fuzz_settings.cc)
-target_link_libraries(fuzz_settings PRIVATE hgpt_app_settings)
+target_link_libraries(fuzz_settings PRIVATE hgpt::pipeline)
 target_compile_options(fuzz_settings PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_options(fuzz_settings PRIVATE -fsanitize=fuzzer,address,undefined)

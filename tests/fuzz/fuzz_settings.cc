@@ -4,13 +4,13 @@
 #include <cstdint>
 #include <string>
 
-#include "app/settings_io.h"
+#include "pipeline/settings_io.h"
 #include "core/common/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    hgpt::app::ParseSettingsJson(text, "fuzz.json");
+    hgpt::pipeline::ParseSettingsJson(text, "fuzz.json");
   } catch (const hgpt::InputError&) {
   }
   return 0;

@@ -19,7 +19,7 @@
 #include <thread>
 #include <vector>
 
-#include "app/settings_io.h"
+#include "pipeline/settings_io.h"
 #include "core/tracking/model_set.h"
 #include "core/tracking/tracker.h"
 #include "render/body_draw_list.h"
@@ -28,7 +28,7 @@
 #include "vision/pipeline.h"
 #include "vision/video_source.h"
 
-namespace hgpt::app {
+namespace hgpt::pipeline {
 
 // A clip the GUI can restart (seek = restart and skip).
 class GuiClip {
@@ -156,10 +156,4 @@ class GuiWorker {
   std::atomic<bool> failed_{false};
 };
 
-// A pinhole camera that reproduces the weak perspective of the tracker
-// (view_sphere.h) for a body in the heading frame with its pelvis at the
-// origin: u = S P_V p + pelvis_px, from far away along the view direction.
-Camera WeakPerspectiveCamera(const ViewAngles& view, double scale_px_per_m, const Vec2& pelvis_px, int width,
-                             int height);
-
-}  // namespace hgpt::app
+}  // namespace hgpt::pipeline

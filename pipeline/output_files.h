@@ -5,7 +5,7 @@
 
 #include <string>
 
-namespace hgpt::app {
+namespace hgpt::pipeline {
 
 // Creates the folders above `path` (a file about to be written); nothing
 // when it has none or they exist.
@@ -14,4 +14,4 @@ void MakeParentDirectories(const std::string& path);
 // Writes `text` to `path` (bytes as given), making its folders first.
 void WriteTextFile(const std::string& path, const std::string& text);
 
-}  // namespace hgpt::app
+}  // namespace hgpt::pipeline

@@ -9,16 +9,24 @@
 #include "core/tracking/observation.h"
 #include "core/tracking/tracker.h"
 
-namespace hgpt::app {
+namespace hgpt::pipeline {
+
 
 struct TrackOutputFrame {
   PoseEstimate estimate;
   FrameObservation observation;  // the 2-D input of the frame
   double step_ms = 0.0;          // filter time of the frame
   // The detector's verdict on the frame ("ok", "several_blobs", "no_person",
-  // "decode_failure", "warming_up"); empty for --points input.
+  // "decode_failure", "warming_up", "given" for points read from a file).
   std::string detection;
+  // The estimate's joints in the heading frame with the pelvis at the origin
+  // (one per skeleton joint): the frame's one pose reconstruction, made by the
+  // track stage (pipeline/video_pipeline.h) and shared by every writer.
+  std::vector<Vec3> joints_m;
 };
+
+// The joints of a pose relative to its pelvis (joints_m above).
+std::vector<Vec3> PelvisRelativeJoints(const SkeletonPose& pose);
 
 // BVH of the estimated motion on the model set's skeleton. The body is placed
 // in a camera-centred world: the camera looks along -Z from +Z, so the body's
@@ -45,4 +53,4 @@ void WriteTrackJson(const std::string& path, const HierarchicalModelSet& models,
 void WriteTrackCsv(const std::string& path, const HierarchicalModelSet& models,
                    const std::vector<TrackOutputFrame>& frames);
 
-}  // namespace hgpt::app
+}  // namespace hgpt::pipeline

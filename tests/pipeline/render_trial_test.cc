@@ -1,6 +1,6 @@
 // The render-mocap work on CMU 35_01: the written ground truth reads back
 // through the hgptrack-points reader and agrees with the renderer's camera.
-#include "app/render_trial.h"
+#include "pipeline/render_trial.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -14,7 +14,7 @@
 #include "tests/test_data.h"
 #include "vision/io/points_io.h"
 
-namespace hgpt::app {
+namespace hgpt::pipeline {
 namespace {
 
 struct Rendered {
@@ -133,4 +133,4 @@ TEST(RenderTrial, ThreeDimensionalCsvIsRectangular) {
 }
 
 }  // namespace
-}  // namespace hgpt::app
+}  // namespace hgpt::pipeline

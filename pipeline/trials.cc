@@ -1,4 +1,4 @@
-#include "app/trials.h"
+#include "pipeline/trials.h"
 
 #include <filesystem>
 
@@ -6,7 +6,7 @@
 #include "core/mocap/asf_amc.h"
 #include "core/mocap/bvh.h"
 
-namespace hgpt::app {
+namespace hgpt::pipeline {
 
 std::vector<TrainingTrial> LoadTrials(const std::string& asf, const std::vector<std::string>& motions) {
   if (motions.empty()) throw InputError("", "no motion files given");
@@ -31,4 +31,4 @@ std::string DataFile(const std::string& data_dir, const std::string& relative) {
   return p.string();
 }
 
-}  // namespace hgpt::app
+}  // namespace hgpt::pipeline

@@ -1,4 +1,4 @@
-#include "app/output_files.h"
+#include "pipeline/output_files.h"
 
 #include <filesystem>
 #include <fstream>
@@ -6,7 +6,7 @@
 
 #include "core/common/error.h"
 
-namespace hgpt::app {
+namespace hgpt::pipeline {
 
 void MakeParentDirectories(const std::string& path) {
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
@@ -25,4 +25,4 @@ void WriteTextFile(const std::string& path, const std::string& text) {
   if (!out) throw InputError(path, "write error");
 }
 
-}  // namespace hgpt::app
+}  // namespace hgpt::pipeline

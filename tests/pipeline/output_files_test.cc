@@ -1,5 +1,5 @@
 // Output files: folders made first; failures are InputErrors naming the file.
-#include "app/output_files.h"
+#include "pipeline/output_files.h"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include "core/common/error.h"
 #include "tests/test_data.h"
 
-namespace hgpt::app {
+namespace hgpt::pipeline {
 namespace {
 
 TEST(OutputFiles, WritesThroughNewFoldersAndReadsBack) {
@@ -43,4 +43,4 @@ TEST(OutputFiles, FailuresNameTheFile) {
 }
 
 }  // namespace
-}  // namespace hgpt::app
+}  // namespace hgpt::pipeline

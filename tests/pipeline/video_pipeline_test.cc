@@ -3,7 +3,7 @@
 // detector -> tracker loop with the same seed, valid outputs; a clean stop on
 // a truncated file, on an error in a stage, on a stop request, and (through
 // the built hgptrack) on SIGINT.
-#include "app/video_pipeline.h"
+#include "pipeline/video_pipeline.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -26,9 +26,9 @@
 #include <thread>
 #include <vector>
 
-#include "app/render_trial.h"
-#include "app/settings_io.h"
-#include "app/track_output.h"
+#include "pipeline/render_trial.h"
+#include "pipeline/settings_io.h"
+#include "pipeline/track_output.h"
 #include "core/common/error.h"
 #include "core/mocap/asf_amc.h"
 #include "core/mocap/bvh.h"
@@ -39,7 +39,7 @@
 
 extern char** environ;
 
-namespace hgpt::app {
+namespace hgpt::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
@@ -544,4 +544,4 @@ TEST(TrackCommand, SettingsFileReachesTheDetector) {
 }
 
 }  // namespace
-}  // namespace hgpt::app
+}  // namespace hgpt::pipeline

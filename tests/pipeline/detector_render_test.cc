@@ -11,14 +11,14 @@
 #include <string>
 #include <vector>
 
-#include "app/render_trial.h"
+#include "pipeline/render_trial.h"
 #include "core/eval/metrics.h"
 #include "core/mocap/asf_amc.h"
 #include "core/mocap/features.h"
 #include "tests/test_data.h"
 #include "vision/detector.h"
 
-namespace hgpt::app {
+namespace hgpt::pipeline {
 namespace {
 
 constexpr int kWarmup = 20;  // empty frames for the background model
@@ -125,4 +125,4 @@ TEST(DetectorOnRenderedFrames, EmptySceneReportsNoPerson) {
 }
 
 }  // namespace
-}  // namespace hgpt::app
+}  // namespace hgpt::pipeline

@@ -1,29 +1,38 @@
-#include "app/track_output.h"
+#include "pipeline/track_output.h"
 
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 
-#include "app/output_files.h"
+#include "pipeline/output_files.h"
 #include "core/common/error.h"
 #include "core/mocap/bvh.h"
 #include "core/mocap/extremities.h"
 
-namespace hgpt::app {
+namespace hgpt::pipeline {
 namespace {
 
-// The estimate's joints in the heading frame with the pelvis at the origin.
-std::vector<Vec3> PelvisRelativeJoints(const HierarchicalModelSet& models, const VecX& y_all) {
-  const SkeletonPose pose = ReconstructPose(models, y_all);
+// The frame's joints; a frame made without the track stage's reconstruction
+// is a programming error, not something to redo here.
+const std::vector<Vec3>& JointsOf(const HierarchicalModelSet& models, const TrackOutputFrame& f) {
+  if (f.joints_m.size() != static_cast<size_t>(models.skeleton.NumJoints()))
+    throw std::invalid_argument("track writers: frame " + std::to_string(f.estimate.frame_index) + " has " +
+                                std::to_string(f.joints_m.size()) + " joints, the skeleton " +
+                                std::to_string(models.skeleton.NumJoints()));
+  return f.joints_m;
+}
+
+}  // namespace
+
+std::vector<Vec3> PelvisRelativeJoints(const SkeletonPose& pose) {
   std::vector<Vec3> joints;
   joints.reserve(pose.position_m.size());
   for (const Vec3& q : pose.position_m) joints.push_back(q - pose.position_m[0]);
   return joints;
 }
-
-}  // namespace
 
 void WriteTrackBvh(const std::string& path, const HierarchicalModelSet& models,
                    const std::vector<TrackOutputFrame>& frames, double fps) {
@@ -32,7 +41,7 @@ void WriteTrackBvh(const std::string& path, const HierarchicalModelSet& models,
   motion.fps = fps;
   motion.source = path;
   motion.frames.resize(static_cast<Eigen::Index>(frames.size()), models.skeleton.NumChannels());
-  const double height = models.root.empty() ? 0.9 : models.root.front().height_m;
+  const double height = models.PelvisHeightM();
   Vec3 position(0.0, height, 0.0);
   for (size_t n = 0; n < frames.size(); ++n) {
     const PoseEstimate& e = frames[n].estimate;
@@ -80,7 +89,7 @@ void WriteTrackJson(const std::string& path, const HierarchicalModelSet& models,
     o["step_ms"] = f.step_ms;
     o["angles_deg"] = std::vector<double>(e.y_all.data(), e.y_all.data() + e.y_all.size());
     json pts = json::array();
-    for (const Vec3& p : PelvisRelativeJoints(models, e.y_all)) pts.push_back({p.x(), p.y(), p.z()});
+    for (const Vec3& p : JointsOf(models, f)) pts.push_back({p.x(), p.y(), p.z()});
     o["joints_m"] = pts;
     json obs = json::array();
     for (int j = 0; j < kNumTrackedPoints; ++j) {
@@ -114,10 +123,10 @@ void WriteTrackCsv(const std::string& path, const HierarchicalModelSet& models,
     for (int j = 0; j < kNumTrackedPoints; ++j)
       out << "," << o.points_px[j].x() << "," << o.points_px[j].y() << "," << (o.visible[j] ? 1 : 0) << ","
           << o.confidence[j];
-    for (const Vec3& p : PelvisRelativeJoints(models, e.y_all)) out << "," << p.x() << "," << p.y() << "," << p.z();
+    for (const Vec3& p : JointsOf(models, f)) out << "," << p.x() << "," << p.y() << "," << p.z();
     out << "\n";
   }
   WriteTextFile(path, out.str());
 }
 
-}  // namespace hgpt::app
+}  // namespace hgpt::pipeline

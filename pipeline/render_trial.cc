@@ -1,5 +1,5 @@
-#include "app/render_trial.h"
-#include "app/output_files.h"
+#include "pipeline/render_trial.h"
+#include "pipeline/output_files.h"
 
 #include <nlohmann/json.hpp>
 
@@ -14,7 +14,7 @@
 #include "core/mocap/features.h"
 #include "vision/io/points_io.h"
 
-namespace hgpt::app {
+namespace hgpt::pipeline {
 namespace {
 
 using nlohmann::json;
@@ -36,7 +36,7 @@ bool RenderTrialOptions::Check(std::string* error) const {
 }
 
 TrialTruth RenderMocapTrial(const Motion& motion, int source_step, const RenderTrialOptions& options,
-                            BodyRenderer* renderer, const FrameSink& sink, const ProgressCallback& progress) {
+                            BodyRenderer* renderer, const RenderedFrameSink& sink, const ProgressCallback& progress) {
   ThrowIfInvalid(options);
   const Skeleton& skeleton = motion.skeleton;
   const int n = motion.NumFrames();
@@ -210,4 +210,4 @@ void WriteTruthFiles(const TrialTruth& truth, const std::string& json_path, cons
   }
 }
 
-}  // namespace hgpt::app
+}  // namespace hgpt::pipeline

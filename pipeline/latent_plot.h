@@ -10,7 +10,7 @@
 
 #include "core/common/eigen_types.h"
 
-namespace hgpt::app {
+namespace hgpt::pipeline {
 
 // One trajectory of a panel: N x 3 latent points (rows), drawn as a polyline
 // and optionally with a dot per point; the first point can be ringed.
@@ -40,4 +40,4 @@ cv::Mat DrawLatentPanels(const std::vector<std::vector<LatentPanel>>& rows,
 // Writes an image as PNG; throws InputError naming the path on failure.
 void WritePng(const cv::Mat& image, const std::string& path);
 
-}  // namespace hgpt::app
+}  // namespace hgpt::pipeline

@@ -1,25 +1,25 @@
-#include "app/gui/gui_worker.h"
+#include "pipeline/gui_worker.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <utility>
 
-#include "app/render_trial.h"
+#include "pipeline/render_trial.h"
+#include "pipeline/reprojection.h"
+#include "pipeline/video_pipeline.h"
 #include "core/common/error.h"
 #include "core/mocap/asf_amc.h"
 #include "render/body_renderer.h"
 #include "render/overlay.h"
 #include "vision/overlay.h"
+#include "vision/silhouette_detector.h"
 
-namespace hgpt::app {
+namespace hgpt::pipeline {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 // Frames held in memory, served as a frame source.
 class MemoryFrameSource : public vision::FrameSource {
@@ -86,7 +86,7 @@ class DemoClip : public GuiClip {
     render.rig.height = options_.height;
     render.anchor_at_path_middle = true;  // a static camera that keeps the whole walk in view
     BodyRenderer renderer(render.renderer);
-    const FrameSink sink = [this](const cv::Mat& image, const FrameTruth&) { frames_.push_back(image.clone()); };
+    const RenderedFrameSink sink = [this](const cv::Mat& image, const FrameTruth&) { frames_.push_back(image.clone()); };
     const ProgressCallback progress = [&](const ProgressEvent& e) {
       status("rendering " + options_.trial + ": frame " + std::to_string(e.done) + " of " + std::to_string(e.total));
     };
@@ -122,28 +122,12 @@ std::string DetectorKey(const vision::DetectorOptions& options) {
   return FormatSettingsJson(s);
 }
 
-cv::Mat Annotate(const vision::Detection& detection, const GuiFrameResult& r) {
-  cv::Mat image = vision::ToBgr8(detection.image).clone();
-  vision::DrawDetection(image, detection);
-  if (r.tracked && r.estimate.scale_px_per_m > 0.0) {
-    Vec2 pelvis_px;
-    if (r.observation.visible[kPelvisIndex]) {
-      pelvis_px = r.observation.points_px[kPelvisIndex];
-    } else if (detection.report.status == vision::DetectionStatus::kOk ||
-               detection.report.status == vision::DetectionStatus::kSeveralBlobs) {
-      pelvis_px = Vec2(detection.report.centroid_px.x, detection.report.centroid_px.y);
-    } else {
-      return image;
-    }
-    const Camera camera =
-        WeakPerspectiveCamera(r.estimate.view, r.estimate.scale_px_per_m, pelvis_px, image.cols, image.rows);
-    // One colour, so the estimate stands out from a body that is itself
-    // coloured by side (the demo's renderer uses the same palette).
-    SkeletonOverlayOptions style;
-    style.use_body_colors = false;
-    style.line_color = cv::Scalar(60, 255, 60);
-    DrawReprojectedSkeleton(r.body, camera, &image, style);
-  }
+// The frame with its detection and the reprojected estimate (the overlay's
+// own drawing, pipeline/reprojection.h).
+cv::Mat Annotate(const TrackedFrame& f) {
+  cv::Mat image = vision::ToBgr8(f.detection.image).clone();
+  vision::DrawDetection(image, f.detection);
+  DrawEstimate(f.detection, f.estimate, f.pose, &image);
   return image;
 }
 
@@ -153,22 +137,6 @@ double DemoClipOptions::FocalPx() const { return 0.5 * height / std::tan(0.5 * v
 
 std::unique_ptr<GuiClip> MakeVideoClip(const std::string& spec) { return std::make_unique<VideoClip>(spec); }
 std::unique_ptr<GuiClip> MakeDemoClip(const DemoClipOptions& options) { return std::make_unique<DemoClip>(options); }
-
-Camera WeakPerspectiveCamera(const ViewAngles& view, double scale_px_per_m, const Vec2& pelvis_px, int width,
-                             int height) {
-  constexpr double kDistanceM = 100.0;  // far enough that perspective is under 1 % over a body
-  Camera camera;
-  camera.position_m = kDistanceM * ViewDirection(view);
-  camera.target_m = Vec3::Zero();
-  camera.up = -ProjectionRows(view).row(1).transpose();
-  camera.focal_px = scale_px_per_m * kDistanceM;
-  camera.width = width;
-  camera.height = height;
-  camera.principal_point_px = pelvis_px;
-  camera.near_m = 1.0;
-  camera.far_m = 1000.0;
-  return camera;
-}
 
 GuiWorker::GuiWorker(const HierarchicalModelSet& models, TrackerKind kind, std::unique_ptr<GuiClip> clip,
                      const GuiControls& initial)
@@ -253,7 +221,7 @@ void GuiWorker::Run() {
   uint64_t current_frame = 0;
   std::string detector_key;
   std::unique_ptr<vision::FrameSource> source;
-  std::unique_ptr<vision::ExtremityDetector> detector;
+  std::unique_ptr<vision::Detector> detector;
   std::unique_ptr<Tracker> tracker;
   Clock::time_point deadline = Clock::now();
   double fps = 30.0;
@@ -303,17 +271,16 @@ void GuiWorker::Run() {
         state_.frame_count = info.frame_count;
         state_.fps = fps;
       }
-      detector = std::make_unique<vision::ExtremityDetector>(c.settings.detector);
+      detector = std::make_unique<vision::SilhouetteDetector>(c.settings.detector);
       const cv::Mat empty = clip_->EmptyScene();
       if (!empty.empty())
-        for (int i = 0; i < c.settings.detector.warmup_frames; ++i) detector->LearnBackground(empty);
+        for (int i = 0; i < c.settings.detector.warmup_frames; ++i) detector->LearnEmptyScene(empty);
       tracker->Reset();
       // Skip to the frame; the detector warms up on the first frames it passes.
       vision::VideoFrame skipped;
       for (int64_t k = 0; k < restart_at; ++k) {
         if (source->Read(&skipped) == vision::FrameStatus::kEndOfStream) break;
-        if (!detector->IsWarmedUp() && skipped.status == vision::FrameStatus::kOk)
-          detector->Detect(skipped.image, skipped.frame_index, skipped.time_ns);
+        if (!detector->IsWarmedUp() && skipped.status == vision::FrameStatus::kOk) detector->Process(skipped);
       }
       applied_seek = c.seek_generation;
       since_start = 0;
@@ -337,27 +304,28 @@ void GuiWorker::Run() {
     GuiFrameResult r;
     r.frame_index = frame.frame_index;
     r.time_ns = frame.time_ns;
-    auto t0 = Clock::now();
     const bool decoded = frame.status == vision::FrameStatus::kOk;
-    const cv::Mat shown = decoded ? frame.image : cv::Mat();
-    const vision::Detection detection = detector->Process(std::move(frame));
-    r.detect_ms = MsSince(t0);
-    r.detection_status = detection.report.status;
-    r.observation = detection.observation;
-    // The filter waits for the first frame that shows enough of the person
+    // The pipeline's own stages, stepped here one frame at a time. The filter
+    // waits for the first frame that shows enough of the person
     // (TrackerOptions::min_points_to_start), then steps on every frame
     // (prediction only when nothing is seen).
-    t0 = Clock::now();
-    r.estimate = tracker->Step(detection.observation);
-    r.track_ms = MsSince(t0);
+    StageTiming detect_timing, track_timing;
+    DetectStage detect(detector.get(), &detect_timing);
+    TrackStage track(tracker.get(), models_, &track_timing);
+    TrackedFrame f = track.Process(detect.Process(std::move(frame)));
+    r.detect_ms = detect_timing.total_ms;
+    r.track_ms = track_timing.total_ms;
+    r.detection_status = f.detection.report.status;
+    r.observation = f.detection.observation;
+    r.estimate = f.estimate;
     r.tracked = r.estimate.started;
     if (r.tracked) {
       r.particles = tracker->Snapshot();
-      r.body = BuildBodyDrawList(ReconstructPose(models_, r.estimate.y_all), topology_);
+      r.body = BuildBodyDrawList(f.pose, topology_);
     }
     r.true_view = clip_->TrueView(r.frame_index);
     r.frames_since_start = ++since_start;
-    if (decoded && !detection.image.empty()) r.image = Annotate(detection, r);
+    if (decoded && !f.detection.image.empty()) r.image = Annotate(f);
     results_.Put(std::move(r));
     if (on_result_) on_result_();
 
@@ -373,4 +341,4 @@ void GuiWorker::Run() {
   }
 }
 
-}  // namespace hgpt::app
+}  // namespace hgpt::pipeline

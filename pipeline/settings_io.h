@@ -1,7 +1,10 @@
 #pragma once
 // Settings files: the tracker options, the view prior and the detector
-// options as one JSON document, read by `hgptrack track --settings` and
-// `hgptrack gui --settings` and written by the GUI's Save button.
+// options as one JSON document (docs/formats.md, "Settings"), read by
+// `hgptrack track --settings` and `hgptrack gui --settings` and written by the
+// GUI's Save button. Reader, writer, the command line and the GUI controls
+// are all generated from the field tables (core/tracking/tracker_fields.h,
+// vision/detector_fields.h) through SettingsFields().
 //
 //   { "schema": "hgptrack-settings", "version": 1,
 //     "tracker":    { "num_particles": 100, "seed": 1, "latent_noise": 0.5, ... },
@@ -14,11 +17,13 @@
 // silently.
 
 #include <string>
+#include <vector>
 
+#include "core/common/option_table.h"
 #include "core/tracking/tracker.h"
 #include "vision/detector.h"
 
-namespace hgpt::app {
+namespace hgpt::pipeline {
 
 inline constexpr int kSettingsVersion = 1;
 
@@ -28,7 +33,13 @@ struct AppSettings {
   TrackerOptions tracker;
   // Background subtraction, star skeleton and labelling thresholds.
   vision::DetectorOptions detector;
+
+  // Both Check()s; the message names the section ("tracker: ...").
+  bool Check(std::string* error) const;
 };
+
+// Every field of the settings: the tracker's table, then the detector's.
+const OptionTable<AppSettings>& SettingsFields();
 
 // Defaults for tracking the detector's output (track VIDEO, demo, gui): the
 // silhouette pelvis is a heuristic, so it is one more point under a free
@@ -36,7 +47,7 @@ struct AppSettings {
 // the detector's measured 5-9 px mean error on rendered walks.
 AppSettings DetectorInputDefaults();
 
-// The JSON document of `settings` (pretty-printed, keys in a fixed order).
+// The JSON document of `settings` (pretty-printed, keys in table order).
 std::string FormatSettingsJson(const AppSettings& settings);
 
 // Parses a settings document over `defaults`; `source` names it in errors.
@@ -49,4 +60,21 @@ AppSettings ParseSettingsJson(const std::string& text, const std::string& source
 void SaveSettings(const AppSettings& settings, const std::string& path);
 AppSettings LoadSettings(const std::string& path, const AppSettings& defaults = {});
 
-}  // namespace hgpt::app
+// Values given explicitly (on the command line): `values` holds them, `given`
+// the "section.key" path of each field that was given.
+struct ExplicitSettings {
+  AppSettings values;
+  std::vector<std::string> given;
+  // Gives one more field; std::invalid_argument for an unknown path or a
+  // value of another type.
+  void Set(const std::string& path, const OptionValue& value);
+};
+
+// The one precedence rule: defaults < settings file (when `settings_path` is
+// not empty) < explicit values. Throws InputError for a bad file, OptionsError
+// when the result fails Check(), std::invalid_argument for an unknown path in
+// `explicit_settings.given`.
+AppSettings ResolveSettings(const AppSettings& defaults, const std::string& settings_path,
+                            const ExplicitSettings& explicit_settings);
+
+}  // namespace hgpt::pipeline

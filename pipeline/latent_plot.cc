@@ -1,5 +1,5 @@
-#include "app/latent_plot.h"
-#include "app/output_files.h"
+#include "pipeline/latent_plot.h"
+#include "pipeline/output_files.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -10,7 +10,7 @@
 
 #include "core/common/error.h"
 
-namespace hgpt::app {
+namespace hgpt::pipeline {
 namespace {
 
 constexpr int kCaptionPx = 38;
@@ -107,4 +107,4 @@ void WritePng(const cv::Mat& image, const std::string& path) {
   if (!ok) throw InputError(path, "cannot write PNG");
 }
 
-}  // namespace hgpt::app
+}  // namespace hgpt::pipeline

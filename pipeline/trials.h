@@ -6,7 +6,7 @@
 
 #include "core/tracking/model_set.h"
 
-namespace hgpt::app {
+namespace hgpt::pipeline {
 
 // Reads the AMC files against one ASF skeleton (or, with no ASF, BVH files).
 // Each trial is named after its file. Throws InputError.
@@ -16,4 +16,4 @@ std::vector<TrainingTrial> LoadTrials(const std::string& asf, const std::vector<
 // throws InputError naming the path when it does not exist.
 std::string DataFile(const std::string& data_dir, const std::string& relative);
 
-}  // namespace hgpt::app
+}  // namespace hgpt::pipeline

@@ -50,7 +50,7 @@
 #include "render/camera_rig.h"
 #include "render/ground_truth.h"
 
-namespace hgpt::app {
+namespace hgpt::pipeline {
 
 struct RenderTrialOptions {
   CameraRigOptions rig;          // camera mode, view, distance, field of view, image size
@@ -95,7 +95,7 @@ struct TrialTruth {
 };
 
 // Receives each rendered frame (BGR, camera size) with its truth.
-using FrameSink = std::function<void(const cv::Mat& image, const FrameTruth& truth)>;
+using RenderedFrameSink = std::function<void(const cv::Mat& image, const FrameTruth& truth)>;
 
 // Renders frames [first_frame, first_frame + max_frames) of `motion` (already
 // subsampled to the output rate; `source_step` is the subsampling step, for
@@ -104,7 +104,7 @@ using FrameSink = std::function<void(const cv::Mat& image, const FrameTruth& tru
 // anchor_at_path_middle). Throws OptionsError for
 // bad options, InputError when the skeleton lacks a tracked point.
 TrialTruth RenderMocapTrial(const Motion& motion, int source_step, const RenderTrialOptions& options,
-                            BodyRenderer* renderer, const FrameSink& sink, const ProgressCallback& progress = {});
+                            BodyRenderer* renderer, const RenderedFrameSink& sink, const ProgressCallback& progress = {});
 
 // The 2-D part as an observation sequence (hgptrack-points).
 ObservationSequence ToObservations(const TrialTruth& truth);
@@ -118,4 +118,4 @@ std::string Truth3dCsvPath(const std::string& points_csv_path);
 // csv_path is not empty). Throws InputError when a file cannot be written.
 void WriteTruthFiles(const TrialTruth& truth, const std::string& json_path, const std::string& csv_path);
 
-}  // namespace hgpt::app
+}  // namespace hgpt::pipeline

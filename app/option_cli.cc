@@ -1,0 +1,68 @@
+#include "app/option_cli.h"
+
+#include <algorithm>
+#include <map>
+
+namespace hgpt::app {
+namespace {
+
+const std::map<std::string, std::string>& GroupNames() {
+  static const std::map<std::string, std::string> names = {
+      {"tracker", "Tracker (settings section \"tracker\")"},
+      {"view_prior", "View prior (settings section \"view_prior\")"},
+      {"detector", "Detector (settings section \"detector\")"}};
+  return names;
+}
+
+}  // namespace
+
+SettingsFlags::SettingsFlags(CLI::App* cmd, const pipeline::AppSettings& shown,
+                             const std::vector<std::string>& sections)
+    : values_(std::make_unique<pipeline::AppSettings>(shown)) {
+  for (const Field& f : pipeline::SettingsFields().fields) {
+    if (f.flag.empty() || std::find(sections.begin(), sections.end(), f.section) == sections.end()) continue;
+    const std::string name = "--" + f.flag;
+    Bound b{&f, nullptr, nullptr};
+    if (f.type == OptionType::kChoice) {
+      std::vector<std::string> names;
+      for (const OptionChoice& c : f.choices) names.push_back(c.name);
+      b.choice = &choice_text_.emplace_back(std::get<std::string>(f.get(*values_)));
+      b.option = cmd->add_option(name, *b.choice, f.help)->check(CLI::IsMember(names))->capture_default_str();
+    } else {
+      const OptionStorage storage = f.storage(*values_);
+      if (bool* const* p = std::get_if<bool*>(&storage)) {
+        // A flag: --name sets true, --name=false sets false.
+        b.option = cmd->add_flag(name, **p, f.help + " (default " + (**p ? "true" : "false") + "; --" + f.flag +
+                                                "=false to turn off)");
+      } else if (int* const* p = std::get_if<int*>(&storage)) {
+        b.option = cmd->add_option(name, **p, f.help)->capture_default_str();
+      } else if (uint64_t* const* p = std::get_if<uint64_t*>(&storage)) {
+        b.option = cmd->add_option(name, **p, f.help)->capture_default_str();
+      } else if (double* const* p = std::get_if<double*>(&storage)) {
+        b.option = cmd->add_option(name, **p, f.help)->capture_default_str();
+      }
+    }
+    if (b.option == nullptr) continue;
+    if (const auto g = GroupNames().find(f.section); g != GroupNames().end()) b.option->group(g->second);
+    bound_.push_back(b);
+  }
+}
+
+pipeline::ExplicitSettings SettingsFlags::Explicit() const {
+  pipeline::ExplicitSettings e;
+  e.values = *values_;
+  for (const Bound& b : bound_) {
+    if (b.option->count() == 0) continue;
+    if (b.choice != nullptr) b.field->set(e.values, *b.choice);
+    e.given.push_back(b.field->Path());
+  }
+  return e;
+}
+
+CLI::Option* SettingsFlags::OptionOf(const std::string& path) const {
+  for (const Bound& b : bound_)
+    if (b.field->Path() == path) return b.option;
+  return nullptr;
+}
+
+}  // namespace hgpt::app

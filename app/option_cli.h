@@ -1,0 +1,46 @@
+#pragma once
+// The command line of the settings fields (pipeline/settings_io.h): one flag
+// per field of the field tables that has one, in a help group per section,
+// generated rather than written out per command. After parsing, Explicit()
+// gives the fields the user gave, for pipeline::ResolveSettings.
+
+#include <CLI/CLI.hpp>
+
+#include <deque>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "pipeline/settings_io.h"
+
+namespace hgpt::app {
+
+class SettingsFlags {
+ public:
+  // Adds the flags of the fields in `sections` ("tracker", "view_prior",
+  // "detector") to `cmd`; `shown` gives the defaults shown by --help (the
+  // defaults the command starts from). The object must outlive parsing.
+  SettingsFlags(CLI::App* cmd, const pipeline::AppSettings& shown, const std::vector<std::string>& sections);
+  SettingsFlags(const SettingsFlags&) = delete;
+  SettingsFlags& operator=(const SettingsFlags&) = delete;
+
+  // The fields given on the command line, with their values.
+  pipeline::ExplicitSettings Explicit() const;
+
+  // The option of a field ("tracker.sigma_px"), to change its help text; nullptr when not bound.
+  CLI::Option* OptionOf(const std::string& path) const;
+
+ private:
+  using Field = OptionField<pipeline::AppSettings>;
+  struct Bound {
+    const Field* field;
+    CLI::Option* option;
+    std::string* choice;  // the text of a choice field, else nullptr
+  };
+  std::unique_ptr<pipeline::AppSettings> values_;  // where parsed values land (stable address)
+  std::deque<std::string> choice_text_;
+  std::vector<Bound> bound_;
+};
+
+}  // namespace hgpt::app

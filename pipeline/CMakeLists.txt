@@ -1,0 +1,22 @@
+# pipeline: the product between the modules and the command line: the frame
+# stages (detect, track, overlay), the sinks (BVH, JSON, CSV, MP4, PNG),
+# settings I/O, rendering a mocap trial to video with its truth, the GUI's
+# compute thread and the scoring that the demo and the evaluations share.
+# Links core, vision and render; no CLI11 (docs/architecture.md).
+hgpt_add_module(pipeline)
+target_sources(hgpt_pipeline PRIVATE
+  gui_worker.cc
+  latent_plot.cc
+  output_files.cc
+  render_trial.cc
+  reprojection.cc
+  scoring.cc
+  settings_io.cc
+  sinks.cc
+  track_output.cc
+  trials.cc
+  video_pipeline.cc
+  video_writer.cc
+)
+target_link_libraries(hgpt_pipeline PUBLIC hgpt::core hgpt::vision hgpt::render nlohmann_json::nlohmann_json
+                      opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)

@@ -1,0 +1,28 @@
+#pragma once
+// Scoring a tracked rendered clip against its truth: what the demo reports
+// and the end-to-end tests bound (docs/method.md 5, "beyond the paper").
+
+#include <vector>
+
+#include "core/eval/metrics.h"
+#include "core/mocap/skeleton.h"
+#include "core/tracking/model_set.h"
+#include "pipeline/render_trial.h"
+#include "pipeline/track_output.h"
+
+namespace hgpt::pipeline {
+
+struct TruthScore {
+  double angle_rms_deg = 0.0;  // joint-angle RMS over the moving DOFs
+  double view_error_deg = 0.0; // mean great-circle error of the view
+  DetectionError detection;    // the 2-D points against the renderer's projection
+  int frames = 0;
+};
+
+// `frames[i]` is the estimate of the rendered frame truth.frames[i];
+// `motion` is the rendered (subsampled) motion, every `step`-th frame of the
+// source. Throws std::invalid_argument when the counts differ.
+TruthScore ScoreAgainstTruth(const std::vector<TrackOutputFrame>& frames, const TrialTruth& truth,
+                             const Motion& motion, int step, const HierarchicalModelSet& models);
+
+}  // namespace hgpt::pipeline

@@ -1,0 +1,148 @@
+#pragma once
+// The frame path of the product (docs/method.md 6, docs/architecture.md):
+// frame source -> detector (any vision::Detector) -> tracker, which
+// reconstructs each frame's pose once -> overlay -> sinks, each stage on its
+// own thread with bounded hand-offs (vision/pipeline.h), frame index and
+// timestamp carried end to end. track VIDEO, track --points (a points file
+// as the source and the detector), the demo and the tests all run it; the
+// GUI steps the same stage objects itself (pipeline/gui_worker.h).
+
+#include <atomic>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/common/progress.h"
+#include "core/mocap/skeleton.h"
+#include "core/tracking/tracker.h"
+#include "pipeline/sinks.h"
+#include "pipeline/track_output.h"
+#include "render/body_draw_list.h"
+#include "render/body_renderer.h"
+#include "vision/detector.h"
+#include "vision/pipeline.h"
+#include "vision/video_source.h"
+
+namespace hgpt::pipeline {
+
+// Per-stage figures for --stats.
+struct StageTiming {
+  std::string name;
+  double total_ms = 0.0;
+  int64_t frames = 0;
+};
+
+// The detect stage: any detector, timed.
+class DetectStage {
+ public:
+  DetectStage(vision::Detector* detector, StageTiming* timing) : detector_(detector), timing_(timing) {}
+  vision::Detection Process(vision::VideoFrame frame);
+
+ private:
+  vision::Detector* detector_;
+  StageTiming* timing_;
+};
+
+// The track stage: one filter step, then the frame's one pose reconstruction.
+class TrackStage {
+ public:
+  TrackStage(Tracker* tracker, const HierarchicalModelSet& models, StageTiming* timing)
+      : tracker_(tracker), models_(models), timing_(timing) {}
+  TrackedFrame Process(vision::Detection detection);
+
+ private:
+  Tracker* tracker_;
+  const HierarchicalModelSet& models_;
+  StageTiming* timing_;
+};
+
+// The overlay stage: the frame with its detections and the reprojected
+// estimate, beside a 3-D view of the estimate from a fixed oblique camera.
+// Disabled: frames pass through untouched.
+class OverlayStage {
+ public:
+  OverlayStage(const HierarchicalModelSet& models, bool enabled, StageTiming* timing);
+  ~OverlayStage();
+  TrackedFrame Process(TrackedFrame frame);
+
+ private:
+  const HierarchicalModelSet& models_;
+  bool enabled_;
+  StageTiming* timing_;
+  BodyTopology topology_;
+  std::unique_ptr<BodyRenderer> renderer_;  // made on the stage's own thread (GL context)
+};
+
+// The pipeline's sink: hands every frame to each FrameSink in order and
+// closes them all at the end, however the run ends.
+class WriteStage {
+ public:
+  WriteStage(std::vector<FrameSink*> sinks, StageTiming* timing, const ProgressCallback* progress, int64_t expected)
+      : sinks_(std::move(sinks)), timing_(timing), progress_(progress), expected_(expected) {}
+  void Process(TrackedFrame frame);
+  // Closes every sink; rethrows the first error after all were closed.
+  void Finish();
+
+ private:
+  std::vector<FrameSink*> sinks_;
+  StageTiming* timing_;
+  const ProgressCallback* progress_;
+  int64_t expected_;
+};
+
+struct VideoTrackOptions {
+  TrackerKind kind = TrackerKind::kHierarchical;  // which tracker
+  TrackerOptions tracker;                          // its options
+  vision::DetectorOptions detector;                // the silhouette detector's (when no detector is given)
+  std::string overlay_mp4;     // overlay video to write (detections + skeleton | 3-D view); empty: none
+  std::string snapshot_png;    // PNG of one overlay frame; empty: none
+  int64_t snapshot_frame = 0;  // which frame (frame_index) goes to snapshot_png
+  bool live = false;           // drop stale frames at the source instead of falling behind
+  int queue_capacity = 4;      // frames in flight between two stages
+  // Keep every frame's record and detection (without images) in the result
+  // (tests, the demo's scoring); the file sinks do not need it.
+  bool keep_frames = true;
+  bool Check(std::string* error) const;
+};
+
+struct VideoTrackResult {
+  std::vector<TrackOutputFrame> frames;            // in frame order (keep_frames)
+  std::vector<vision::Detection> detections;       // the detector's output per frame, without images (keep_frames)
+  std::vector<StageTiming> stages;                 // detect, track, overlay, write
+  vision::PipelineStats pipeline;
+  double wall_s = 0.0;
+  int64_t frames_written = 0;                      // frames that reached the sinks
+  bool any_started = false;                        // some frame's estimate started (a person was seen)
+  std::map<std::string, int64_t> detection_counts; // frames per detector status
+  double mean_ess = 0.0;                           // effective sample size, mean over the started frames
+  int64_t resampled_frames = 0;                    // frames after which the filter resampled
+  int64_t decode_failures = 0;
+  // Frames the stream ended short of its stated count (truncated or damaged
+  // file; 0 when it ended complete, was stopped, or has no count).
+  int64_t frames_short_of_count = 0;
+  int64_t stated_frame_count = -1;  // the source's frame count (-1: unknown)
+};
+
+// Runs the pipeline over a source until its end, an error (rethrown here
+// after every stage stopped and every sink closed) or *stop (outputs are
+// still closed and valid). `detector` may be null: a silhouette detector on
+// options.detector is used. `sinks` get every frame in order, besides the
+// overlay MP4 and PNG of the options. *result (cleared first) is filled as
+// frames leave the pipeline: when this throws, it still holds every frame
+// that reached the sinks, in order. The sink thread fills it, so read it only
+// after the call has returned or thrown.
+void RunVideoTrackingInto(vision::FrameSource& source, vision::Detector* detector,
+                          const HierarchicalModelSet& models, const VideoTrackOptions& options,
+                          const std::vector<FrameSink*>& sinks, VideoTrackResult* result,
+                          const std::atomic<bool>* stop = nullptr, const ProgressCallback& progress = {});
+
+// The same with the silhouette detector and no extra sink, returning the result.
+VideoTrackResult RunVideoTracking(vision::FrameSource& source, const HierarchicalModelSet& models,
+                                  const VideoTrackOptions& options, const std::atomic<bool>* stop = nullptr,
+                                  const ProgressCallback& progress = {});
+void RunVideoTrackingInto(vision::FrameSource& source, const HierarchicalModelSet& models,
+                          const VideoTrackOptions& options, VideoTrackResult* result,
+                          const std::atomic<bool>* stop = nullptr, const ProgressCallback& progress = {});
+
+}  // namespace hgpt::pipeline
