@@ -175,14 +175,22 @@ struct Detection {
 std::vector<StarPeak> StarSkeletonPeaks(const std::vector<cv::Point>& contour, const cv::Point2d& center,
                                         int num_samples, int smoothing_window, double min_prominence_px);
 
-// TEMPORARY SHIM until the vision-detector branch lands: the interface.
+// The extension point for 2-D detectors (docs/architecture.md, "A
+// detector"): the pipeline and the GUI hold this, never a concrete class.
 class Detector {
  public:
   virtual ~Detector() = default;
+  // One frame -> its detection (the pipeline stage form). A frame that failed
+  // to decode gives kDecodeFailure with no visible point.
   virtual Detection Process(VideoFrame frame) = 0;
+  // A frame known to show the empty scene (a background model learns it);
+  // detectors without such a model ignore it.
   virtual void LearnEmptyScene(const cv::Mat& image) {}
+  // True once the detector can report points (background learned).
   virtual bool IsWarmedUp() const { return true; }
+  // Forgets every frame seen.
   virtual void Reset() = 0;
+  // Short name for reports ("silhouette", "points").
   virtual std::string Name() const = 0;
 };
 

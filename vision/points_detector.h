@@ -1,44 +1,44 @@
 #pragma once
-// TEMPORARY SHIM until the vision-detector branch lands.
+// Given 2-D points as a detector and as a frame source (docs/architecture.md,
+// "A detector"): `track --points FILE` runs the same pipeline as a video, with
+// the file's frames as the source and its points as the detections; with a
+// VIDEO the video is the source and the points replace the detector.
+
 #include <string>
+
+#include "core/tracking/observation.h"
 #include "vision/detector.h"
 #include "vision/video_source.h"
+
 namespace hgpt::vision {
+
 class PointsDetector : public Detector {
  public:
-  explicit PointsDetector(ObservationSequence seq) : seq_(std::move(seq)) {}
-  Detection Process(VideoFrame frame) override {
-    Detection d;
-    d.observation.frame_index = frame.frame_index;
-    d.observation.time_ns = frame.time_ns;
-    d.report.status = DetectionStatus::kNoPerson;
-    for (const FrameObservation& o : seq_.frames)
-      if (o.frame_index == frame.frame_index) { d.observation = o; d.report.status = DetectionStatus::kGiven; }
-    d.image = frame.image;
-    return d;
-  }
+  // Throws InputError naming `source` when two frames share an index.
+  PointsDetector(ObservationSequence sequence, const std::string& source = "points");
+  // The observation of frame.frame_index, with status kGiven; a frame the
+  // file does not list has nothing visible and status kNoPerson.
+  Detection Process(VideoFrame frame) override;
   void Reset() override {}
   std::string Name() const override { return "points"; }
+
  private:
-  ObservationSequence seq_;
+  ObservationSequence sequence_;  // frames sorted by index
 };
+
+// One frame per points frame, in the file's order, with its frame_index and
+// time_ns and an empty image.
 class PointsFrameSource : public FrameSource {
  public:
-  PointsFrameSource(const ObservationSequence& seq, std::string name) : seq_(seq), name_(std::move(name)) {}
-  FrameStatus Read(VideoFrame* frame) override {
-    if (next_ >= seq_.frames.size()) { frame->status = FrameStatus::kEndOfStream; frame->image = cv::Mat(); return Count(frame->status); }
-    frame->frame_index = seq_.frames[next_].frame_index;
-    frame->time_ns = seq_.frames[next_].time_ns;
-    frame->status = FrameStatus::kOk;
-    frame->image = cv::Mat();
-    ++next_;
-    return Count(frame->status);
-  }
-  FrameSourceInfo Info() const override { FrameSourceInfo i; i.fps = seq_.fps; i.frame_size = cv::Size(seq_.image_width, seq_.image_height); i.frame_count = static_cast<int64_t>(seq_.frames.size()); return i; }
-  std::string Description() const override { return name_; }
+  PointsFrameSource(ObservationSequence sequence, std::string description);
+  FrameStatus Read(VideoFrame* frame) override;
+  FrameSourceInfo Info() const override;
+  std::string Description() const override { return description_; }
+
  private:
-  ObservationSequence seq_;
-  std::string name_;
+  ObservationSequence sequence_;
+  std::string description_;
   size_t next_ = 0;
 };
+
 }  // namespace hgpt::vision

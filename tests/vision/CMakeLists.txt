@@ -4,5 +4,6 @@ target_sources(vision_test PRIVATE
   detector_test.cc
   io/points_io_test.cc
   pipeline_test.cc
+  points_detector_test.cc
   video_source_test.cc
 )
