@@ -1,6 +1,6 @@
 // `hgptrack mocap info` and `hgptrack mocap convert`: look at and convert
 // motion capture files (ASF/AMC, BVH) and write the feature vectors y_all
-// with the root motion (method.md section 2).
+// with the root motion (docs/method.md section 2).
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -163,7 +163,7 @@ int RunInfo(const InfoOptions& options) {
   return 0;
 }
 
-// y_all with its column names, then the root motion (method.md 2).
+// y_all with its column names, then the root motion (docs/method.md 2).
 void WriteFeaturesCsv(const Motion& motion, const FeatureSet& features, const std::string& path) {
   std::ostringstream out;
   out << "frame,time_s";

@@ -1,5 +1,5 @@
 # Flags shared by every target of ours. No -march=native: the same SIMD flags
-# for every target (style.md).
+# for every target (docs/style.md).
 add_library(hgpt_flags INTERFACE)
 target_compile_options(hgpt_flags INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
 target_include_directories(hgpt_flags INTERFACE ${PROJECT_SOURCE_DIR})

@@ -1,5 +1,5 @@
 # core: skeleton, mocap I/O, GP, GPDM, regression, particle filter, evaluation.
-# Links Eigen, TBB and LBFGS++ only: no OpenCV, no GL (style.md).
+# Links Eigen, TBB and LBFGS++ only: no OpenCV, no GL (docs/style.md).
 hgpt_add_module(core)
 target_link_libraries(hgpt_core PUBLIC Eigen3::Eigen TBB::tbb lbfgspp Threads::Threads)
 

@@ -1,5 +1,5 @@
 #pragma once
-// The 2-D extremity detector of method.md 6: background subtraction (MOG2 or
+// The 2-D extremity detector of docs/method.md 6: background subtraction (MOG2 or
 // KNN) -> cleaned silhouette -> largest person blob -> star skeleton
 // (Fujiyoshi & Lipton 1998: local maxima of the contour's distance from the
 // centroid) -> head, hands and feet labelled with a confidence, and the

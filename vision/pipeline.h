@@ -1,6 +1,6 @@
 #pragma once
 // A small typed pipeline: one source, stages and one sink, each on its own
-// thread, connected by BoundedQueue hand-offs (method.md 6, style.md:
+// thread, connected by BoundedQueue hand-offs (docs/method.md 6, docs/style.md:
 // Pipeline and threads).
 //
 //   Pipeline pipeline(options);
@@ -196,7 +196,7 @@ class Pipeline {
 };
 
 // A single-slot mailbox: the pipeline's last stage puts its latest result,
-// the GUI thread takes it when it draws (style.md: GUI reads the latest).
+// the GUI thread takes it when it draws (docs/style.md: GUI reads the latest).
 template <typename T>
 class Mailbox {
  public:

@@ -1,5 +1,5 @@
 #pragma once
-// Error measures of the experiments (method.md section 5).
+// Error measures of the experiments (docs/method.md section 5).
 
 #include <vector>
 

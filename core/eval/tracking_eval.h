@@ -1,5 +1,5 @@
 #pragma once
-// The tracking experiments (method.md 5: E2, E3, E4 and beyond the paper):
+// The tracking experiments (docs/method.md 5: E2, E3, E4 and beyond the paper):
 // synthetic observations of a test clip, both trackers, several trials, and
 // the error against the truth.
 

@@ -21,7 +21,7 @@ namespace hgpt {
 
 struct GpRegressionOptions {
   // Kernel of paper 4.1.2 (kLinear, kRbf or kLinearRbf; the GPDM kernels are
-  // accepted too). method.md section 3 uses RBF for r.
+  // accepted too). docs/method.md section 3 uses RBF for r.
   KernelType kernel = KernelType::kRbf;
   // Initialisations tried (>= 1): the first from the data's scales, the others
   // drawn uniformly within +-restart_spread (log space) around it.

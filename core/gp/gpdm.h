@@ -1,6 +1,6 @@
 #pragma once
 // Gaussian Process Dynamical Model (paper 3.1, eq. 6-9; prediction eq. 19-22;
-// the objective exactly as method.md section 3 states it).
+// the objective exactly as docs/method.md section 3 states it).
 //
 // Data: one or more sequences, each N_s x D (frames are rows). Latent points
 // X: N x q, N = sum N_s, in the order of the sequences. Dynamics pairs
@@ -62,7 +62,7 @@ struct GpdmOptions {
   bool Check(std::string* error) const;
 };
 
-// The GPDM objective L of method.md section 3 (paper eq. 7, negated log of
+// The GPDM objective L of docs/method.md section 3 (paper eq. 7, negated log of
 // eq. 6) over the parameter vector p = [vec(X) (column-major N x q),
 // ln alpha_1..4, ln beta_1..3, ln w_1..D], with analytic gradient.
 class GpdmObjective {
@@ -98,7 +98,7 @@ class GpdmObjective {
 };
 
 struct GpdmTrainingSummary {
-  double objective = 0.0;      // final L (method.md 3)
+  double objective = 0.0;      // final L (docs/method.md 3)
   double initial_objective = 0.0;
   int iterations = 0;
   int evaluations = 0;
@@ -150,7 +150,7 @@ class GpdmModel {
 
   const Kernel& dynamics_kernel() const { return dynamics_; }
   const Kernel& observation_kernel() const { return observation_; }
-  // ln w_d of the kept columns (W = diag(w), method.md 3).
+  // ln w_d of the kept columns (W = diag(w), docs/method.md 3).
   const VecX& log_w() const { return log_w_; }
   // Mean of every data column (constant columns predict exactly this).
   const VecX& data_mean() const { return data_mean_; }

@@ -112,7 +112,7 @@ HierarchicalModelSet TrainModelSet(const std::vector<TrainingTrial>& trials, con
   set.grid_options = options.grid;
   set.skeleton = trials.front().motion.skeleton;
 
-  // Features of every trial at the training rate (method.md 2).
+  // Features of every trial at the training rate (docs/method.md 2).
   std::vector<MatX> y_seqs;
   std::vector<MatX> ext_seqs;
   int total = 0;

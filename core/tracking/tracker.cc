@@ -291,7 +291,7 @@ class ParticleTracker : public Tracker {
         const int new_index = grid_.Nearest(v);
         if (new_index != view_index_[i]) {
           // A different view model: carry the latent point through the
-          // shared training frames (method.md 4).
+          // shared training frames (docs/method.md 4).
           x_[i] = MapLatentBetweenModels(x_[i], models_.views[view_index_[i]].gpdm.latent(),
                                          models_.views[new_index].gpdm.latent(), starts_);
           view_index_[i] = new_index;

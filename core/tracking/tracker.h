@@ -4,7 +4,7 @@
 // "conventional GPDM" tracker over the full-body model, behind one
 // interface so every experiment runs both.
 //
-// Particle state (method.md 4): Phi = [V = (theta, phi), x, S]. The
+// Particle state (docs/method.md 4): Phi = [V = (theta, phi), x, S]. The
 // hierarchical tracker's x is x_part in the latent space of the view model
 // nearest to V; the baseline's x is x_all. Each particle draws from its own
 // counter-based random stream keyed by (seed, step, particle), so a run is

@@ -1,4 +1,4 @@
-// GPDM (paper 3.1, eq. 6-9, 19-22; objective of method.md section 3).
+// GPDM (paper 3.1, eq. 6-9, 19-22; objective of docs/method.md section 3).
 #include "core/gp/gpdm.h"
 
 #include <gtest/gtest.h>
@@ -43,7 +43,7 @@ Synthetic MakeFigureEight(int per_lap, int laps, int dim, double noise, GpRandom
   return s;
 }
 
-// L of method.md section 3 written out independently: dense kernels from
+// L of docs/method.md section 3 written out independently: dense kernels from
 // the printed eq. 8, 9, determinants by LU.
 double DirectObjective(const MatX& y, const std::vector<int>& lengths, const MatX& x,
                        const VecX& la, const VecX& lb, const VecX& lw, double lambda) {
