@@ -30,6 +30,12 @@ target_compile_definitions(pipeline_test PRIVATE HGPTRACK_EXE="$<TARGET_FILE:hgp
 add_dependencies(pipeline_test hgptrack)
 set_tests_properties(pipeline/test PROPERTIES TIMEOUT 1200)
 
+# The demo end to end (small settings): train, render, detect, track, score.
+add_test(NAME app/demo
+         COMMAND ${CMAKE_COMMAND} -DHGPTRACK=$<TARGET_FILE:hgptrack> -DDATA_DIR=${HGPT_DATA_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/app_demo -P ${CMAKE_CURRENT_SOURCE_DIR}/app/demo_test.cmake)
+set_tests_properties(app/demo PROPERTIES TIMEOUT 900)
+
 # The window under Xvfb: a screenshot of `hgptrack gui` after 10 frames.
 # Fails (never skips) when xvfb-run is missing.
 if(HGPT_WITH_GUI)
