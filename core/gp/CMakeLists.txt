@@ -5,5 +5,6 @@ target_sources(hgpt_core PRIVATE
   optimizer.cc
   gp_regression.cc
   gpdm.cc
+  model_archive.cc
   model_io.cc
 )

@@ -1,466 +1,52 @@
 #include "core/gp/model_io.h"
 
-#include <array>
-#include <cerrno>
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <cstring>
-#include <fstream>
-#include <iterator>
-#include <limits>
-#include <stdexcept>
+#include <initializer_list>
+#include <utility>
+#include <vector>
 
 #include "core/common/error.h"
 
 namespace hgpt {
 namespace {
 
-constexpr size_t kFileHeaderSize = 28;
-
-std::array<uint32_t, 256> MakeCrcTable() {
-  std::array<uint32_t, 256> table{};
-  for (uint32_t i = 0; i < 256; ++i) {
-    uint32_t c = i;
-    for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-    table[i] = c;
-  }
-  return table;
-}
-
-std::string FormatDouble(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
-  return buf;
-}
-
-// ---- writing ----------------------------------------------------------------
-
-void PutU8(std::string* out, uint8_t v) { out->push_back(static_cast<char>(v)); }
-void PutU32(std::string* out, uint32_t v) {
-  for (int i = 0; i < 4; ++i) out->push_back(static_cast<char>((v >> (8 * i)) & 0xFFu));
-}
-void PutU64(std::string* out, uint64_t v) {
-  for (int i = 0; i < 8; ++i) out->push_back(static_cast<char>((v >> (8 * i)) & 0xFFu));
-}
-void PutString(std::string* out, const std::string& s) {
-  PutU32(out, static_cast<uint32_t>(s.size()));
-  out->append(s);
-}
-std::string SettingsText(const std::vector<std::pair<std::string, std::string>>& settings) {
-  std::string text;
-  for (const auto& [k, v] : settings) text += k + "=" + v + "\n";
-  return text;
-}
-void CheckSetting(const std::string& key, const std::string& value) {
-  if (key.empty() || key.find_first_of("=\n") != std::string::npos ||
-      value.find('\n') != std::string::npos) {
-    throw std::invalid_argument("model setting '" + key + "': keys need no '=' or newline, " +
-                                "values no newline");
-  }
-}
-
-// ---- reading ----------------------------------------------------------------
-
-class Reader {
- public:
-  Reader(const uint8_t* data, size_t end, size_t pos, const std::string& source)
-      : data_(data), end_(end), pos_(pos), source_(source) {}
-
-  size_t pos() const { return pos_; }
-  size_t remaining() const { return end_ - pos_; }
-  [[noreturn]] void Fail(size_t at, const std::string& what) const {
-    throw InputError(source_, static_cast<int64_t>(at), what);
-  }
-  void Need(size_t n, const std::string& what) const {
-    if (remaining() < n) {
-      Fail(pos_, "truncated model file: " + what + " needs " + std::to_string(n) +
-                     " bytes at byte offset " + std::to_string(pos_) + ", " +
-                     std::to_string(remaining()) + " left");
-    }
-  }
-  uint8_t U8(const std::string& what) {
-    Need(1, what);
-    return data_[pos_++];
-  }
-  uint32_t U32(const std::string& what) {
-    Need(4, what);
-    uint32_t v = 0;
-    for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(data_[pos_ + i]) << (8 * i);
-    pos_ += 4;
-    return v;
-  }
-  uint64_t U64(const std::string& what) {
-    Need(8, what);
-    uint64_t v = 0;
-    for (int i = 0; i < 8; ++i) v |= static_cast<uint64_t>(data_[pos_ + i]) << (8 * i);
-    pos_ += 8;
-    return v;
-  }
-  std::string String(const std::string& what) {
-    const uint32_t n = U32(what + " length");
-    Need(n, what);
-    std::string s(reinterpret_cast<const char*>(data_ + pos_), n);
-    pos_ += n;
-    return s;
-  }
-
- private:
-  const uint8_t* data_;
-  size_t end_;
-  size_t pos_;
-  const std::string& source_;
-};
-
-std::vector<std::pair<std::string, std::string>> ParseSettings(const std::string& text,
-                                                               const Reader& reader, size_t at,
-                                                               const std::string& context) {
-  std::vector<std::pair<std::string, std::string>> settings;
-  size_t start = 0;
-  while (start < text.size()) {
-    size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    const std::string line = text.substr(start, end - start);
-    if (!line.empty()) {
-      const size_t eq = line.find('=');
-      if (eq == std::string::npos || eq == 0) {
-        reader.Fail(at, context + ": header line '" + line.substr(0, 40) +
-                            "' is not key=value (byte offset " + std::to_string(at) + ")");
-      }
-      settings.emplace_back(line.substr(0, eq), line.substr(eq + 1));
-    }
-    start = end + 1;
-  }
-  return settings;
-}
-
-// ---- record helpers -----------------------------------------------------------
-
-std::string Context(const ModelRecord& r) { return "record '" + r.name + "'"; }
-
-[[noreturn]] void FailRecord(const ModelRecord& r, const std::string& source, int64_t at,
-                             const std::string& what) {
-  const int64_t offset = at >= 0 ? at : r.file_offset;
-  std::string msg = Context(r) + ": " + what;
-  if (offset >= 0) msg += " (byte offset " + std::to_string(offset) + ")";
-  throw InputError(source, offset, msg);
-}
-
-const ModelBlock& RequireBlock(const ModelRecord& r, const std::string& source,
-                               const std::string& name, ModelBlock::Type type, int64_t rows,
-                               int64_t cols) {
-  const ModelBlock* b = r.FindBlock(name);
-  if (!b) FailRecord(r, source, -1, "missing block '" + name + "'");
-  if (b->type != type) {
-    FailRecord(r, source, b->file_offset, "block '" + name + "' has the wrong element type");
-  }
-  if ((rows >= 0 && b->rows != static_cast<uint64_t>(rows)) ||
-      (cols >= 0 && b->cols != static_cast<uint64_t>(cols))) {
-    FailRecord(r, source, b->file_offset,
-               "block '" + name + "' is " + std::to_string(b->rows) + " x " +
-                   std::to_string(b->cols) + ", expected " +
-                   (rows >= 0 ? std::to_string(rows) : std::string("any")) + " x " +
-                   (cols >= 0 ? std::to_string(cols) : std::string("any")));
-  }
-  if (type == ModelBlock::Type::kFloat64) {
-    for (double v : b->f64) {
-      if (!std::isfinite(v)) {
-        FailRecord(r, source, b->file_offset, "block '" + name + "' holds a non-finite value");
-      }
-    }
-  }
-  return *b;
-}
-
-MatX BlockMatrix(const ModelBlock& b) {
-  return Eigen::Map<const MatX>(b.f64.data(), static_cast<Eigen::Index>(b.rows),
-                                static_cast<Eigen::Index>(b.cols));
-}
-
-std::vector<int> BlockInts(const ModelRecord& r, const std::string& source, const ModelBlock& b,
-                           int64_t lo, int64_t hi) {
-  std::vector<int> out;
-  out.reserve(b.i64.size());
-  for (int64_t v : b.i64) {
-    if (v < lo || v > hi) {
-      FailRecord(r, source, b.file_offset,
-                 "block '" + b.name + "' value " + std::to_string(v) + " outside [" +
-                     std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    }
-    out.push_back(static_cast<int>(v));
-  }
-  return out;
-}
-
-void RequireType(const ModelRecord& r, const std::string& source, const std::string& type) {
-  if (r.type != type) {
-    FailRecord(r, source, -1, "is a '" + r.type + "' model, expected '" + type + "'");
-  }
-}
-
-std::string SettingOr(const ModelRecord& r, const std::string& key, const std::string& fallback) {
-  const std::string* v = r.FindSetting(key);
-  return v ? *v : fallback;
-}
-
-double SettingDouble(const ModelRecord& r, const std::string& source, const std::string& key) {
-  const std::string* v = r.FindSetting(key);
-  if (!v) return 0.0;
-  char* end = nullptr;
-  errno = 0;
-  const double d = std::strtod(v->c_str(), &end);
-  if (v->empty() || *end != '\0' || errno == ERANGE) {
-    FailRecord(r, source, -1, "setting " + key + "='" + *v + "' is not a number");
-  }
-  return d;
-}
-
-Kernel RecordKernel(const ModelRecord& r, const std::string& source, const std::string& key,
-                    const std::string& block, KernelType expected_or_any, bool any) {
-  KernelType type = expected_or_any;
-  const std::string name = SettingOr(r, key, "");
+// The kernel named by setting `key` with its log-parameters in `block`; it
+// must be `expected` unless `any`.
+Kernel RecordKernel(const RecordReader& in, const std::string& key, const std::string& block,
+                    KernelType expected, bool any) {
+  KernelType type = expected;
+  const std::string name = in.SettingOr(key, "");
   if (!KernelTypeFromName(name, &type)) {
-    FailRecord(r, source, -1, "setting " + key + "='" + name + "' is not a known kernel");
+    in.Fail(-1, "setting " + key + "='" + name + "' is not a known kernel");
   }
-  if (!any && type != expected_or_any) {
-    FailRecord(r, source, -1, "setting " + key + "='" + name + "', expected '" +
-                                  KernelTypeName(expected_or_any) + "'");
+  if (!any && type != expected) {
+    in.Fail(-1, "setting " + key + "='" + name + "', expected '" + KernelTypeName(expected) + "'");
   }
-  const ModelBlock& b =
-      RequireBlock(r, source, block, ModelBlock::Type::kFloat64, KernelNumParams(type), 1);
-  return Kernel(type, BlockMatrix(b).col(0));
+  return Kernel(type, in.Matrix(block, KernelNumParams(type), 1).col(0));
+}
+
+// Fails when a dimension setting disagrees with the blocks (catches a
+// hand-edited header); absent settings are not checked.
+void CheckDimensionSettings(const RecordReader& in,
+                            std::initializer_list<std::pair<const char*, int64_t>> dims) {
+  for (const auto& [key, value] : dims) {
+    const std::string* s = in.record().FindSetting(key);
+    if (s && *s != std::to_string(value)) {
+      in.Fail(-1, std::string("setting ") + key + "=" + *s + " does not match the blocks (" +
+                      std::to_string(value) + ")");
+    }
+  }
+}
+
+// The "train.*" settings of a record, prefix removed.
+std::vector<std::pair<std::string, std::string>> TrainingSettings(const ModelRecord& r) {
+  std::vector<std::pair<std::string, std::string>> training;
+  for (const auto& [k, v] : r.settings) {
+    if (k.rfind("train.", 0) == 0) training.emplace_back(k.substr(6), v);
+  }
+  return training;
 }
 
 }  // namespace
-
-uint32_t Crc32(const uint8_t* data, size_t size) {
-  static const std::array<uint32_t, 256> table = MakeCrcTable();
-  uint32_t c = 0xFFFFFFFFu;
-  for (size_t i = 0; i < size; ++i) c = table[(c ^ data[i]) & 0xFFu] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFu;
-}
-
-// ---- ModelRecord ----------------------------------------------------------------
-
-void ModelRecord::SetSetting(const std::string& key, const std::string& value) {
-  CheckSetting(key, value);
-  for (auto& kv : settings) {
-    if (kv.first == key) {
-      kv.second = value;
-      return;
-    }
-  }
-  settings.emplace_back(key, value);
-}
-
-const std::string* ModelRecord::FindSetting(const std::string& key) const {
-  for (const auto& kv : settings) {
-    if (kv.first == key) return &kv.second;
-  }
-  return nullptr;
-}
-
-void ModelRecord::AddMatrix(const std::string& block_name, const MatX& m) {
-  ModelBlock b;
-  b.name = block_name;
-  b.type = ModelBlock::Type::kFloat64;
-  b.rows = static_cast<uint64_t>(m.rows());
-  b.cols = static_cast<uint64_t>(m.cols());
-  b.f64.assign(m.data(), m.data() + m.size());
-  blocks.push_back(std::move(b));
-}
-
-void ModelRecord::AddInts(const std::string& block_name, const std::vector<int>& values) {
-  ModelBlock b;
-  b.name = block_name;
-  b.type = ModelBlock::Type::kInt64;
-  b.rows = values.size();
-  b.cols = 1;
-  b.i64.assign(values.begin(), values.end());
-  blocks.push_back(std::move(b));
-}
-
-const ModelBlock* ModelRecord::FindBlock(const std::string& block_name) const {
-  for (const ModelBlock& b : blocks) {
-    if (b.name == block_name) return &b;
-  }
-  return nullptr;
-}
-
-// ---- ModelArchive ---------------------------------------------------------------
-
-void ModelArchive::Add(ModelRecord record) {
-  if (index_.count(record.name)) {
-    throw std::invalid_argument("model archive already holds a record named '" + record.name + "'");
-  }
-  index_[record.name] = records_.size();
-  records_.push_back(std::move(record));
-}
-
-const ModelRecord* ModelArchive::Find(const std::string& name) const {
-  const auto it = index_.find(name);
-  return it == index_.end() ? nullptr : &records_[it->second];
-}
-
-std::string ModelArchive::Serialize() const {
-  std::string payload;
-  for (const auto& [k, v] : settings_) CheckSetting(k, v);
-  PutString(&payload, SettingsText(settings_));
-  PutU32(&payload, static_cast<uint32_t>(records_.size()));
-  for (const ModelRecord& r : records_) {
-    for (const auto& [k, v] : r.settings) CheckSetting(k, v);
-    PutString(&payload, r.name);
-    PutString(&payload, r.type);
-    PutString(&payload, SettingsText(r.settings));
-    PutU32(&payload, static_cast<uint32_t>(r.blocks.size()));
-    for (const ModelBlock& b : r.blocks) {
-      PutString(&payload, b.name);
-      PutU8(&payload, static_cast<uint8_t>(b.type));
-      PutU64(&payload, b.rows);
-      PutU64(&payload, b.cols);
-      if (b.type == ModelBlock::Type::kFloat64) {
-        if (b.f64.size() != b.rows * b.cols) throw std::invalid_argument("block size mismatch");
-        for (double v : b.f64) {
-          uint64_t bits = 0;
-          std::memcpy(&bits, &v, sizeof(bits));
-          PutU64(&payload, bits);
-        }
-      } else {
-        if (b.i64.size() != b.rows * b.cols) throw std::invalid_argument("block size mismatch");
-        for (int64_t v : b.i64) PutU64(&payload, static_cast<uint64_t>(v));
-      }
-    }
-  }
-  std::string file(kModelMagic, sizeof(kModelMagic));
-  PutU32(&file, kModelFormatVersion);
-  PutU32(&file, 0);
-  PutU64(&file, payload.size());
-  PutU32(&file, Crc32(reinterpret_cast<const uint8_t*>(payload.data()), payload.size()));
-  file += payload;
-  return file;
-}
-
-void ModelArchive::Save(const std::string& path) const {
-  const std::string bytes = Serialize();
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError(path, "cannot open the model file for writing");
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  out.close();
-  if (!out) throw InputError(path, "cannot write the model file");
-}
-
-ModelArchive ModelArchive::Parse(const uint8_t* data, size_t size, const std::string& source,
-                                 bool verify_crc) {
-  Reader head(data, size, 0, source);
-  head.Need(sizeof(kModelMagic), "the magic bytes");
-  if (std::memcmp(data, kModelMagic, sizeof(kModelMagic)) != 0) {
-    head.Fail(0, "not an HGPTrack model file (wrong magic bytes at byte offset 0)");
-  }
-  Reader header(data, size, sizeof(kModelMagic), source);
-  const uint32_t version = header.U32("the format version");
-  if (version != kModelFormatVersion) {
-    header.Fail(8, "unsupported model format version " + std::to_string(version) +
-                       " at byte offset 8 (this build reads version " +
-                       std::to_string(kModelFormatVersion) + ")");
-  }
-  const uint32_t flags = header.U32("the flags");
-  if (flags != 0) header.Fail(12, "unknown flags " + std::to_string(flags) + " at byte offset 12");
-  const uint64_t payload_size = header.U64("the payload size");
-  const uint32_t stored_crc = header.U32("the CRC-32");
-  if (payload_size != size - kFileHeaderSize) {
-    header.Fail(16, payload_size > size - kFileHeaderSize
-                        ? "truncated model file: header at byte offset 16 announces " +
-                              std::to_string(payload_size) + " payload bytes, " +
-                              std::to_string(size - kFileHeaderSize) + " present"
-                        : "model file has " +
-                              std::to_string(size - kFileHeaderSize - payload_size) +
-                              " bytes after the payload announced at byte offset 16");
-  }
-  const uint32_t crc = Crc32(data + kFileHeaderSize, payload_size);
-  if (verify_crc && crc != stored_crc) {
-    char buf[96];
-    std::snprintf(buf, sizeof(buf), "CRC-32 mismatch (stored %08x, computed %08x)", stored_crc,
-                  crc);
-    header.Fail(24, std::string(buf) + " at byte offset 24: the file is corrupted");
-  }
-
-  ModelArchive archive;
-  Reader in(data, size, kFileHeaderSize, source);
-  {
-    const size_t at = in.pos();
-    archive.settings_ = ParseSettings(in.String("archive header"), in, at, "archive header");
-  }
-  const uint32_t num_records = in.U32("the record count");
-  for (uint32_t ri = 0; ri < num_records; ++ri) {
-    ModelRecord r;
-    r.file_offset = static_cast<int64_t>(in.pos());
-    const std::string rctx = "record " + std::to_string(ri);
-    r.name = in.String(rctx + " name");
-    const std::string ctx = "record '" + r.name + "'";
-    r.type = in.String(ctx + " type");
-    {
-      const size_t at = in.pos();
-      r.settings = ParseSettings(in.String(ctx + " header"), in, at, ctx);
-    }
-    const uint32_t num_blocks = in.U32(ctx + " block count");
-    for (uint32_t bi = 0; bi < num_blocks; ++bi) {
-      ModelBlock b;
-      b.file_offset = static_cast<int64_t>(in.pos());
-      b.name = in.String(ctx + " block " + std::to_string(bi) + " name");
-      const std::string bctx = ctx + " block '" + b.name + "'";
-      const uint8_t type = in.U8(bctx + " type");
-      if (type != 1 && type != 2) {
-        in.Fail(in.pos() - 1, bctx + ": unknown element type " + std::to_string(type) +
-                                  " at byte offset " + std::to_string(in.pos() - 1));
-      }
-      b.type = static_cast<ModelBlock::Type>(type);
-      b.rows = in.U64(bctx + " rows");
-      b.cols = in.U64(bctx + " cols");
-      const uint64_t max_elems = in.remaining() / 8;
-      if ((b.rows != 0 && b.cols > max_elems / b.rows) || b.rows * b.cols > max_elems) {
-        in.Fail(in.pos(), "truncated model file: " + bctx + " announces " +
-                              std::to_string(b.rows) + " x " + std::to_string(b.cols) +
-                              " elements at byte offset " + std::to_string(in.pos()) + ", " +
-                              std::to_string(in.remaining()) + " bytes left");
-      }
-      const uint64_t n = b.rows * b.cols;
-      if (b.type == ModelBlock::Type::kFloat64) {
-        b.f64.resize(n);
-        for (uint64_t i = 0; i < n; ++i) {
-          const uint64_t bits = in.U64(bctx);
-          std::memcpy(&b.f64[i], &bits, sizeof(bits));
-        }
-      } else {
-        b.i64.resize(n);
-        for (uint64_t i = 0; i < n; ++i) b.i64[i] = static_cast<int64_t>(in.U64(bctx));
-      }
-      if (r.FindBlock(b.name)) {
-        in.Fail(static_cast<size_t>(b.file_offset), bctx + ": duplicate block name at byte offset " +
-                                                        std::to_string(b.file_offset));
-      }
-      r.blocks.push_back(std::move(b));
-    }
-    if (archive.Find(r.name)) {
-      in.Fail(static_cast<size_t>(r.file_offset),
-              ctx + ": duplicate record name at byte offset " + std::to_string(r.file_offset));
-    }
-    archive.Add(std::move(r));
-  }
-  if (in.remaining() != 0) {
-    in.Fail(in.pos(), std::to_string(in.remaining()) +
-                          " unexpected bytes after the last record at byte offset " +
-                          std::to_string(in.pos()));
-  }
-  return archive;
-}
-
-ModelArchive ModelArchive::Load(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot open the model file");
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(path, "cannot read the model file");
-  return Parse(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), path);
-}
 
 // ---- GPDM -----------------------------------------------------------------------
 
@@ -477,11 +63,11 @@ ModelRecord GpdmToRecord(const GpdmModel& m, const std::string& name) {
   r.SetSetting("dynamics_kernel", KernelTypeName(m.dynamics_kernel().type()));
   r.SetSetting("observation_kernel", KernelTypeName(m.observation_kernel().type()));
   r.SetSetting("balanced", t.balanced ? "1" : "0");
-  r.SetSetting("objective", FormatDouble(t.objective));
-  r.SetSetting("initial_objective", FormatDouble(t.initial_objective));
+  r.SetSetting("objective", FormatSettingDouble(t.objective));
+  r.SetSetting("initial_objective", FormatSettingDouble(t.initial_objective));
   r.SetSetting("iterations", std::to_string(t.iterations));
   r.SetSetting("evaluations", std::to_string(t.evaluations));
-  r.SetSetting("time_s", FormatDouble(t.time_s));
+  r.SetSetting("time_s", FormatSettingDouble(t.time_s));
   r.SetSetting("stop_reason", StopReasonName(t.reason));
   for (const auto& [k, v] : t.options) r.SetSetting("train." + k, v);
   r.AddMatrix("X", m.latent());
@@ -499,66 +85,53 @@ ModelRecord GpdmToRecord(const GpdmModel& m, const std::string& name) {
 
 GpdmModel GpdmFromRecord(const ModelRecord& r, const std::string& source) {
   using T = ModelBlock::Type;
-  RequireType(r, source, kGpdmRecordType);
-  const ModelBlock& lengths_b = RequireBlock(r, source, "sequence_lengths", T::kInt64, -1, 1);
-  if (lengths_b.rows == 0) FailRecord(r, source, lengths_b.file_offset, "no sequences");
-  const std::vector<int> lengths = BlockInts(r, source, lengths_b, 2, 1 << 24);
+  const RecordReader in(r, source);
+  in.RequireType(kGpdmRecordType);
+  const ModelBlock& lengths_b = in.Block("sequence_lengths", T::kInt64, -1, 1);
+  if (lengths_b.rows == 0) in.Fail(lengths_b.file_offset, "no sequences");
+  const std::vector<int> lengths = in.Ints(lengths_b, 2, 1 << 24);
   int64_t n = 0;
   for (int len : lengths) n += len;
-  const ModelBlock& x_b = RequireBlock(r, source, "X", T::kFloat64, n, -1);
+  const ModelBlock& x_b = in.Block("X", T::kFloat64, n, -1);
   const int64_t q = static_cast<int64_t>(x_b.cols);
-  if (q < 1) FailRecord(r, source, x_b.file_offset, "block 'X' has no columns");
-  const ModelBlock& mean_b = RequireBlock(r, source, "data_mean", T::kFloat64, -1, 1);
+  if (q < 1) in.Fail(x_b.file_offset, "block 'X' has no columns");
+  const ModelBlock& mean_b = in.Block("data_mean", T::kFloat64, -1, 1);
   const int64_t d = static_cast<int64_t>(mean_b.rows);
-  const ModelBlock& kept_b = RequireBlock(r, source, "kept_columns", T::kInt64, -1, 1);
-  const std::vector<int> kept = BlockInts(r, source, kept_b, 0, d - 1);
-  if (kept.empty()) FailRecord(r, source, kept_b.file_offset, "no kept data columns");
+  const ModelBlock& kept_b = in.Block("kept_columns", T::kInt64, -1, 1);
+  const std::vector<int> kept = in.Ints(kept_b, 0, d - 1);
+  if (kept.empty()) in.Fail(kept_b.file_offset, "no kept data columns");
   for (size_t i = 1; i < kept.size(); ++i) {
     if (kept[i] <= kept[i - 1]) {
-      FailRecord(r, source, kept_b.file_offset, "block 'kept_columns' is not strictly increasing");
+      in.Fail(kept_b.file_offset, "block 'kept_columns' is not strictly increasing");
     }
   }
   const int64_t dk = static_cast<int64_t>(kept.size());
-  const Kernel kx =
-      RecordKernel(r, source, "dynamics_kernel", "log_alpha", KernelType::kGpdmDynamics, false);
-  const Kernel ky = RecordKernel(r, source, "observation_kernel", "log_beta",
-                                 KernelType::kGpdmObservation, false);
-  const ModelBlock& w_b = RequireBlock(r, source, "log_w", T::kFloat64, dk, 1);
+  const Kernel kx = RecordKernel(in, "dynamics_kernel", "log_alpha", KernelType::kGpdmDynamics, false);
+  const Kernel ky =
+      RecordKernel(in, "observation_kernel", "log_beta", KernelType::kGpdmObservation, false);
+  const ModelBlock& w_b = in.Block("log_w", T::kFloat64, dk, 1);
   const int64_t n_in = n - static_cast<int64_t>(lengths.size());
-  const ModelBlock& ax_b = RequireBlock(r, source, "A_X", T::kFloat64, n_in, q);
-  const ModelBlock& ay_b = RequireBlock(r, source, "A_Y", T::kFloat64, n, dk);
-  const ModelBlock& j_b = RequireBlock(r, source, "jitter", T::kFloat64, 2, 1);
-  if (j_b.f64[0] < 0.0 || j_b.f64[1] < 0.0) {
-    FailRecord(r, source, j_b.file_offset, "block 'jitter' is negative");
-  }
-  // The settings must agree with the blocks (catches a hand-edited header).
-  const std::pair<const char*, int64_t> dims[] = {
-      {"latent_dim", q}, {"data_dim", d}, {"kept_dim", dk}, {"num_frames", n}};
-  for (const auto& [key, value] : dims) {
-    const std::string* s = r.FindSetting(key);
-    if (s && *s != std::to_string(value)) {
-      FailRecord(r, source, -1, std::string("setting ") + key + "=" + *s +
-                                    " does not match the blocks (" + std::to_string(value) + ")");
-    }
-  }
-  GpdmModel model = GpdmModel::FromParts(BlockMatrix(x_b), lengths, kx, ky, BlockMatrix(w_b).col(0),
-                                         BlockMatrix(mean_b).col(0), kept, BlockMatrix(ax_b),
-                                         BlockMatrix(ay_b), j_b.f64[0], j_b.f64[1]);
+  const ModelBlock& ax_b = in.Block("A_X", T::kFloat64, n_in, q);
+  const ModelBlock& ay_b = in.Block("A_Y", T::kFloat64, n, dk);
+  const ModelBlock& j_b = in.Block("jitter", T::kFloat64, 2, 1);
+  if (j_b.f64[0] < 0.0 || j_b.f64[1] < 0.0) in.Fail(j_b.file_offset, "block 'jitter' is negative");
+  CheckDimensionSettings(in, {{"latent_dim", q}, {"data_dim", d}, {"kept_dim", dk}, {"num_frames", n}});
+  GpdmModel model = GpdmModel::FromParts(x_b.ToMatrix(), lengths, kx, ky, w_b.ToMatrix().col(0),
+                                         mean_b.ToMatrix().col(0), kept, ax_b.ToMatrix(),
+                                         ay_b.ToMatrix(), j_b.f64[0], j_b.f64[1]);
   GpdmTrainingSummary t;
-  t.balanced = SettingOr(r, "balanced", "0") == "1";
-  t.objective = SettingDouble(r, source, "objective");
-  t.initial_objective = SettingDouble(r, source, "initial_objective");
-  t.iterations = static_cast<int>(SettingDouble(r, source, "iterations"));
-  t.evaluations = static_cast<int>(SettingDouble(r, source, "evaluations"));
-  t.time_s = SettingDouble(r, source, "time_s");
-  const std::string reason = SettingOr(r, "stop_reason", "");
+  t.balanced = in.SettingOr("balanced", "0") == "1";
+  t.objective = in.SettingDoubleOr("objective", 0.0);
+  t.initial_objective = in.SettingDoubleOr("initial_objective", 0.0);
+  t.iterations = static_cast<int>(in.SettingDoubleOr("iterations", 0.0));
+  t.evaluations = static_cast<int>(in.SettingDoubleOr("evaluations", 0.0));
+  t.time_s = in.SettingDoubleOr("time_s", 0.0);
+  const std::string reason = in.SettingOr("stop_reason", "");
   for (StopReason s : {StopReason::kGradientTolerance, StopReason::kObjectiveStalled,
                        StopReason::kMaxIterations, StopReason::kLineSearchFailed}) {
     if (StopReasonName(s) == reason) t.reason = s;
   }
-  for (const auto& [k, v] : r.settings) {
-    if (k.rfind("train.", 0) == 0) t.options.emplace_back(k.substr(6), v);
-  }
+  t.options = TrainingSettings(r);
   model.set_training(t);
   return model;
 }
@@ -585,36 +158,25 @@ ModelRecord GpRegressionToRecord(const GpRegression& m, const std::string& name)
 
 GpRegression GpRegressionFromRecord(const ModelRecord& r, const std::string& source) {
   using T = ModelBlock::Type;
-  RequireType(r, source, kGpRegressionRecordType);
-  const Kernel kernel = RecordKernel(r, source, "kernel", "log_params", KernelType::kRbf, true);
-  const ModelBlock& in_b = RequireBlock(r, source, "inputs", T::kFloat64, -1, -1);
+  const RecordReader in(r, source);
+  in.RequireType(kGpRegressionRecordType);
+  const Kernel kernel = RecordKernel(in, "kernel", "log_params", KernelType::kRbf, true);
+  const ModelBlock& in_b = in.Block("inputs", T::kFloat64, -1, -1);
   const int64_t n = static_cast<int64_t>(in_b.rows);
-  if (n < 1 || in_b.cols < 1) FailRecord(r, source, in_b.file_offset, "block 'inputs' is empty");
-  const ModelBlock& out_b = RequireBlock(r, source, "outputs", T::kFloat64, n, -1);
+  if (n < 1 || in_b.cols < 1) in.Fail(in_b.file_offset, "block 'inputs' is empty");
+  const ModelBlock& out_b = in.Block("outputs", T::kFloat64, n, -1);
   const int64_t q_out = static_cast<int64_t>(out_b.cols);
-  if (q_out < 1) FailRecord(r, source, out_b.file_offset, "block 'outputs' has no columns");
-  const ModelBlock& mean_b = RequireBlock(r, source, "output_mean", T::kFloat64, q_out, 1);
-  const ModelBlock& alpha_b = RequireBlock(r, source, "alpha", T::kFloat64, n, q_out);
-  const ModelBlock& j_b = RequireBlock(r, source, "jitter", T::kFloat64, 1, 1);
-  if (j_b.f64[0] < 0.0) FailRecord(r, source, j_b.file_offset, "block 'jitter' is negative");
-  const std::pair<const char*, int64_t> dims[] = {{"input_dim", static_cast<int64_t>(in_b.cols)},
-                                                  {"output_dim", q_out},
-                                                  {"num_train", n}};
-  for (const auto& [key, value] : dims) {
-    const std::string* s = r.FindSetting(key);
-    if (s && *s != std::to_string(value)) {
-      FailRecord(r, source, -1, std::string("setting ") + key + "=" + *s +
-                                    " does not match the blocks (" + std::to_string(value) + ")");
-    }
-  }
-  GpRegression model = GpRegression::FromParts(kernel, BlockMatrix(in_b), BlockMatrix(out_b),
-                                               BlockMatrix(mean_b).col(0), BlockMatrix(alpha_b),
-                                               j_b.f64[0]);
-  std::vector<std::pair<std::string, std::string>> training;
-  for (const auto& [k, v] : r.settings) {
-    if (k.rfind("train.", 0) == 0) training.emplace_back(k.substr(6), v);
-  }
-  model.set_training(std::move(training));
+  if (q_out < 1) in.Fail(out_b.file_offset, "block 'outputs' has no columns");
+  const ModelBlock& mean_b = in.Block("output_mean", T::kFloat64, q_out, 1);
+  const ModelBlock& alpha_b = in.Block("alpha", T::kFloat64, n, q_out);
+  const ModelBlock& j_b = in.Block("jitter", T::kFloat64, 1, 1);
+  if (j_b.f64[0] < 0.0) in.Fail(j_b.file_offset, "block 'jitter' is negative");
+  CheckDimensionSettings(
+      in, {{"input_dim", static_cast<int64_t>(in_b.cols)}, {"output_dim", q_out}, {"num_train", n}});
+  GpRegression model =
+      GpRegression::FromParts(kernel, in_b.ToMatrix(), out_b.ToMatrix(), mean_b.ToMatrix().col(0),
+                              alpha_b.ToMatrix(), j_b.f64[0]);
+  model.set_training(TrainingSettings(r));
   return model;
 }
 

@@ -8,6 +8,7 @@ target_sources(core_test PRIVATE
   gp/kernels_test.cc
   gp/gp_regression_test.cc
   gp/gpdm_test.cc
+  gp/model_archive_test.cc
   gp/model_io_test.cc
   gp/optimizer_test.cc
   tracking/counter_rng_test.cc
