@@ -8,53 +8,6 @@
 namespace hgpt {
 namespace {
 
-const ModelBlock& RequireBlock(const ModelRecord& r, const std::string& name, const std::string& source) {
-  const ModelBlock* b = r.FindBlock(name);
-  if (b == nullptr) throw InputError(source, "record '" + r.name + "' lacks block '" + name + "'");
-  return *b;
-}
-
-MatX BlockMatrix(const ModelRecord& r, const std::string& name, const std::string& source, int64_t rows = -1,
-                 int64_t cols = -1) {
-  const ModelBlock& b = RequireBlock(r, name, source);
-  if (b.type != ModelBlock::Type::kFloat64)
-    throw InputError(source, "record '" + r.name + "' block '" + name + "' must be float64");
-  if ((rows >= 0 && static_cast<int64_t>(b.rows) != rows) || (cols >= 0 && static_cast<int64_t>(b.cols) != cols))
-    throw InputError(source, "record '" + r.name + "' block '" + name + "' is " + std::to_string(b.rows) + " x " +
-                                 std::to_string(b.cols) + ", expected " + std::to_string(rows) + " x " +
-                                 std::to_string(cols));
-  return Eigen::Map<const MatX>(b.f64.data(), static_cast<Eigen::Index>(b.rows), static_cast<Eigen::Index>(b.cols));
-}
-
-std::vector<int> BlockInts(const ModelRecord& r, const std::string& name, const std::string& source,
-                           int64_t count = -1) {
-  const ModelBlock& b = RequireBlock(r, name, source);
-  if (b.type != ModelBlock::Type::kInt64)
-    throw InputError(source, "record '" + r.name + "' block '" + name + "' must be int64");
-  if (count >= 0 && static_cast<int64_t>(b.i64.size()) != count)
-    throw InputError(source, "record '" + r.name + "' block '" + name + "' has " + std::to_string(b.i64.size()) +
-                                 " entries, expected " + std::to_string(count));
-  return std::vector<int>(b.i64.begin(), b.i64.end());
-}
-
-const std::string& RequireSetting(const ModelRecord& r, const std::string& key, const std::string& source) {
-  const std::string* v = r.FindSetting(key);
-  if (v == nullptr) throw InputError(source, "record '" + r.name + "' lacks setting '" + key + "'");
-  return *v;
-}
-
-double SettingDouble(const ModelRecord& r, const std::string& key, const std::string& source) {
-  const std::string& v = RequireSetting(r, key, source);
-  try {
-    size_t used = 0;
-    const double d = std::stod(v, &used);
-    if (used != v.size()) throw std::invalid_argument(v);
-    return d;
-  } catch (const std::exception&) {
-    throw InputError(source, "record '" + r.name + "' setting '" + key + "' is not a number: '" + v + "'");
-  }
-}
-
 std::string Join(const std::vector<std::string>& items) {
   std::string s;
   for (size_t i = 0; i < items.size(); ++i) s += (i ? "," : "") + items[i];
@@ -68,13 +21,6 @@ std::vector<std::string> Split(const std::string& s) {
   std::string item;
   while (std::getline(ss, item, ',')) out.push_back(item);
   return out;
-}
-
-std::string Num(double v) {
-  std::ostringstream ss;
-  ss.precision(17);
-  ss << v;
-  return ss.str();
 }
 
 std::string ViewPrefix(int k) { return "view/" + std::to_string(k) + "/"; }
@@ -116,17 +62,18 @@ ModelRecord SkeletonToRecord(const Skeleton& skeleton, const std::string& name) 
 
 Skeleton SkeletonFromRecord(const ModelRecord& r, const std::string& source) {
   if (r.type != "skeleton") throw InputError(source, "record '" + r.name + "' is not a skeleton");
-  const std::vector<std::string> names = Split(RequireSetting(r, "joint_names", source));
+  const RecordReader in(r, source);
+  const std::vector<std::string> names = Split(in.Setting("joint_names"));
   const int j = static_cast<int>(names.size());
   if (j == 0) throw InputError(source, "record '" + r.name + "' has no joints");
-  const std::vector<int> parent = BlockInts(r, "parent", source, j);
-  const MatX offset = BlockMatrix(r, "offset_m", source, j, 3);
-  const MatX tip = BlockMatrix(r, "tip_offset_m", source, j, 3);
-  const MatX pre = BlockMatrix(r, "pre_rotation", source, j, 9);
-  const std::vector<int> channel_count = BlockInts(r, "channel_count", source, j);
-  const std::vector<int> channels = BlockInts(r, "channels", source);
-  const std::vector<int> order_count = BlockInts(r, "rotation_order_count", source, j);
-  const std::vector<int> order = BlockInts(r, "rotation_order", source);
+  const std::vector<int> parent = in.Ints("parent", j);
+  const MatX offset = in.Matrix("offset_m", j, 3);
+  const MatX tip = in.Matrix("tip_offset_m", j, 3);
+  const MatX pre = in.Matrix("pre_rotation", j, 9);
+  const std::vector<int> channel_count = in.Ints("channel_count", j);
+  const std::vector<int> channels = in.Ints("channels");
+  const std::vector<int> order_count = in.Ints("rotation_order_count", j);
+  const std::vector<int> order = in.Ints("rotation_order");
   std::vector<Joint> joints(j);
   size_t c = 0, o = 0;
   auto kind = [&](int v) {
@@ -151,7 +98,7 @@ Skeleton SkeletonFromRecord(const ModelRecord& r, const std::string& source) {
   }
   if (c != channels.size() || o != order.size())
     throw InputError(source, "record '" + r.name + "' channel tables are inconsistent");
-  return Skeleton(std::move(joints), RequireSetting(r, "name", source));
+  return Skeleton(std::move(joints), in.Setting("name"));
 }
 
 ModelArchive ModelSetToArchive(const HierarchicalModelSet& set) {
@@ -162,16 +109,16 @@ ModelArchive ModelSetToArchive(const HierarchicalModelSet& set) {
   ModelRecord s;
   s.name = "set";
   s.type = "model_set";
-  s.SetSetting("fps", Num(set.fps));
+  s.SetSetting("fps", FormatSettingDouble(set.fps));
   s.SetSetting("trials", Join(set.trial_names));
   s.SetSetting("columns", Join(set.layout.names));
-  s.SetSetting("grid_theta_step_deg", Num(set.grid_options.theta_step_deg));
-  s.SetSetting("grid_theta_offset_deg", Num(set.grid_options.theta_offset_deg));
-  s.SetSetting("grid_phi_step_deg", Num(set.grid_options.phi_step_deg));
-  s.SetSetting("grid_phi_min_deg", Num(set.grid_options.phi_min_deg));
-  s.SetSetting("grid_phi_max_deg", Num(set.grid_options.phi_max_deg));
+  s.SetSetting("grid_theta_step_deg", FormatSettingDouble(set.grid_options.theta_step_deg));
+  s.SetSetting("grid_theta_offset_deg", FormatSettingDouble(set.grid_options.theta_offset_deg));
+  s.SetSetting("grid_phi_step_deg", FormatSettingDouble(set.grid_options.phi_step_deg));
+  s.SetSetting("grid_phi_min_deg", FormatSettingDouble(set.grid_options.phi_min_deg));
+  s.SetSetting("grid_phi_max_deg", FormatSettingDouble(set.grid_options.phi_max_deg));
   s.SetSetting("num_views", std::to_string(set.views.size()));
-  s.SetSetting("full_mean_step", Num(set.full_mean_step));
+  s.SetSetting("full_mean_step", FormatSettingDouble(set.full_mean_step));
   s.AddInts("sequence_lengths", set.sequence_lengths);
   s.AddInts("channel_of_column", set.layout.channel_of_column);
   s.AddMatrix("y_all", set.y_all);
@@ -201,30 +148,31 @@ HierarchicalModelSet ModelSetFromArchive(const ModelArchive& archive, const std:
   const ModelRecord* s = archive.Find("set");
   if (s == nullptr || s->type != "model_set")
     throw InputError(source, "not a model set file (no 'set' record; is it a single GPDM or regression file?)");
+  const RecordReader in(*s, source);
   HierarchicalModelSet set;
-  set.fps = SettingDouble(*s, "fps", source);
-  set.trial_names = Split(RequireSetting(*s, "trials", source));
-  set.layout.names = Split(RequireSetting(*s, "columns", source));
-  set.grid_options.theta_step_deg = SettingDouble(*s, "grid_theta_step_deg", source);
-  set.grid_options.theta_offset_deg = SettingDouble(*s, "grid_theta_offset_deg", source);
-  set.grid_options.phi_step_deg = SettingDouble(*s, "grid_phi_step_deg", source);
-  set.grid_options.phi_min_deg = SettingDouble(*s, "grid_phi_min_deg", source);
-  set.grid_options.phi_max_deg = SettingDouble(*s, "grid_phi_max_deg", source);
+  set.fps = in.SettingDouble("fps");
+  set.trial_names = Split(in.Setting("trials"));
+  set.layout.names = Split(in.Setting("columns"));
+  set.grid_options.theta_step_deg = in.SettingDouble("grid_theta_step_deg");
+  set.grid_options.theta_offset_deg = in.SettingDouble("grid_theta_offset_deg");
+  set.grid_options.phi_step_deg = in.SettingDouble("grid_phi_step_deg");
+  set.grid_options.phi_min_deg = in.SettingDouble("grid_phi_min_deg");
+  set.grid_options.phi_max_deg = in.SettingDouble("grid_phi_max_deg");
   std::string grid_error;
   if (!set.grid_options.Check(&grid_error)) throw InputError(source, "bad view grid: " + grid_error);
-  const int num_views = static_cast<int>(SettingDouble(*s, "num_views", source));
-  set.full_mean_step = SettingDouble(*s, "full_mean_step", source);
-  set.sequence_lengths = BlockInts(*s, "sequence_lengths", source);
+  const int num_views = static_cast<int>(in.SettingDouble("num_views"));
+  set.full_mean_step = in.SettingDouble("full_mean_step");
+  set.sequence_lengths = in.Ints("sequence_lengths");
   int total = 0;
   for (int len : set.sequence_lengths) {
     if (len < 2) throw InputError(source, "record 'set' has a training sequence shorter than 2 frames");
     total += len;
   }
   const int d = static_cast<int>(set.layout.names.size());
-  set.layout.channel_of_column = BlockInts(*s, "channel_of_column", source, d);
-  set.y_all = BlockMatrix(*s, "y_all", source, total, d);
-  set.extremities = BlockMatrix(*s, "extremities", source, total, 15);
-  const MatX root = BlockMatrix(*s, "root", source, total, 9);
+  set.layout.channel_of_column = in.Ints("channel_of_column", d);
+  set.y_all = in.Matrix("y_all", total, d);
+  set.extremities = in.Matrix("extremities", total, 15);
+  const MatX root = in.Matrix("root", total, 9);
   for (int i = 0; i < total; ++i) {
     RootMotion m;
     m.heading_deg = root(i, 0);
@@ -249,7 +197,7 @@ HierarchicalModelSet ModelSetFromArchive(const ModelArchive& archive, const std:
     throw InputError(source, "record 'full/gpdm' does not match the training data (" +
                                  std::to_string(set.full.NumFrames()) + " x " + std::to_string(set.full.DataDim()) +
                                  " vs " + std::to_string(total) + " x " + std::to_string(d) + ")");
-  const MatX steps = BlockMatrix(*s, "view_mean_step", source, num_views, 1);
+  const MatX steps = in.Matrix("view_mean_step", num_views, 1);
   if (num_views != 0 && num_views != ViewGrid(set.grid_options).Size())
     throw InputError(source, "model set has " + std::to_string(num_views) + " views for a grid of " +
                                  std::to_string(ViewGrid(set.grid_options).Size()));
@@ -293,7 +241,7 @@ bool FindPartialAnglesModel(const ModelArchive& archive, const std::string& sour
   if (r == nullptr) return false;
   PartialAnglesModel m;
   m.gpdm = GpdmFromRecord(*r, source);
-  for (const std::string& c : Split(RequireSetting(*r, "y_all_columns", source))) {
+  for (const std::string& c : Split(RecordReader(*r, source).Setting("y_all_columns"))) {
     size_t used = 0;
     int value = -1;
     try {

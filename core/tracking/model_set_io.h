@@ -1,5 +1,5 @@
 #pragma once
-// A hierarchical model set in one model file (core/gp/model_io.h): records
+// A hierarchical model set in one model file (core/gp/model_archive.h): records
 // "set" (training data and settings), "skeleton", "full/gpdm", and for every
 // view index k "view/k/gpdm" and "view/k/lift".
 
