@@ -1,6 +1,5 @@
 #include "core/eval/regression_eval.h"
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 
 #include <algorithm>
@@ -11,6 +10,7 @@
 
 #include "core/common/error.h"
 #include "core/eval/metrics.h"
+#include "core/gp/pca.h"
 #include "core/gp/random.h"
 
 namespace hgpt {
@@ -146,32 +146,14 @@ double LinearMapR2(const MatX& source, const MatX& target, bool affine) {
 
 namespace {
 
-// The unit-std PCA initialisation TrainGpdm uses (centred, constant columns
-// dropped, columns scaled to unit variance, top-q principal components,
-// deterministic sign): rotations must be applied to that same starting point.
-MatX PcaLatent(const MatX& y, int q, double constant_tolerance) {
-  const MatX centred = y.rowwise() - y.colwise().mean();
-  const VecX var = centred.array().square().colwise().mean().transpose();
-  const double max_var = var.maxCoeff();
-  std::vector<int> kept;
-  for (Eigen::Index c = 0; c < y.cols(); ++c)
-    if (var[c] > constant_tolerance * max_var && var[c] > 0.0) kept.push_back(static_cast<int>(c));
-  MatX wy(y.rows(), static_cast<Eigen::Index>(kept.size()));
-  for (size_t j = 0; j < kept.size(); ++j) wy.col(j) = centred.col(kept[j]) / std::sqrt(var[kept[j]]);
-  const Eigen::SelfAdjointEigenSolver<MatX> eig(wy.transpose() * wy);
-  const Eigen::Index d = wy.cols();
-  MatX basis = MatX::Zero(d, q);
-  for (int k = 0; k < q && k < d; ++k) {
-    VecX v = eig.eigenvectors().col(d - 1 - k);
-    Eigen::Index arg = 0;
-    v.cwiseAbs().maxCoeff(&arg);
-    if (v[arg] < 0) v = -v;
-    basis.col(k) = v;
-  }
-  MatX x = wy * basis;
-  const double x_std = std::sqrt(x.array().square().mean());
-  if (x_std > 0.0) x /= x_std;
-  return x;
+// The unit-std PCA start of a part's data (core/gp/pca.h) that the
+// rotations and the noise are applied to. It divides by the column std where
+// TrainGpdm multiplies by its weights W: the same start up to rounding.
+MatX PcaLatent(const MatX& y, double constant_tolerance) {
+  PcaLatentOptions options;
+  options.constant_column_tolerance = constant_tolerance;
+  options.scaling = PcaColumnScaling::kInverseStd;
+  return PcaLatentStart(y, 3, options);
 }
 
 // A uniformly distributed rotation (QR of a Gaussian matrix, signs fixed).
@@ -230,7 +212,7 @@ RegressionEvalResult RunRegressionEval(const Motion& motion, const std::string& 
   partial_options.progress_stage = "gpdm extremity angles " + motion_name;
   partial_options.seed = options.init_seed;
   GpRandom random(options.init_seed, /*stream=*/0x65316931ull);
-  const MatX pca_part = PcaLatent(y_part, 3, partial_options.constant_column_tolerance);
+  const MatX pca_part = PcaLatent(y_part, partial_options.constant_column_tolerance);
   MatX partial_start = pca_part;
   switch (options.partial_init) {
     case PartialLatentInit::kPca:
@@ -245,10 +227,11 @@ RegressionEvalResult RunRegressionEval(const Motion& motion, const std::string& 
       partial_start = options.partial_init_noise * random.NormalMatrix(n, 3);
       break;
   }
-  // PCA itself is left to TrainGpdm (identical start, recorded as "pca").
+  // PCA itself is left to TrainGpdm (the same start up to rounding, recorded
+  // as "pca").
   if (options.partial_init != PartialLatentInit::kPca) partial_options.initial_latent = partial_start;
   result.initial_linear_map_r2 =
-      LinearMapR2(partial_start, PcaLatent(y_all, 3, options.full_gpdm.constant_column_tolerance), false);
+      LinearMapR2(partial_start, PcaLatent(y_all, options.full_gpdm.constant_column_tolerance), false);
   result.partial = TrainGpdm(y_part, partial_options, progress);
 
   const MatX& x_all = result.full.latent();

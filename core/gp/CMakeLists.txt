@@ -7,4 +7,5 @@ target_sources(hgpt_core PRIVATE
   gpdm.cc
   model_archive.cc
   model_io.cc
+  pca.cc
 )

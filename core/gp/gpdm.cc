@@ -1,7 +1,5 @@
 #include "core/gp/gpdm.h"
 
-#include <Eigen/Eigenvalues>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +7,7 @@
 #include <stdexcept>
 
 #include "core/common/error.h"
+#include "core/gp/pca.h"
 #include "core/gp/random.h"
 
 namespace hgpt {
@@ -452,40 +451,19 @@ GpdmModel TrainGpdm(const std::vector<MatX>& sequences, const GpdmOptions& optio
   }
 
   // Centre; keep the columns that vary.
-  const VecX mean = y_all.colwise().mean().transpose();
-  const MatX centred_all = y_all.rowwise() - mean.transpose();
-  const VecX var = centred_all.array().square().colwise().mean().transpose();
-  const double max_var = var.maxCoeff();
-  std::vector<int> kept;
-  for (Eigen::Index c = 0; c < d_full; ++c) {
-    if (var[c] > options.constant_column_tolerance * max_var && var[c] > 0.0) {
-      kept.push_back(static_cast<int>(c));
-    }
-  }
-  if (kept.empty()) throw std::invalid_argument("TrainGpdm: every data column is constant");
-  const Eigen::Index d = static_cast<Eigen::Index>(kept.size());
-  MatX y(n, d);
-  VecX log_w(d);
-  for (Eigen::Index j = 0; j < d; ++j) {
-    y.col(j) = centred_all.col(kept[j]);
-    log_w[j] = -0.5 * std::log(var[kept[j]]);  // W Y has unit column variance
-  }
+  const VaryingColumns columns = FindVaryingColumns(y_all, options.constant_column_tolerance);
+  if (columns.kept.empty()) throw std::invalid_argument("TrainGpdm: every data column is constant");
+  const VecX& mean = columns.mean;
+  const std::vector<int>& kept = columns.kept;
+  const MatX& y = columns.centred;
+  const Eigen::Index d = y.cols();
+  const VecX log_w = UnitVarianceLogWeights(columns);  // W Y has unit column variance
 
   // PCA of W Y (paper 3.1: X initialised by PCA), scaled to unit std.
-  const MatX wy = y * log_w.array().exp().matrix().asDiagonal();
-  Eigen::SelfAdjointEigenSolver<MatX> eig(wy.transpose() * wy);
-  MatX basis(d, q);
-  for (int k = 0; k < q; ++k) {
-    const Eigen::Index col = d - 1 - k;  // eigenvalues ascend
-    VecX v = col >= 0 ? VecX(eig.eigenvectors().col(col)) : VecX::Zero(d);
-    Eigen::Index arg = 0;
-    v.cwiseAbs().maxCoeff(&arg);
-    if (v[arg] < 0) v = -v;  // deterministic sign
-    basis.col(k) = v;
-  }
-  MatX x = wy * basis;
-  const double x_std = std::sqrt(x.array().square().mean());
-  if (x_std > 0.0) x /= x_std;
+  PcaLatentOptions pca_options;
+  pca_options.constant_column_tolerance = options.constant_column_tolerance;
+  pca_options.scaling = PcaColumnScaling::kGpdmWeights;
+  MatX x = PcaLatentStart(y_all, q, pca_options);
   if (options.initial_latent.size() > 0) {
     if (options.initial_latent.rows() != n || options.initial_latent.cols() != q)
       throw std::invalid_argument("TrainGpdm: initial_latent is " + std::to_string(options.initial_latent.rows()) +
