@@ -66,12 +66,13 @@ SyntheticClip MakeSyntheticClip(const Motion& motion, int first, int count, cons
   const FeatureSet f = ExtractFeatures(part);
   clip.y_all_truth = f.y_all;
   const ExtremityJoints joints = FindExtremityJoints(part.skeleton);
-  const Vec2 centre(0.5 * (options.image_width - 1), 0.5 * (options.image_height - 1));
+  const Vec2 centre = ImageCentrePx(options.image_width, options.image_height);
 
   if (options.camera == SyntheticCameraKind::kStaticCamera) {
     const Vec3 pelvis0 = f.root[0].position_m;
     const Vec3 dir = RotY(f.root[0].heading_deg) * ViewDirection(options.view);
-    clip.camera = PinholeCamera::LookAt(pelvis0 + options.distance_m * dir, pelvis0, options.focal_px, centre);
+    clip.camera = PinholeCamera::LookAt(pelvis0 + options.distance_m * dir, pelvis0, Vec3::UnitY(), options.focal_px,
+                                        options.image_width, options.image_height);
   }
 
   ObservationSequence& seq = clip.observations;

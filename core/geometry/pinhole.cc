@@ -1,26 +1,131 @@
 #include "core/geometry/pinhole.h"
 
+#include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace hgpt {
+namespace {
 
-PinholeCamera PinholeCamera::LookAt(const Vec3& position, const Vec3& target, double focal_px,
-                                    const Vec2& principal_px) {
-  const Vec3 d = target - position;
-  if (d.norm() < 1e-12) throw std::invalid_argument("PinholeCamera::LookAt: position equals target");
-  const Vec3 forward = d.normalized();
-  const Vec3 right_raw = forward.cross(Vec3::UnitY());
-  if (right_raw.norm() < 1e-9) throw std::invalid_argument("PinholeCamera::LookAt: vertical view direction");
-  const Vec3 right = right_raw.normalized();
+std::string VecText(const Vec3& v) {
+  // snprintf rather than "(" + std::to_string(...): GCC 12 warns falsely
+  // (-Wrestrict, PR 105329) on operator+ with a literal on the left.
+  char text[96];
+  std::snprintf(text, sizeof(text), "(%g, %g, %g)", v.x(), v.y(), v.z());
+  return text;
+}
+
+bool Fail(const std::string& message, std::string* error) {
+  if (error) *error = message;
+  return false;
+}
+
+// u = f x / z + cx, v = f y / z + cy of a point in the camera frame.
+Vec2 PixelOf(const PinholeCamera& camera, const Vec3& p) {
+  const Vec2 c = camera.PrincipalPoint();
+  return Vec2(camera.focal_px * p.x() / p.z() + c.x(), camera.focal_px * p.y() / p.z() + c.y());
+}
+
+}  // namespace
+
+Vec2 ImageCentrePx(int width, int height) { return Vec2(0.5 * (width - 1), 0.5 * (height - 1)); }
+
+Mat3 LookAtRotation(const Vec3& position_m, const Vec3& target_m, const Vec3& up) {
+  const Vec3 forward = (target_m - position_m).normalized();
+  const Vec3 right = forward.cross(up).normalized();
   const Vec3 down = forward.cross(right);
-  PinholeCamera cam;
-  cam.camera_from_world.row(0) = right.transpose();
-  cam.camera_from_world.row(1) = down.transpose();
-  cam.camera_from_world.row(2) = forward.transpose();
-  cam.position_m = position;
-  cam.focal_px = focal_px;
-  cam.principal_px = principal_px;
-  return cam;
+  Mat3 r;
+  r.row(0) = right.transpose();
+  r.row(1) = down.transpose();
+  r.row(2) = forward.transpose();
+  return r;
+}
+
+bool CheckLookAt(const Vec3& position_m, const Vec3& target_m, const Vec3& up, std::string* error) {
+  if (!position_m.allFinite()) return Fail("position_m must be finite (got " + VecText(position_m) + ")", error);
+  if (!target_m.allFinite()) return Fail("target_m must be finite (got " + VecText(target_m) + ")", error);
+  const Vec3 axis = target_m - position_m;
+  if (!(axis.norm() > 1e-9))
+    return Fail("position_m and target_m must differ (both " + VecText(position_m) + ")", error);
+  if (!(up.norm() > 1e-12) || !up.allFinite())
+    return Fail("up must be a non-zero finite vector (got " + VecText(up) + ")", error);
+  // sin of the angle between up and the axis; below ~0.06 degrees the image
+  // roll is numerically undefined.
+  if (!(axis.normalized().cross(up.normalized()).norm() > 1e-3))
+    return Fail("up " + VecText(up) + " is parallel to the viewing direction " + VecText(axis.normalized()), error);
+  return true;
+}
+
+PinholeCamera PinholeCamera::LookAt(const Vec3& position_m, const Vec3& target_m, const Vec3& up,
+                                    double focal_px, int width, int height,
+                                    const std::optional<Vec2>& principal_point_px) {
+  std::string error;
+  if (!CheckLookAt(position_m, target_m, up, &error)) {
+    throw std::invalid_argument("PinholeCamera::LookAt: " + error);
+  }
+  PinholeCamera camera;
+  camera.camera_from_world = LookAtRotation(position_m, target_m, up);
+  camera.position_m = position_m;
+  camera.focal_px = focal_px;
+  camera.width = width;
+  camera.height = height;
+  camera.principal_point_px = principal_point_px;
+  return camera;
+}
+
+bool PinholeCamera::Check(std::string* error) const {
+  if (!(focal_px > 0.0) || !std::isfinite(focal_px))
+    return Fail("focal_px must be > 0 (got " + std::to_string(focal_px) + ")", error);
+  if (width <= 0) return Fail("width must be > 0 (got " + std::to_string(width) + ")", error);
+  if (height <= 0) return Fail("height must be > 0 (got " + std::to_string(height) + ")", error);
+  if (principal_point_px && !principal_point_px->allFinite()) return Fail("principal_point_px must be finite", error);
+  if (!position_m.allFinite()) return Fail("position_m must be finite (got " + VecText(position_m) + ")", error);
+  if (!camera_from_world.allFinite() ||
+      !((camera_from_world * camera_from_world.transpose() - Mat3::Identity()).cwiseAbs().maxCoeff() < 1e-9) ||
+      !(camera_from_world.determinant() > 0.0))
+    return Fail("camera_from_world must be a rotation", error);
+  return true;
+}
+
+Vec2 PinholeCamera::PrincipalPoint() const {
+  return principal_point_px ? *principal_point_px : ImageCentrePx(width, height);
+}
+
+Mat3 PinholeCamera::Intrinsics() const {
+  const Vec2 c = PrincipalPoint();
+  Mat3 k;
+  k << focal_px, 0.0, c.x(), 0.0, focal_px, c.y(), 0.0, 0.0, 1.0;
+  return k;
+}
+
+Vec3 PinholeCamera::ToCamera(const Vec3& point_in_world) const {
+  return camera_from_world * (point_in_world - position_m);
+}
+
+double PinholeCamera::Depth(const Vec3& point_in_world) const {
+  // A contiguous copy of the axis: the dot then sums in the same order as
+  // forward.dot() everywhere else (a strided row would sum differently).
+  const Vec3 forward = camera_from_world.row(2).transpose();
+  return forward.dot(point_in_world - position_m);
+}
+
+Vec2 PinholeCamera::Project(const Vec3& point_in_world) const { return PixelOf(*this, ToCamera(point_in_world)); }
+
+bool PinholeCamera::ProjectIfInFront(const Vec3& point_in_world, double min_depth_m, Vec2* px) const {
+  const Vec3 p = ToCamera(point_in_world);
+  if (!(p.z() >= min_depth_m)) return false;
+  *px = PixelOf(*this, p);
+  return true;
+}
+
+bool PinholeCamera::InImage(const Vec2& px) const {
+  return px.x() >= -0.5 && px.x() < width - 0.5 && px.y() >= -0.5 && px.y() < height - 0.5;
+}
+
+Vec3 PinholeCamera::RayDirection(const Vec2& px) const {
+  const Vec2 c = PrincipalPoint();
+  const Vec3 in_camera((px.x() - c.x()) / focal_px, (px.y() - c.y()) / focal_px, 1.0);
+  return (camera_from_world.transpose() * in_camera).normalized();
 }
 
 }  // namespace hgpt

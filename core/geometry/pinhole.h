@@ -1,30 +1,79 @@
 #pragma once
-// A pinhole camera in the world frame (metres, +Y up), OpenCV image
-// convention: x right, y down, z forward; pixel (0, 0) is the centre of the
-// top-left pixel.
+// The pinhole camera of HGPTrack: intrinsics, extrinsics and the projection,
+// without GL (render/camera.h adds the GL matrices and clipping planes on top
+// of this model and converts to it exactly).
+//
+// Conventions. World: metres, +Y up (view_sphere.h). Camera frame (OpenCV):
+// x right, y down, z forward along the optical axis. Pixels (OpenCV): u to
+// the right, v down, and integer (u, v) is the CENTRE of pixel column u, row
+// v, so a width x height image covers [-0.5, width - 0.5] x
+// [-0.5, height - 0.5] and its centre is ((width - 1) / 2, (height - 1) / 2),
+// the default principal point.
+
+#include <optional>
+#include <string>
 
 #include "core/common/eigen_types.h"
 
 namespace hgpt {
 
+// The centre of a width x height image in pixel coordinates (pixel centres
+// at integers): ((width - 1) / 2, (height - 1) / 2). The principal point when
+// none is given.
+Vec2 ImageCentrePx(int width, int height);
+
+// The one look-at rule: the camera at position_m looks at target_m, and the
+// world direction `up` shows as up in the image (-v). Rows of the result are
+// the camera's right, down and forward axes in world coordinates:
+// forward = normalize(target - position), right = normalize(forward x up),
+// down = forward x right. Meaningful only when CheckLookAt passes.
+Mat3 LookAtRotation(const Vec3& position_m, const Vec3& target_m, const Vec3& up);
+// Validates a look-at: finite points that differ, a non-zero finite `up` not
+// within ~0.06 degrees of the viewing direction. The message names the
+// argument and the value, with no prefix.
+bool CheckLookAt(const Vec3& position_m, const Vec3& target_m, const Vec3& up, std::string* error);
+
 struct PinholeCamera {
-  Mat3 camera_from_world = Mat3::Identity();  // rows: right, down, forward
-  Vec3 position_m = Vec3::Zero();             // camera centre in the world
-  double focal_px = 500.0;                    // focal length in pixels
-  Vec2 principal_px = Vec2(320, 240);         // principal point
+  Mat3 camera_from_world = Mat3::Identity();  // rows: right, down, forward (world); p_camera = R (p - position_m)
+  Vec3 position_m = Vec3::Zero();             // optical centre, world
+  double focal_px = 600.0;                    // focal length, pixels (square pixels); > 0
+  int width = 640;                            // image width, pixels; > 0
+  int height = 480;                           // image height, pixels; > 0
+  std::optional<Vec2> principal_point_px;     // unset: ImageCentrePx(width, height)
 
-  // A camera at `position` looking at `target`, with the world +Y up (the
-  // image right axis is horizontal). Throws std::invalid_argument when the
-  // view direction is vertical or the points coincide.
-  static PinholeCamera LookAt(const Vec3& position, const Vec3& target, double focal_px, const Vec2& principal_px);
+  // A camera at position_m looking at target_m with world `up` shown as up
+  // (LookAtRotation), with the given intrinsics. Throws
+  // std::invalid_argument with CheckLookAt's message when the look-at is
+  // degenerate.
+  static PinholeCamera LookAt(const Vec3& position_m, const Vec3& target_m, const Vec3& up,
+                              double focal_px, int width, int height,
+                              const std::optional<Vec2>& principal_point_px = std::nullopt);
 
-  // Point in camera coordinates.
-  Vec3 ToCamera(const Vec3& world) const { return camera_from_world * (world - position_m); }
-  // Pixel of a world point; the point must be in front (z > 0).
-  Vec2 Project(const Vec3& world) const {
-    const Vec3 c = ToCamera(world);
-    return focal_px * c.head<2>() / c.z() + principal_px;
-  }
+  // Validates the intrinsics and the pose (finite position, a rotation);
+  // the message names the field and the value, with no type prefix (so
+  // render's Camera::Check can use it as its own).
+  bool Check(std::string* error) const;
+
+  // The principal point in pixels (the explicit one or the image centre).
+  Vec2 PrincipalPoint() const;
+  // The intrinsic matrix K (3x3) of Project.
+  Mat3 Intrinsics() const;
+  // A world point in the camera frame (x right, y down, z forward), metres.
+  Vec3 ToCamera(const Vec3& point_in_world) const;
+  // Distance of a world point along the optical axis (camera z), metres.
+  double Depth(const Vec3& point_in_world) const;
+  // Pinhole projection to pixels, u = f x / z + cx, v = f y / z + cy. Only
+  // meaningful for points in front (Depth() > 0; others are mirrored through
+  // the centre); ProjectIfInFront tests and projects at once.
+  Vec2 Project(const Vec3& point_in_world) const;
+  // Projects when the camera z is >= min_depth_m; returns false (and leaves
+  // *px) otherwise.
+  bool ProjectIfInFront(const Vec3& point_in_world, double min_depth_m, Vec2* px) const;
+  // True when a pixel position lies on the image: -0.5 <= u < width - 0.5,
+  // same for v.
+  bool InImage(const Vec2& px) const;
+  // Unit vector from the optical centre through a pixel, world frame.
+  Vec3 RayDirection(const Vec2& px) const;
 };
 
 }  // namespace hgpt

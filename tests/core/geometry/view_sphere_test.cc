@@ -127,7 +127,8 @@ TEST(Pinhole, LookAtAgreesWithWeakPerspectiveNearTheTarget) {
   const ViewAngles v{30, 10};
   const Vec3 pelvis(1, 0.9, -2);
   const double dist = 20, f = 800;
-  const PinholeCamera cam = PinholeCamera::LookAt(pelvis + dist * ViewDirection(v), pelvis, f, Vec2(320, 240));
+  const PinholeCamera cam = PinholeCamera::LookAt(pelvis + dist * ViewDirection(v), pelvis, Vec3::UnitY(), f, 640, 480,
+                                                  Vec2(320, 240));
   EXPECT_NEAR((cam.Project(pelvis) - Vec2(320, 240)).norm(), 0.0, 1e-9);
   const Vec3 p = pelvis + Vec3(0.05, 0.08, -0.03);
   const Vec2 weak = ProjectWeakPerspective(v, f / dist, p, pelvis) + Vec2(320, 240);
@@ -135,8 +136,8 @@ TEST(Pinhole, LookAtAgreesWithWeakPerspectiveNearTheTarget) {
 }
 
 TEST(Pinhole, RejectsDegenerateLookAt) {
-  EXPECT_THROW(PinholeCamera::LookAt(Vec3(0, 5, 0), Vec3(0, 0, 0), 500, Vec2(0, 0)), std::invalid_argument);
-  EXPECT_THROW(PinholeCamera::LookAt(Vec3(1, 1, 1), Vec3(1, 1, 1), 500, Vec2(0, 0)), std::invalid_argument);
+  EXPECT_THROW(PinholeCamera::LookAt(Vec3(0, 5, 0), Vec3(0, 0, 0), Vec3::UnitY(), 500, 640, 480), std::invalid_argument);
+  EXPECT_THROW(PinholeCamera::LookAt(Vec3(1, 1, 1), Vec3(1, 1, 1), Vec3::UnitY(), 500, 640, 480), std::invalid_argument);
 }
 
 }  // namespace
