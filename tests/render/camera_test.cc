@@ -40,13 +40,13 @@ TEST(Camera, ImageAxesAreRightAndDown) {
   EXPECT_GT(c.Project(Vec3(0.1, 0, 0)).x(), centre.x());
   EXPECT_LT(c.Project(Vec3(0, 0.1, 0)).y(), centre.y());
   EXPECT_NEAR(c.Depth(Vec3(0.3, -0.2, 1.0)), 4.0, 1e-12);
-  EXPECT_TRUE(c.WorldToCamera(Vec3(0, 0.1, 0)).isApprox(Vec3(0, -0.1, 5)));
+  EXPECT_TRUE(c.ToPinhole().ToCamera(Vec3(0, 0.1, 0)).isApprox(Vec3(0, -0.1, 5)));
 }
 
 TEST(Camera, RayDirectionInvertsProjection) {
   const Camera c = OffCentreCamera();
   const Vec3 p(0.4, 0.2, -0.7);
-  const Vec3 ray = c.RayDirection(c.Project(p));
+  const Vec3 ray = c.ToPinhole().RayDirection(c.Project(p));
   EXPECT_LT((ray - (p - c.position_m).normalized()).norm(), 1e-12);
 }
 
@@ -80,7 +80,7 @@ TEST(Camera, GlMatricesAgreeWithProject) {
 TEST(Camera, IntrinsicsMatchProject) {
   const Camera c = OffCentreCamera();
   const Vec3 p(0.3, 1.2, -0.4);
-  const Vec3 h = c.Intrinsics() * c.WorldToCamera(p);
+  const Vec3 h = c.Intrinsics() * c.ToPinhole().ToCamera(p);
   EXPECT_LT((h.head<2>() / h.z() - c.Project(p)).norm(), 1e-9);
 }
 
@@ -93,6 +93,48 @@ TEST(Camera, InImageAndProjectIfInFront) {
   EXPECT_FALSE(c.ProjectIfInFront(c.position_m + Vec3(0, 0, 1), &px));  // behind
   EXPECT_EQ(px, Vec2(-1, -1));
   EXPECT_TRUE(c.ProjectIfInFront(c.target_m, &px));
+}
+
+// render's Camera is the core PinholeCamera plus GL: built independently
+// with PinholeCamera::LookAt, the core camera gives bit-identical pixels,
+// depths and visibility, and both default to the same principal point.
+TEST(Camera, ProjectsExactlyAsTheCorePinholeCamera) {
+  Camera tilted = OffCentreCamera();
+  tilted.up = Vec3(0.3, 1.0, -0.1);
+  Camera far_centred;
+  far_centred.position_m = Vec3(60.0, 20.0, -70.0);
+  far_centred.target_m = Vec3::Zero();
+  far_centred.focal_px = 9000.0;
+  far_centred.width = 1280;
+  far_centred.height = 721;
+  far_centred.near_m = 1.0;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (const Camera& c : {Camera(), OffCentreCamera(), tilted, far_centred}) {
+    ASSERT_TRUE(c.Check(nullptr));
+    const PinholeCamera core =
+        PinholeCamera::LookAt(c.position_m, c.target_m, c.up, c.focal_px, c.width, c.height, c.principal_point_px);
+    EXPECT_EQ(c.ToPinhole().camera_from_world, core.camera_from_world);
+    EXPECT_EQ(c.CameraFromWorldRotation(), core.camera_from_world);
+    EXPECT_EQ(c.PrincipalPoint(), core.PrincipalPoint());
+    EXPECT_EQ(c.Intrinsics(), core.Intrinsics());
+    for (int i = 0; i < 200; ++i) {
+      const Vec3 p = c.target_m + Vec3(u(rng), u(rng), u(rng));
+      EXPECT_EQ(c.Project(p), core.Project(p));
+      EXPECT_EQ(c.Depth(p), core.Depth(p));
+      // The depth the ground truth has always written: along the unit axis.
+      EXPECT_EQ(c.Depth(p), (c.target_m - c.position_m).normalized().dot(p - c.position_m));
+      Vec2 a(0, 0), b(0, 0);
+      EXPECT_EQ(c.ProjectIfInFront(p, &a), core.ProjectIfInFront(p, c.near_m, &b));
+      EXPECT_EQ(a, b);
+      EXPECT_EQ(c.InImage(a), core.InImage(a));
+    }
+  }
+  // One default principal point: the image centre, for any size.
+  EXPECT_EQ(Camera().PrincipalPoint(), PinholeCamera().PrincipalPoint());
+  EXPECT_EQ(Camera().PrincipalPoint(), Vec2(319.5, 239.5));
+  EXPECT_EQ(far_centred.PrincipalPoint(), ImageCentrePx(1280, 721));
+  EXPECT_EQ(far_centred.ToPinhole().PrincipalPoint(), Vec2(639.5, 360.0));
 }
 
 std::string CheckMessage(const Camera& c) {
