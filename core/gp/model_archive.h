@@ -123,6 +123,7 @@ class ModelArchive {
 // a reference to the record, which must outlive it.
 class RecordReader {
  public:
+  // Reads `record`; `source` names its file in the errors.
   RecordReader(const ModelRecord& record, std::string source)
       : record_(record), source_(std::move(source)) {}
   RecordReader(ModelRecord&& record, std::string source) = delete;  // would dangle
@@ -154,7 +155,8 @@ class RecordReader {
   const std::string& Setting(const std::string& key) const;
   // A setting, or `fallback` when it is absent.
   std::string SettingOr(const std::string& key, const std::string& fallback) const;
-  // A setting that must be present and be a finite-range number (strtod).
+  // A setting that must be present and be a number: strtod must read all of
+  // it without overflow (it also reads "inf" and "nan").
   double SettingDouble(const std::string& key) const;
   // A numeric setting, or `fallback` when it is absent (fails when present
   // but not a number).
