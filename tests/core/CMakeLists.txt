@@ -1,5 +1,6 @@
 target_sources(core_test PRIVATE
   layout_test.cc
+  geometry/pinhole_test.cc
   geometry/view_sphere_test.cc
   mocap/asf_amc_test.cc
   mocap/bvh_test.cc
@@ -8,8 +9,10 @@ target_sources(core_test PRIVATE
   gp/kernels_test.cc
   gp/gp_regression_test.cc
   gp/gpdm_test.cc
+  gp/model_archive_test.cc
   gp/model_io_test.cc
   gp/optimizer_test.cc
+  gp/pca_test.cc
   tracking/counter_rng_test.cc
   tracking/latent_map_test.cc
   tracking/likelihood_test.cc
