@@ -121,73 +121,22 @@ int RunEvalTracking(EvalTrackingArgs a) {
       rows.push_back(r);
     }
   };
-  const std::vector<TrackerKind> both = {TrackerKind::kBaseline, TrackerKind::kHierarchical};
-
-  TrackingScenario base;
-  base.test_motion = &train_motion;
-  base.test_name = a.train;
-  base.num_frames = frames;
-  base.tracker = a.tracker;
-  base.tracker.max_threads = a.threads;
-
-  {  // E2: one known virtual view, clip from the training motion.
-    TrackingScenario s = base;
-    s.name = "E2 one view (train clip)";
-    s.paper_reference = "Fig.5: hierarchical < GPDM";
-    s.observations.view = {a.e2_theta, 0.0};
-    s.tracker.fixed_view = true;
-    s.tracker.initial_view = s.observations.view;
-    s.trials = a.trials_e2;
-    run(e2_models, s, both);
-  }
-  TrackingScenario e3 = base;
-  e3.name = "E3 theta=180 phi=0 (train)";
-  e3.paper_reference = "9.9 deg";
-  e3.observations.view = {180.0, 0.0};
-  e3.tracker.initial_view = e3.observations.view;
-  e3.trials = a.trials_e3;
-  run(models, e3, both);
-
-  TrackingScenario e4 = base;
-  e4.name = "E4 static camera, turning walker";
-  e4.paper_reference = "8.9 deg";
-  e4.observations.camera = SyntheticCameraKind::kStaticCamera;
-  e4.observations.view = {60.0, 10.0};
-  e4.observations.distance_m = 4.0;
-  e4.observations.focal_px = 800.0;
-  e4.observations.turn_rate_deg_per_s = 20.0;
-  e4.tracker.initial_view = e4.observations.view;
-  e4.tracker.focal_px = e4.observations.focal_px;
-  e4.trials = a.trials_e4;
-  run(models, e4, both);
-
-  {  // Beyond the paper.
-    TrackingScenario s = e3;
-    s.name = "held-out trial 35_02 theta=180";
-    s.paper_reference = "-";
-    s.test_motion = &held_trial;
-    s.trials = a.trials_e4;
-    run(models, s, both);
-    s.name = "held-out subject 07_01 theta=180";
-    s.test_motion = &held_subject;
-    run(models, s, both);
-    s = e3;
-    s.paper_reference = "-";
-    s.name = "35_02, 20% points dropped";
-    s.test_motion = &held_trial;
-    s.trials = a.trials_e4;
-    s.observations.drop_fraction = 0.2;
-    run(models, s, both);
-    s.name = "35_02, 2 px noise";
-    s.observations.drop_fraction = 0.0;
-    s.observations.noise_px = 2.0;
-    run(models, s, both);
-    s = e4;
-    s.name = "E4 on held-out trial 35_02";
-    s.paper_reference = "-";
-    s.test_motion = &held_trial;
-    run(models, s, both);
-  }
+  TrackingTableInputs in;
+  in.models = &models;
+  in.e2_models = &e2_models;
+  in.train_motion = &train_motion;
+  in.train_name = a.train;
+  in.held_trial = &held_trial;
+  in.held_subject = &held_subject;
+  in.frames = frames;
+  in.e2_theta_deg = a.e2_theta;
+  in.trials_e2 = a.trials_e2;
+  in.trials_e3 = a.trials_e3;
+  in.trials_other = a.trials_e4;
+  in.tracker = a.tracker;
+  in.tracker.max_threads = a.threads;
+  for (const TrackingTableEntry& e : PaperTrackingTable(in))
+    run(*e.models, e.scenario, {TrackerKind::kBaseline, TrackerKind::kHierarchical});
 
   nlohmann::json doc;
   doc["format"] = "hgptrack-eval-tracking";

@@ -1,4 +1,5 @@
 #include "pipeline/render_trial.h"
+#include "core/common/check_option.h"
 #include "pipeline/output_files.h"
 
 #include <nlohmann/json.hpp>
@@ -26,10 +27,7 @@ const char* ModeName(CameraRigMode mode) { return mode == CameraRigMode::kStatic
 }  // namespace
 
 bool RenderTrialOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& m) {
-    if (error) *error = "RenderTrialOptions: " + m;
-    return false;
-  };
+  const OptionFailure fail(error, "RenderTrialOptions: ");
   if (first_frame < 0) return fail("first_frame must be >= 0 (got " + std::to_string(first_frame) + ")");
   if (max_frames < 0) return fail("max_frames must be >= 0 (got " + std::to_string(max_frames) + ")");
   return rig.Check(error) && renderer.Check(error) && style.Check(error) && truth.Check(error);

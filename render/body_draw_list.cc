@@ -1,4 +1,5 @@
 #include "render/body_draw_list.h"
+#include "core/common/check_option.h"
 
 #include <algorithm>
 #include <cctype>
@@ -92,10 +93,7 @@ double DefaultBoneRadius(const std::string& joint_name) {
 }
 
 bool BodyStyleOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& m) {
-    if (error) *error = "BodyStyleOptions: " + m;
-    return false;
-  };
+  const OptionFailure fail(error, "BodyStyleOptions: ");
   if (!(radius_scale > 0.0)) return fail("radius_scale must be > 0 (got " + std::to_string(radius_scale) + ")");
   if (!(head_radius_m > 0.0))
     return fail("head_radius_m must be > 0 (got " + std::to_string(head_radius_m) + ")");

@@ -1,4 +1,5 @@
 #include "render/body_renderer.h"
+#include "core/common/check_option.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -247,10 +248,7 @@ BackgroundKind ParseBackgroundKind(const std::string& text) {
 }
 
 bool BodyRendererOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& m) {
-    if (error) *error = "BodyRendererOptions: " + m;
-    return false;
-  };
+  const OptionFailure fail(error, "BodyRendererOptions: ");
   const std::pair<const char*, const ColorRgb*> colors[] = {{"background_color", &background_color},
                                                             {"checker_color", &checker_color},
                                                             {"ground_color", &ground_color},

@@ -1,4 +1,5 @@
 #include "render/camera_rig.h"
+#include "core/common/check_option.h"
 
 #include <algorithm>
 #include <cmath>
@@ -20,10 +21,7 @@ ViewAngles RelativeView(const Vec3& camera_position_m, const BodyPlacement& body
 }
 
 bool CameraRigOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& m) {
-    if (error) *error = "CameraRigOptions: " + m;
-    return false;
-  };
+  const OptionFailure fail(error, "CameraRigOptions: ");
   if (!std::isfinite(view.theta_deg))
     return fail("view.theta_deg must be finite (got " + std::to_string(view.theta_deg) + ")");
   if (!(view.phi_deg >= -90.0 && view.phi_deg <= 90.0))

@@ -1,4 +1,5 @@
 #include "render/osmesa_context.h"
+#include "core/common/check_option.h"
 
 #include <GL/osmesa.h>
 #if defined(__GLIBC__)
@@ -42,10 +43,7 @@ std::string GlString(GLenum name) {
 }  // namespace
 
 bool OsMesaContextOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& m) {
-    if (error) *error = m;
-    return false;
-  };
+  const OptionFailure fail(error);
   if (width <= 0) return fail("width must be > 0 (got " + std::to_string(width) + ")");
   if (height <= 0) return fail("height must be > 0 (got " + std::to_string(height) + ")");
   if (gl_major < 3 || gl_minor < 0)

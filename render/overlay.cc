@@ -1,4 +1,5 @@
 #include "render/overlay.h"
+#include "core/common/check_option.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -47,10 +48,7 @@ cv::Scalar TrackedPointColor(int i) {
 }
 
 bool PointOverlayOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& m) {
-    if (error) *error = "PointOverlayOptions: " + m;
-    return false;
-  };
+  const OptionFailure fail(error, "PointOverlayOptions: ");
   if (radius_px <= 0) return fail("radius_px must be > 0 (got " + std::to_string(radius_px) + ")");
   if (thickness_px <= 0) return fail("thickness_px must be > 0 (got " + std::to_string(thickness_px) + ")");
   if (!(font_scale > 0.0)) return fail("font_scale must be > 0 (got " + std::to_string(font_scale) + ")");
@@ -90,10 +88,7 @@ void DrawTrackedPoints(const TrackedPoints2D& points, cv::Mat* image, const Poin
 }
 
 bool SkeletonOverlayOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& m) {
-    if (error) *error = "SkeletonOverlayOptions: " + m;
-    return false;
-  };
+  const OptionFailure fail(error, "SkeletonOverlayOptions: ");
   if (line_thickness_px <= 0)
     return fail("line_thickness_px must be > 0 (got " + std::to_string(line_thickness_px) + ")");
   if (joint_radius_px < 0) return fail("joint_radius_px must be >= 0 (got " + std::to_string(joint_radius_px) + ")");

@@ -1,4 +1,5 @@
 #include "core/eval/regression_eval.h"
+#include "core/common/check_option.h"
 
 #include <Eigen/QR>
 
@@ -41,10 +42,7 @@ bool PartialLatentInitFromName(const std::string& name, PartialLatentInit* init)
 }
 
 bool RegressionEvalOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& m) {
-    if (error) *error = m;
-    return false;
-  };
+  const OptionFailure fail(error);
   if (!(fps > 0.0)) return fail("fps must be > 0 (got " + std::to_string(fps) + ")");
   if (max_training_frames < 0)
     return fail("max_training_frames must be >= 0 (got " + std::to_string(max_training_frames) + ")");

@@ -1,4 +1,5 @@
 #include "core/eval/synthetic.h"
+#include "core/common/check_option.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -10,10 +11,7 @@
 namespace hgpt {
 
 bool SyntheticOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& m) {
-    if (error) *error = m;
-    return false;
-  };
+  const OptionFailure fail(error);
   if (!(scale_px_per_m > 0)) return fail("scale_px_per_m must be > 0 (got " + std::to_string(scale_px_per_m) + ")");
   if (!(distance_m > 0)) return fail("distance_m must be > 0 (got " + std::to_string(distance_m) + ")");
   if (!(focal_px > 0)) return fail("focal_px must be > 0 (got " + std::to_string(focal_px) + ")");

@@ -1,4 +1,5 @@
 #include "core/eval/tracking_eval.h"
+#include "core/common/check_option.h"
 
 #include <chrono>
 #include <stdexcept>
@@ -9,10 +10,7 @@
 namespace hgpt {
 
 bool TrackingScenario::Check(std::string* error) const {
-  auto fail = [&](const std::string& m) {
-    if (error) *error = m;
-    return false;
-  };
+  const OptionFailure fail(error);
   if (test_motion == nullptr) return fail("test_motion must be set");
   if (num_frames <= 0) return fail("num_frames must be > 0 (got " + std::to_string(num_frames) + ")");
   if (first_frame < 0 || first_frame + num_frames > test_motion->NumFrames())
@@ -110,6 +108,73 @@ std::vector<TrackingRow> RunTrackingScenario(const HierarchicalModelSet& models,
     rows.push_back(row);
   }
   return rows;
+}
+
+std::vector<TrackingTableEntry> PaperTrackingTable(const TrackingTableInputs& in) {
+  std::vector<TrackingTableEntry> table;
+  TrackingScenario base;
+  base.test_motion = in.train_motion;
+  base.test_name = in.train_name;
+  base.num_frames = in.frames;
+  base.tracker = in.tracker;
+
+  TrackingScenario e2 = base;  // one known virtual view, clip from the training motion
+  e2.name = "E2 one view (train clip)";
+  e2.paper_reference = "Fig.5: hierarchical < GPDM";
+  e2.observations.view = {in.e2_theta_deg, 0.0};
+  e2.tracker.fixed_view = true;
+  e2.tracker.initial_view = e2.observations.view;
+  e2.trials = in.trials_e2;
+  table.push_back({in.e2_models, e2});
+
+  TrackingScenario e3 = base;
+  e3.name = "E3 theta=180 phi=0 (train)";
+  e3.paper_reference = "9.9 deg";
+  e3.observations.view = {180.0, 0.0};
+  e3.tracker.initial_view = e3.observations.view;
+  e3.trials = in.trials_e3;
+  table.push_back({in.models, e3});
+
+  TrackingScenario e4 = base;
+  e4.name = "E4 static camera, turning walker";
+  e4.paper_reference = "8.9 deg";
+  e4.observations.camera = SyntheticCameraKind::kStaticCamera;
+  e4.observations.view = {60.0, 10.0};
+  e4.observations.distance_m = 4.0;
+  e4.observations.focal_px = 800.0;
+  e4.observations.turn_rate_deg_per_s = 20.0;
+  e4.tracker.initial_view = e4.observations.view;
+  e4.tracker.focal_px = e4.observations.focal_px;
+  e4.trials = in.trials_other;
+  table.push_back({in.models, e4});
+
+  // Beyond the paper.
+  TrackingScenario s = e3;
+  s.name = "held-out trial " + in.held_trial_name + " theta=180";
+  s.paper_reference = "-";
+  s.test_motion = in.held_trial;
+  s.trials = in.trials_other;
+  table.push_back({in.models, s});
+  s.name = "held-out subject " + in.held_subject_name + " theta=180";
+  s.test_motion = in.held_subject;
+  table.push_back({in.models, s});
+  s = e3;
+  s.paper_reference = "-";
+  s.name = in.held_trial_name + ", 20% points dropped";
+  s.test_motion = in.held_trial;
+  s.trials = in.trials_other;
+  s.observations.drop_fraction = 0.2;
+  table.push_back({in.models, s});
+  s.name = in.held_trial_name + ", 2 px noise";
+  s.observations.drop_fraction = 0.0;
+  s.observations.noise_px = 2.0;
+  table.push_back({in.models, s});
+  s = e4;
+  s.name = "E4 on held-out trial " + in.held_trial_name;
+  s.paper_reference = "-";
+  s.test_motion = in.held_trial;
+  table.push_back({in.models, s});
+  return table;
 }
 
 }  // namespace hgpt

@@ -43,6 +43,36 @@ std::vector<TrackingRow> RunTrackingScenario(const HierarchicalModelSet& models,
                                              const std::vector<TrackerKind>& kinds,
                                              const ProgressCallback& progress = {});
 
+// What the table of the paper's tracking experiments is built from.
+struct TrackingTableInputs {
+  const HierarchicalModelSet* models = nullptr;     // the view-sphere set
+  const HierarchicalModelSet* e2_models = nullptr;  // one view model at (e2_theta_deg, 0) (paper 4.2)
+  const Motion* train_motion = nullptr;             // the training trial, at the tracking rate
+  std::string train_name;
+  const Motion* held_trial = nullptr;               // another trial of the training subject (35_02)
+  std::string held_trial_name = "35_02";
+  const Motion* held_subject = nullptr;             // a trial of another subject (07_01)
+  std::string held_subject_name = "07_01";
+  int frames = 60;                                  // frames per test clip
+  double e2_theta_deg = 90.0;
+  int trials_e2 = 5;
+  int trials_e3 = 10;
+  int trials_other = 5;                             // E4 and the rows beyond the paper
+  TrackerOptions tracker;                           // particles and noise levels of every row
+};
+
+// One row group of the table: a scenario and the model set it runs on.
+struct TrackingTableEntry {
+  const HierarchicalModelSet* models = nullptr;
+  TrackingScenario scenario;
+};
+
+// The rows of `hgptrack eval tracking` (docs/method.md 5): E2 (one known
+// view), E3 (theta = 180, phi = 0), E4 (static camera, turning walker), then
+// the held-out trial and subject, dropped points, pixel noise and E4 on the
+// held-out trial.
+std::vector<TrackingTableEntry> PaperTrackingTable(const TrackingTableInputs& in);
+
 // Estimates of one run (for tests and the CLI).
 struct TrackingRun {
   std::vector<PoseEstimate> estimates;

@@ -1,4 +1,5 @@
 #include "core/geometry/view_sphere.h"
+#include "core/common/check_option.h"
 
 #include <algorithm>
 #include <cmath>
@@ -62,10 +63,7 @@ double ViewDistanceDeg(const ViewAngles& a, const ViewAngles& b) {
 }
 
 bool ViewGridOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& m) {
-    if (error) *error = m;
-    return false;
-  };
+  const OptionFailure fail(error);
   if (!(theta_step_deg > 0.0) || theta_step_deg > 360.0)
     return fail("theta_step_deg must be in (0, 360] (got " + std::to_string(theta_step_deg) + ")");
   const double nt = 360.0 / theta_step_deg;

@@ -1,4 +1,5 @@
 #include "core/gp/gpdm.h"
+#include "core/common/check_option.h"
 
 #include <chrono>
 #include <cmath>
@@ -43,10 +44,7 @@ void TransitionIndex(const std::vector<int>& lengths, std::vector<int>* in,
 }  // namespace
 
 bool GpdmOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& msg) {
-    *error = msg;
-    return false;
-  };
+  const OptionFailure fail(error);
   if (latent_dim < 1) return fail("latent_dim must be >= 1 (got " + std::to_string(latent_dim) + ")");
   if (!(constant_column_tolerance >= 0.0)) {
     return fail("constant_column_tolerance must be >= 0 (got " +

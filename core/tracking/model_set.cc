@@ -1,4 +1,5 @@
 #include "core/tracking/model_set.h"
+#include "core/common/check_option.h"
 
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -25,10 +26,7 @@ ModelSetOptions::ModelSetOptions() {
 }
 
 bool ModelSetOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& m) {
-    if (error) *error = m;
-    return false;
-  };
+  const OptionFailure fail(error);
   if (!(fps > 0.0)) return fail("fps must be > 0 (got " + std::to_string(fps) + ")");
   if (max_threads < 0) return fail("max_threads must be >= 0 (got " + std::to_string(max_threads) + ")");
   if (checkpoint_views <= 0)

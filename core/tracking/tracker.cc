@@ -1,4 +1,5 @@
 #include "core/tracking/tracker.h"
+#include "core/common/check_option.h"
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -21,10 +22,7 @@ std::string TrackerKindName(TrackerKind kind) {
 }
 
 bool TrackerOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& m) {
-    if (error) *error = m;
-    return false;
-  };
+  const OptionFailure fail(error);
   if (num_particles <= 0) return fail("num_particles must be > 0 (got " + std::to_string(num_particles) + ")");
   if (!(latent_noise >= 0.0)) return fail("latent_noise must be >= 0 (got " + std::to_string(latent_noise) + ")");
   if (!(initial_latent_noise >= 0.0))
