@@ -11,6 +11,7 @@
 
 #include "core/common/error.h"
 #include "core/mocap/extremities.h"
+#include "vision/options_check.h"
 
 namespace hgpt::vision {
 namespace {
@@ -21,18 +22,8 @@ constexpr int kRightHand = static_cast<int>(Extremity::kRightHand);
 constexpr int kLeftFoot = static_cast<int>(Extremity::kLeftFoot);
 constexpr int kRightFoot = static_cast<int>(Extremity::kRightFoot);
 
-std::string Num(double v) {
-  std::string s = std::to_string(v);
-  s.erase(s.find_last_not_of('0') + 1);
-  if (!s.empty() && s.back() == '.') s.pop_back();
-  return s;
-}
-
-// Sets *error to "<name> must be <rule> (got <value>)" and returns false.
-bool Fail(std::string* error, const char* name, const char* rule, double value) {
-  *error = std::string(name) + " must be " + rule + " (got " + Num(value) + ")";
-  return false;
-}
+using internal::FormatNumber;
+constexpr auto Fail = internal::FailField;
 
 bool InUnit(double v) { return std::isfinite(v) && v > 0.0 && v < 1.0; }
 bool ValidRate(double v) { return v == -1.0 || (std::isfinite(v) && v >= 0.0 && v <= 1.0); }
@@ -227,7 +218,7 @@ void ExtremityDetector::LearnBackground(const cv::Mat& image, double learning_ra
   if (image.empty()) throw std::invalid_argument("ExtremityDetector::LearnBackground: empty image");
   if (!ValidRate(learning_rate))
     throw std::invalid_argument("ExtremityDetector::LearnBackground: learning_rate must be -1 or in [0, 1] (got " +
-                                Num(learning_rate) + ")");
+                                FormatNumber(learning_rate) + ")");
   const cv::Mat bgr = ToBgr8(image);
   EnsureModel(bgr);
   cv::Mat unused;

@@ -126,7 +126,7 @@ struct DetectorOptions {
   // assigned again by the geometric rule (>= 0).
   int max_track_gap_frames = 5;
 
-  // False (with the field and value in *error) when a field is out of range.
+  // False (with the field and value in *error unless error is null) when a field is out of range.
   bool Check(std::string* error) const;
 };
 

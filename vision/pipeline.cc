@@ -3,18 +3,16 @@
 #include <thread>
 
 #include "core/common/error.h"
+#include "vision/options_check.h"
 
 namespace hgpt::vision {
 
 bool PipelineOptions::Check(std::string* error) const {
-  if (queue_capacity <= 0) {
-    *error = "queue_capacity must be > 0 (got " + std::to_string(queue_capacity) + ")";
-    return false;
-  }
-  if (mode != PipelineMode::kOffline && mode != PipelineMode::kLive) {
-    *error = "mode must be kOffline or kLive (got " + std::to_string(static_cast<int>(mode)) + ")";
-    return false;
-  }
+  if (queue_capacity <= 0)
+    return internal::FailCheck(error, "queue_capacity must be > 0 (got " + std::to_string(queue_capacity) + ")");
+  if (mode != PipelineMode::kOffline && mode != PipelineMode::kLive)
+    return internal::FailCheck(error,
+                               "mode must be kOffline or kLive (got " + std::to_string(static_cast<int>(mode)) + ")");
   return true;
 }
 

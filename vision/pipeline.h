@@ -68,7 +68,7 @@ struct PipelineOptions {
   // kOffline for files, kLive for cameras.
   PipelineMode mode = PipelineMode::kOffline;
 
-  // False (with the reason in *error) when a field is out of range.
+  // False (with the reason in *error unless error is null) when a field is out of range.
   bool Check(std::string* error) const;
 };
 

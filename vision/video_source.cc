@@ -13,18 +13,14 @@
 #include <system_error>
 
 #include "core/common/error.h"
+#include "vision/options_check.h"
 
 namespace hgpt::vision {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string Num(double v) {
-  std::string s = std::to_string(v);
-  s.erase(s.find_last_not_of('0') + 1);
-  if (!s.empty() && s.back() == '.') s.pop_back();
-  return s;
-}
+using internal::FailCheck;
+using internal::FormatNumber;
 
 int64_t PeriodNs(double fps) { return static_cast<int64_t>(std::llround(1e9 / fps)); }
 
@@ -90,22 +86,15 @@ FrameStatus FrameSource::Count(FrameStatus status) {
 // ---------------------------------------------------------------------------
 
 bool VideoFileSourceOptions::Check(std::string* error) const {
-  if (!(timestamp_gap_frames == 0.0 || timestamp_gap_frames > 1.0) || !std::isfinite(timestamp_gap_frames)) {
-    *error = "timestamp_gap_frames must be 0 (off) or > 1 (got " + Num(timestamp_gap_frames) + ")";
-    return false;
-  }
-  if (!(max_gap_frames > timestamp_gap_frames) || !std::isfinite(max_gap_frames)) {
-    *error = "max_gap_frames must be > timestamp_gap_frames (got " + Num(max_gap_frames) + ")";
-    return false;
-  }
-  if (!(default_fps > 0.0) || !std::isfinite(default_fps)) {
-    *error = "default_fps must be > 0 (got " + Num(default_fps) + ")";
-    return false;
-  }
-  if (max_read_retries < 0) {
-    *error = "max_read_retries must be >= 0 (got " + std::to_string(max_read_retries) + ")";
-    return false;
-  }
+  if (!(timestamp_gap_frames == 0.0 || timestamp_gap_frames > 1.0) || !std::isfinite(timestamp_gap_frames))
+    return FailCheck(error, "timestamp_gap_frames must be 0 (off) or > 1 (got " + FormatNumber(timestamp_gap_frames) +
+                                ")");
+  if (!(max_gap_frames > timestamp_gap_frames) || !std::isfinite(max_gap_frames))
+    return FailCheck(error, "max_gap_frames must be > timestamp_gap_frames (got " + FormatNumber(max_gap_frames) + ")");
+  if (!(default_fps > 0.0) || !std::isfinite(default_fps))
+    return FailCheck(error, "default_fps must be > 0 (got " + FormatNumber(default_fps) + ")");
+  if (max_read_retries < 0)
+    return FailCheck(error, "max_read_retries must be >= 0 (got " + std::to_string(max_read_retries) + ")");
   return true;
 }
 
@@ -246,18 +235,13 @@ FrameStatus VideoFileSource::Read(VideoFrame* frame) {
 // ---------------------------------------------------------------------------
 
 bool CameraSourceOptions::Check(std::string* error) const {
-  if (width < 0 || height < 0) {
-    *error = "width and height must be >= 0 (got " + std::to_string(width) + "x" + std::to_string(height) + ")";
-    return false;
-  }
-  if (!(fps >= 0.0) || !std::isfinite(fps)) {
-    *error = "fps must be >= 0 (got " + Num(fps) + ")";
-    return false;
-  }
-  if (max_consecutive_failures <= 0) {
-    *error = "max_consecutive_failures must be > 0 (got " + std::to_string(max_consecutive_failures) + ")";
-    return false;
-  }
+  if (width < 0 || height < 0)
+    return FailCheck(error, "width and height must be >= 0 (got " + std::to_string(width) + "x" +
+                                std::to_string(height) + ")");
+  if (!(fps >= 0.0) || !std::isfinite(fps)) return FailCheck(error, "fps must be >= 0 (got " + FormatNumber(fps) + ")");
+  if (max_consecutive_failures <= 0)
+    return FailCheck(error, "max_consecutive_failures must be > 0 (got " + std::to_string(max_consecutive_failures) +
+                                ")");
   return true;
 }
 
@@ -321,10 +305,7 @@ FrameStatus CameraSource::Read(VideoFrame* frame) {
 // ---------------------------------------------------------------------------
 
 bool ImageFolderSourceOptions::Check(std::string* error) const {
-  if (!(fps > 0.0) || !std::isfinite(fps)) {
-    *error = "fps must be > 0 (got " + Num(fps) + ")";
-    return false;
-  }
+  if (!(fps > 0.0) || !std::isfinite(fps)) return FailCheck(error, "fps must be > 0 (got " + FormatNumber(fps) + ")");
   return true;
 }
 

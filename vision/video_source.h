@@ -96,6 +96,7 @@ struct VideoFileSourceOptions {
   // and goes on with the next one.
   int max_read_retries = 8;
 
+  // False (with the field and value in *error unless error is null) when a field is out of range.
   bool Check(std::string* error) const;
 };
 
@@ -140,6 +141,7 @@ struct CameraSourceOptions {
   // Consecutive failed reads after which the camera counts as gone (> 0).
   int max_consecutive_failures = 30;
 
+  // False (with the field and value in *error unless error is null) when a field is out of range.
   bool Check(std::string* error) const;
 };
 
@@ -170,6 +172,7 @@ struct ImageFolderSourceOptions {
   // Frame rate the images were taken at; time_ns = frame_index * 1e9 / fps (> 0).
   double fps = 30.0;
 
+  // False (with the field and value in *error unless error is null) when a field is out of range.
   bool Check(std::string* error) const;
 };
 

@@ -3,6 +3,7 @@ target_sources(vision_test PRIVATE
   detector_real_video_test.cc
   detector_test.cc
   io/points_io_test.cc
+  options_check_test.cc
   pipeline_test.cc
   video_source_test.cc
 )

@@ -1,0 +1,55 @@
+#include "vision/options_check.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "vision/detector.h"
+#include "vision/pipeline.h"
+#include "vision/video_source.h"
+
+namespace hgpt::vision {
+namespace {
+
+// Check(nullptr) gives the verdict without writing through the pointer, for
+// valid and for bad options; with a pointer the message names the field.
+template <typename Options>
+void ExpectNullErrorIsAllowed(const Options& bad, const std::string& field) {
+  SCOPED_TRACE(field);
+  EXPECT_TRUE(Options{}.Check(nullptr));
+  EXPECT_FALSE(bad.Check(nullptr));
+  std::string error;
+  EXPECT_FALSE(bad.Check(&error));
+  EXPECT_NE(error.find(field), std::string::npos) << error;
+}
+
+TEST(OptionsCheck, EveryCheckOfVisionAcceptsANullErrorPointer) {
+  VideoFileSourceOptions video;
+  video.default_fps = 0.0;
+  ExpectNullErrorIsAllowed(video, "default_fps");
+  CameraSourceOptions camera;
+  camera.max_consecutive_failures = 0;
+  ExpectNullErrorIsAllowed(camera, "max_consecutive_failures");
+  ImageFolderSourceOptions folder;
+  folder.fps = -1.0;
+  ExpectNullErrorIsAllowed(folder, "fps");
+  PipelineOptions pipeline;
+  pipeline.queue_capacity = 0;
+  ExpectNullErrorIsAllowed(pipeline, "queue_capacity");
+  DetectorOptions detector;
+  detector.max_jump = 0.0;
+  ExpectNullErrorIsAllowed(detector, "max_jump");
+}
+
+TEST(OptionsCheck, NumbersAreShortAndMessagesNameTheField) {
+  EXPECT_EQ(internal::FormatNumber(3.0), "3");
+  EXPECT_EQ(internal::FormatNumber(0.0002), "0.0002");
+  EXPECT_EQ(internal::FormatNumber(-1.5), "-1.5");
+  std::string error;
+  EXPECT_FALSE(internal::FailField(&error, "history", "> 0", 0));
+  EXPECT_EQ(error, "history must be > 0 (got 0)");
+  EXPECT_FALSE(internal::FailField(nullptr, "history", "> 0", 0));
+}
+
+}  // namespace
+}  // namespace hgpt::vision
