@@ -16,7 +16,7 @@
 #include <string>
 
 #include "core/tracking/tracker.h"
-#include "vision/detector.h"
+#include "vision/silhouette_detector.h"
 
 namespace hgpt::app {
 

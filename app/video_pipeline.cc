@@ -30,11 +30,11 @@ struct TrackedFrame {
 };
 
 struct DetectStage {
-  vision::ExtremityDetector detector;
+  std::unique_ptr<vision::Detector> detector;
   StageTiming* timing;
   vision::Detection Process(vision::VideoFrame frame) {
     const auto t0 = Clock::now();
-    vision::Detection d = detector.Process(std::move(frame));
+    vision::Detection d = detector->Process(std::move(frame));
     timing->total_ms += MsSince(t0);
     ++timing->frames;
     return d;
@@ -196,7 +196,7 @@ void RunVideoTrackingInto(vision::FrameSource& source, const HierarchicalModelSe
   result.stages = {{"detect"}, {"track"}, {"overlay"}, {"write"}};
   const vision::FrameSourceInfo info = source.Info();
   const double fps = info.fps > 0 ? info.fps : models.fps;
-  DetectStage detect{vision::ExtremityDetector(options.detector), &result.stages[0]};
+  DetectStage detect{vision::MakeSilhouetteDetector(options.detector), &result.stages[0]};
   TrackStage track{MakeTracker(options.kind, models, options.tracker), &result.stages[1]};
   OverlayStage overlay{models, !options.overlay_mp4.empty() || !options.snapshot_png.empty(), &result.stages[2], TopologyFromSkeleton(models.skeleton),
                        nullptr};

@@ -11,7 +11,7 @@
 #include "app/track_output.h"
 #include "core/common/progress.h"
 #include "core/tracking/tracker.h"
-#include "vision/detector.h"
+#include "vision/silhouette_detector.h"
 #include "vision/pipeline.h"
 #include "vision/video_source.h"
 

@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "vision/bounded_queue.h"
-#include "vision/detector.h"
+#include "vision/silhouette_detector.h"
 
 // ===========================================================================
 // vision: detector and pipeline hand-off (branch vision)
@@ -54,7 +54,7 @@ void BM_DetectorFrame640x480(benchmark::State& state) {
   hgpt::vision::DetectorOptions options;
   options.background_method =
       state.range(0) == 0 ? hgpt::vision::BackgroundMethod::kMog2 : hgpt::vision::BackgroundMethod::kKnn;
-  hgpt::vision::ExtremityDetector detector(options);
+  hgpt::vision::SilhouetteDetector detector(options);
   for (int i = 0; i < options.warmup_frames; ++i) detector.LearnBackground(background);
   size_t i = 0;
   int found = 0;
@@ -75,7 +75,7 @@ void BM_DetectInMask640x480(benchmark::State& state) {
   cv::Mat frame = SceneFrame(black, 320, 0.5, rng), mask;
   cv::cvtColor(frame, mask, cv::COLOR_BGR2GRAY);
   cv::threshold(mask, mask, 20, 255, cv::THRESH_BINARY);
-  hgpt::vision::ExtremityDetector detector;
+  hgpt::vision::SilhouetteDetector detector;
   for (auto _ : state) {
     const hgpt::vision::Detection d = detector.DetectInMask(mask);
     benchmark::DoNotOptimize(d.observation.points_px[0]);

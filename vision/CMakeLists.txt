@@ -7,5 +7,6 @@ target_sources(hgpt_vision PRIVATE
   io/points_io.cc
   overlay.cc
   pipeline.cc
+  silhouette_detector.cc
   video_source.cc
 )

@@ -11,6 +11,7 @@
 #include "render/body_renderer.h"
 #include "render/overlay.h"
 #include "vision/overlay.h"
+#include "vision/silhouette_detector.h"
 
 namespace hgpt::app {
 namespace {
@@ -253,7 +254,7 @@ void GuiWorker::Run() {
   uint64_t current_frame = 0;
   std::string detector_key;
   std::unique_ptr<vision::FrameSource> source;
-  std::unique_ptr<vision::ExtremityDetector> detector;
+  std::unique_ptr<vision::Detector> detector;
   std::unique_ptr<Tracker> tracker;
   Clock::time_point deadline = Clock::now();
   double fps = 30.0;
@@ -303,17 +304,16 @@ void GuiWorker::Run() {
         state_.frame_count = info.frame_count;
         state_.fps = fps;
       }
-      detector = std::make_unique<vision::ExtremityDetector>(c.settings.detector);
+      detector = vision::MakeSilhouetteDetector(c.settings.detector);
       const cv::Mat empty = clip_->EmptyScene();
       if (!empty.empty())
-        for (int i = 0; i < c.settings.detector.warmup_frames; ++i) detector->LearnBackground(empty);
+        for (int i = 0; i < c.settings.detector.warmup_frames; ++i) detector->LearnEmptyScene(empty);
       tracker->Reset();
       // Skip to the frame; the detector warms up on the first frames it passes.
       vision::VideoFrame skipped;
       for (int64_t k = 0; k < restart_at; ++k) {
         if (source->Read(&skipped) == vision::FrameStatus::kEndOfStream) break;
-        if (!detector->IsWarmedUp() && skipped.status == vision::FrameStatus::kOk)
-          detector->Detect(skipped.image, skipped.frame_index, skipped.time_ns);
+        if (!detector->IsWarmedUp()) detector->Process(skipped);
       }
       applied_seek = c.seek_generation;
       since_start = 0;

@@ -1,4 +1,4 @@
-// The extremity detector (vision/detector.h) on frames of the off-screen
+// The silhouette detector (vision/silhouette_detector.h) on frames of the off-screen
 // renderer (render/, through app/render_trial.h): an unseen CMU walk (35_02)
 // seen by a static camera from eleven views (eight azimuths at 10 degrees of
 // elevation, two at 35, one on a checker background), after the
@@ -16,7 +16,7 @@
 #include "core/mocap/asf_amc.h"
 #include "core/mocap/features.h"
 #include "tests/test_data.h"
-#include "vision/detector.h"
+#include "vision/silhouette_detector.h"
 
 namespace hgpt::app {
 namespace {
@@ -57,7 +57,7 @@ ViewScore DetectAtView(const ViewAngles& view, BackgroundKind background) {
 
   vision::DetectorOptions detector_options;
   detector_options.warmup_frames = kWarmup;
-  vision::ExtremityDetector detector(detector_options);
+  vision::SilhouetteDetector detector(detector_options);
   const cv::Mat empty = renderer.Render(BodyDrawList{}, truth.frames.front().camera);
   for (int i = 0; i < kWarmup; ++i) {
     const vision::Detection d = detector.Detect(empty, i);
@@ -114,7 +114,7 @@ TEST(DetectorOnRenderedFrames, EmptySceneReportsNoPerson) {
   const cv::Mat empty = renderer.Render(BodyDrawList{}, truth.frames.front().camera);
   vision::DetectorOptions detector_options;
   detector_options.warmup_frames = kWarmup;
-  vision::ExtremityDetector detector(detector_options);
+  vision::SilhouetteDetector detector(detector_options);
   for (int i = 0; i < kWarmup + 10; ++i) {
     const vision::Detection d = detector.Detect(empty, i);
     if (i < kWarmup) continue;

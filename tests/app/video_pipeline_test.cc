@@ -186,7 +186,7 @@ TEST(VideoPipeline, EveryFrameOnceInOrderAndEqualToTheSingleThreadedRun) {
   // The reference: the same file, detector and tracker, one frame at a time
   // on this thread, the filter on one thread.
   vision::VideoFileSource again(scene.mp4);
-  vision::ExtremityDetector detector(o.detector);
+  vision::SilhouetteDetector detector(o.detector);
   TrackerOptions one_thread = o.tracker;
   one_thread.max_threads = 1;
   std::unique_ptr<Tracker> tracker = MakeTracker(o.kind, scene.models, one_thread);

@@ -1,9 +1,10 @@
 target_sources(vision_test PRIVATE
   bounded_queue_test.cc
-  detector_real_video_test.cc
   detector_test.cc
   io/points_io_test.cc
   options_check_test.cc
   pipeline_test.cc
+  silhouette_detector_real_video_test.cc
+  silhouette_detector_test.cc
   video_source_test.cc
 )

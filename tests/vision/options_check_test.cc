@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include "vision/detector.h"
 #include "vision/pipeline.h"
+#include "vision/silhouette_detector.h"
 #include "vision/video_source.h"
 
 namespace hgpt::vision {

@@ -13,7 +13,7 @@
 #include "core/common/error.h"
 #include "tests/test_data.h"
 #include "tests/vision/synthetic_figure.h"
-#include "vision/detector.h"
+#include "vision/silhouette_detector.h"
 #include "vision/video_source.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -352,7 +352,7 @@ TEST(Pipeline, FrameSourceAndDetectorAreStages) {
   ImageFolderSource source(dir.string());
   DetectorOptions options = testing::StickFigureOptions();
   options.warmup_frames = 5;
-  ExtremityDetector detector(options);
+  SilhouetteDetector detector(options);
   struct Statuses {
     std::vector<std::pair<uint64_t, DetectionStatus>> seen;
     void Process(Detection d) { seen.emplace_back(d.observation.frame_index, d.report.status); }

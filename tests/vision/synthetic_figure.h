@@ -5,7 +5,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "vision/detector.h"
+#include "vision/silhouette_detector.h"
 
 #include <cmath>
 

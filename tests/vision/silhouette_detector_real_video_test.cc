@@ -11,7 +11,7 @@
 
 #include "core/mocap/extremities.h"
 #include "tests/test_data.h"
-#include "vision/detector.h"
+#include "vision/silhouette_detector.h"
 #include "vision/overlay.h"
 #include "vision/video_source.h"
 
@@ -22,7 +22,7 @@ TEST(DetectorOnRealVideo, FindsThePeopleOfTheIntelClip) {
   VideoFileSource source(testing::DataPath("video/intel_one_by_one_person_detection.mp4"));
   DetectorOptions options;
   options.warmup_frames = 0;  // learned explicitly below
-  ExtremityDetector detector(options);
+  SilhouetteDetector detector(options);
   const auto out_dir = testing::TempDir("overlays");
 
   // Frames (10 fps) to save as PNGs, and the people's standing times (README.md).

@@ -1,0 +1,208 @@
+#pragma once
+// The silhouette detector of method.md 6: background subtraction (MOG2 or
+// KNN) -> cleaned silhouette -> largest person blob -> star skeleton
+// (Fujiyoshi & Lipton 1998: local maxima of the contour's distance from the
+// centroid) -> head, hands and feet labelled with a confidence, and the
+// pelvis from the silhouette; labels kept stable across frames by matching
+// each point to its prediction from the previous frames.
+//
+// Left/right: a silhouette cannot tell them apart. With no history, left_*
+// is the point with the smaller image x (the body seen from behind); later
+// frames keep each label on the point nearest its prediction. The tracker's
+// likelihood is swap invariant, so a consistent labelling is what matters.
+
+#include <opencv2/core.hpp>
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vision/detector.h"
+
+namespace cv {
+class BackgroundSubtractor;
+}
+
+namespace hgpt::vision {
+
+enum class BackgroundMethod { kMog2, kKnn };
+
+struct DetectorOptions {
+  // --- Background subtraction ---
+  // cv::BackgroundSubtractorMOG2 or cv::BackgroundSubtractorKNN.
+  BackgroundMethod background_method = BackgroundMethod::kMog2;
+  // Frames of history of the background model (> 0).
+  int history = 500;
+  // MOG2: squared Mahalanobis distance for a pixel to match the model (> 0).
+  double mog2_var_threshold = 16.0;
+  // KNN: squared distance for a pixel to match a sample (> 0).
+  double knn_dist2_threshold = 400.0;
+  // Mark shadows (grey in the raw mask) so that they are dropped.
+  bool detect_shadows = true;
+  // The first frames given to Detect() only train the background and report
+  // kWarmingUp (>= 0). Point the camera at the empty scene for them.
+  int warmup_frames = 30;
+  // Learning rate during the warm-up: -1 automatic (1 / frames so far), else in [0, 1].
+  double warmup_learning_rate = -1.0;
+  // Learning rate after the warm-up: -1 automatic (1 / history), else in [0, 1].
+  // Small, so that a person standing still for a minute is not absorbed into
+  // the background (MOG2 absorbs a static object after about
+  // 0.1 / learning_rate frames).
+  double learning_rate = 0.0002;
+  // Undo a global change of brightness (camera auto-exposure and white
+  // balance react to a dark-clothed person filling the view) before
+  // subtraction: each channel of the frame goes through the brightness
+  // transfer function that maps it onto the background image (medians per
+  // intensity bin over a sparse grid of pixels).
+  bool compensate_exposure = true;
+
+  // --- Silhouette ---
+  // Raw-mask values of at least this are foreground (MOG2/KNN write 255 for
+  // foreground and 127 for shadow), in [1, 255].
+  int foreground_threshold = 200;
+  // Side of the square opening kernel that removes specks, in pixels (0 = off).
+  int open_kernel_px = 3;
+  // Side of the square closing kernel that joins fragments of one body (0 = off).
+  int close_kernel_px = 9;
+  // Fill holes inside blobs (a person in clothes of the background's colour).
+  bool fill_holes = true;
+  // Blobs smaller than this many pixels are noise (> 0).
+  double min_blob_area_px = 400.0;
+  // The status is kSeveralBlobs when the second largest blob has at least this
+  // fraction of the largest one's area (another person, or a body cut in
+  // two); smaller blobs are counted in num_blobs but are clutter. In (0, 1].
+  double several_blobs_min_fraction = 0.2;
+
+  // --- Star skeleton ---
+  // Contour points resampled by arc length before the distance signal (>= 32).
+  int contour_samples = 256;
+  // Width of the circular moving average on the distance signal, in samples
+  // (odd, >= 1, <= contour_samples / 8).
+  int smoothing_window = 7;
+  // A local maximum is a candidate when it rises this far above the
+  // surrounding minima (topographic prominence), as a fraction of the blob
+  // height, in (0, 1).
+  double min_peak_prominence = 0.02;
+  // A candidate this prominent (fraction of the blob height) gets confidence 1,
+  // less prominent ones proportionally less (> 0).
+  double full_confidence_prominence = 0.12;
+
+  // --- Labelling (fractions of the blob height, measured from the centroid) ---
+  // The head is the candidate above the centroid by at least this much ...
+  double head_min_above_centroid = 0.15;
+  // ... and within this horizontal distance of the body axis, nearest the
+  // upward vertical.
+  double head_max_axis_offset = 0.25;
+  // ... and within this distance of the blob top (a lower candidate is a
+  // shoulder or a table edge: the head is then not visible), in (0, 1).
+  double head_max_below_top = 0.25;
+  // Feet are the (up to two) lowest candidates at least this far below the centroid.
+  double feet_min_below_centroid = 0.2;
+  // Hands are the (up to two) most prominent remaining candidates at least
+  // this far from the centroid.
+  double hand_min_distance = 0.15;
+  // ... and at least this far from the head point when the head was found
+  // (a shoulder corner beside the head is a contour maximum too, and in front
+  // and back views, where a hand hangs inside the silhouette, it used to win),
+  // in [0, 1); 0 turns the rule off.
+  double hand_min_distance_from_head = 0.25;
+  // Pelvis height: this fraction of the way from the head top (or the blob
+  // top when the head is not found) down to the blob bottom, in (0, 1); its x
+  // is the middle of the silhouette's run of pixels on that row nearest the
+  // centroid. (On rendered CMU subjects the root sits at 0.41-0.42 of the
+  // head-top-to-sole height, measured against the renderer's truth.)
+  double pelvis_height_fraction = 0.42;
+
+  // --- Temporal association ---
+  // A point farther than this (fraction of the blob height, relative to the
+  // body centroid) from its prediction is not the same point: it is marked not
+  // visible (> 0).
+  double max_jump = 0.3;
+  // A label unseen for more than this many frames forgets its history and is
+  // assigned again by the geometric rule (>= 0).
+  int max_track_gap_frames = 5;
+
+  // False (with the field and value in *error unless error is null) when a field is out of range.
+  bool Check(std::string* error) const;
+};
+
+// Star skeleton of a closed contour: resamples it, smooths the distance from
+// `center` and returns the local maxima with prominence >= min_prominence_px
+// (Fujiyoshi & Lipton 1998), in contour order.
+std::vector<StarPeak> StarSkeletonPeaks(const std::vector<cv::Point>& contour, const cv::Point2d& center,
+                                        int num_samples, int smoothing_window, double min_prominence_px);
+
+class SilhouetteDetector : public Detector {
+ public:
+  // Throws OptionsError when options.Check() fails.
+  explicit SilhouetteDetector(const DetectorOptions& options = {});
+  ~SilhouetteDetector() override;
+  SilhouetteDetector(SilhouetteDetector&&) noexcept;
+  SilhouetteDetector& operator=(SilhouetteDetector&&) noexcept;
+
+  // Background subtraction on one frame, then as DetectInMask. Any depth and
+  // 1, 3 or 4 channels are accepted (see ToBgr8); throws std::invalid_argument
+  // for an empty image. A frame of another size than the previous ones
+  // restarts the background model (and its warm-up).
+  Detection Detect(const cv::Mat& image, uint64_t frame_index = 0, int64_t time_ns = 0);
+
+  // Pipeline stage: Detect() on a decoded frame; a frame that failed to
+  // decode gives kDecodeFailure with no visible point.
+  Detection Process(VideoFrame frame) override;
+
+  // Skips background subtraction: `mask` is a foreground mask (non-zero =
+  // person, any depth, 1-4 channels), e.g. from a renderer with a known
+  // background. Throws std::invalid_argument for an empty mask.
+  Detection DetectInMask(const cv::Mat& mask, uint64_t frame_index = 0, int64_t time_ns = 0);
+
+  // Trains the background on a frame known to show the empty scene
+  // (learning_rate -1: automatic). Counts towards the warm-up.
+  void LearnBackground(const cv::Mat& image, double learning_rate = -1.0);
+
+  // LearnBackground(image) at the automatic learning rate.
+  void LearnEmptyScene(const cv::Mat& image) override;
+
+  // Forgets the background model, the warm-up count and the label history.
+  void Reset() override;
+
+  // True once warmup_frames frames have trained the background.
+  bool IsWarmedUp() const override;
+
+  // "silhouette".
+  std::string Name() const override;
+
+  // The options the detector was made with.
+
+  const DetectorOptions& options() const { return options_; }
+
+ private:
+  struct Track {
+    bool active = false;
+    cv::Point2d offset;    // position relative to the centroid, in blob heights
+    cv::Point2d velocity;  // per frame, in blob heights
+    int frames_unseen = 0;
+  };
+
+  void EnsureModel(const cv::Mat& bgr);
+  cv::Mat CompensateExposure(const cv::Mat& bgr);
+  Detection FromMask(const cv::Mat& raw_mask, uint64_t frame_index, int64_t time_ns);
+  void LabelPoints(const DetectorReport& report, FrameObservation* observation);
+  void AgeTracks();
+
+  DetectorOptions options_;
+  cv::Ptr<cv::BackgroundSubtractor> model_;
+  cv::Size model_size_;
+  int frames_learned_ = 0;
+  cv::Mat exposure_reference_;  // background image the exposure is matched to
+  int frames_since_reference_ = 0;
+  std::array<Track, kNumExtremities> tracks_{};
+};
+
+// A SilhouetteDetector behind the interface (the pipeline's and the GUI's
+// form). Throws OptionsError when options.Check() fails.
+std::unique_ptr<Detector> MakeSilhouetteDetector(const DetectorOptions& options = {});
+
+}  // namespace hgpt::vision
