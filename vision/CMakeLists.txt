@@ -8,5 +8,6 @@ target_sources(hgpt_vision PRIVATE
   overlay.cc
   pipeline.cc
   silhouette_detector.cc
+  star_skeleton.cc
   video_source.cc
 )

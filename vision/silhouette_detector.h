@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "vision/detector.h"
+#include "vision/star_skeleton.h"
 
 namespace cv {
 class BackgroundSubtractor;
@@ -30,7 +31,7 @@ namespace hgpt::vision {
 
 enum class BackgroundMethod { kMog2, kKnn };
 
-struct DetectorOptions {
+struct DetectorOptions : StarSkeletonOptions {
   // --- Background subtraction ---
   // cv::BackgroundSubtractorMOG2 or cv::BackgroundSubtractorKNN.
   BackgroundMethod background_method = BackgroundMethod::kMog2;
@@ -76,16 +77,7 @@ struct DetectorOptions {
   // two); smaller blobs are counted in num_blobs but are clutter. In (0, 1].
   double several_blobs_min_fraction = 0.2;
 
-  // --- Star skeleton ---
-  // Contour points resampled by arc length before the distance signal (>= 32).
-  int contour_samples = 256;
-  // Width of the circular moving average on the distance signal, in samples
-  // (odd, >= 1, <= contour_samples / 8).
-  int smoothing_window = 7;
-  // A local maximum is a candidate when it rises this far above the
-  // surrounding minima (topographic prominence), as a fraction of the blob
-  // height, in (0, 1).
-  double min_peak_prominence = 0.02;
+  // --- Star skeleton: contour_samples, smoothing_window, min_peak_prominence (StarSkeletonOptions) ---
   // A candidate this prominent (fraction of the blob height) gets confidence 1,
   // less prominent ones proportionally less (> 0).
   double full_confidence_prominence = 0.12;
@@ -128,12 +120,6 @@ struct DetectorOptions {
   // False (with the field and value in *error unless error is null) when a field is out of range.
   bool Check(std::string* error) const;
 };
-
-// Star skeleton of a closed contour: resamples it, smooths the distance from
-// `center` and returns the local maxima with prominence >= min_prominence_px
-// (Fujiyoshi & Lipton 1998), in contour order.
-std::vector<StarPeak> StarSkeletonPeaks(const std::vector<cv::Point>& contour, const cv::Point2d& center,
-                                        int num_samples, int smoothing_window, double min_prominence_px);
 
 class SilhouetteDetector : public Detector {
  public:

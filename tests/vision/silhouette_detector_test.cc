@@ -127,29 +127,6 @@ TEST(StarSkeleton, ArmsAlongTheBodyAreNotGuessed) {
   }
 }
 
-TEST(StarSkeleton, PeaksOfACircleAndAStar) {
-  // A circle has no prominent maximum; a five-pointed star has five.
-  std::vector<cv::Point> circle, star;
-  for (int i = 0; i < 360; ++i) {
-    const double a = i * CV_PI / 180.0;
-    circle.emplace_back(cvRound(200 + 100 * std::cos(a)), cvRound(200 + 100 * std::sin(a)));
-  }
-  for (int i = 0; i < 10; ++i) {
-    const double a = i * CV_PI / 5.0 - CV_PI / 2;
-    const double r = i % 2 == 0 ? 150 : 60;
-    star.emplace_back(cvRound(200 + r * std::cos(a)), cvRound(200 + r * std::sin(a)));
-  }
-  EXPECT_TRUE(StarSkeletonPeaks(circle, {200, 200}, 256, 7, 10.0).empty());
-  const auto peaks = StarSkeletonPeaks(star, {200, 200}, 256, 7, 10.0);
-  ASSERT_EQ(peaks.size(), 5u);
-  for (const StarPeak& p : peaks) {
-    EXPECT_NEAR(p.distance_px, 150.0, 3.0);
-    EXPECT_GT(p.prominence_px, 60.0);
-  }
-  EXPECT_TRUE(StarSkeletonPeaks({}, {0, 0}, 256, 7, 1.0).empty());
-  EXPECT_TRUE(StarSkeletonPeaks({{1, 1}, {1, 1}, {1, 1}}, {1, 1}, 256, 7, 1.0).empty());
-}
-
 TEST(Detector, NoPersonInAnEmptyOrTinyMask) {
   SilhouetteDetector detector(testing::StickFigureOptions());
   for (const cv::Size size : {kSize, cv::Size(1, 1), cv::Size(3, 2)}) {
