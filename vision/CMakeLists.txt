@@ -7,6 +7,7 @@ target_sources(hgpt_vision PRIVATE
   io/points_io.cc
   overlay.cc
   pipeline.cc
+  segmentation.cc
   silhouette_detector.cc
   star_skeleton.cc
   video_source.cc

@@ -21,62 +21,13 @@
 #include <vector>
 
 #include "vision/detector.h"
+#include "vision/segmentation.h"
 #include "vision/star_skeleton.h"
-
-namespace cv {
-class BackgroundSubtractor;
-}
 
 namespace hgpt::vision {
 
-enum class BackgroundMethod { kMog2, kKnn };
-
-struct DetectorOptions : StarSkeletonOptions {
-  // --- Background subtraction ---
-  // cv::BackgroundSubtractorMOG2 or cv::BackgroundSubtractorKNN.
-  BackgroundMethod background_method = BackgroundMethod::kMog2;
-  // Frames of history of the background model (> 0).
-  int history = 500;
-  // MOG2: squared Mahalanobis distance for a pixel to match the model (> 0).
-  double mog2_var_threshold = 16.0;
-  // KNN: squared distance for a pixel to match a sample (> 0).
-  double knn_dist2_threshold = 400.0;
-  // Mark shadows (grey in the raw mask) so that they are dropped.
-  bool detect_shadows = true;
-  // The first frames given to Detect() only train the background and report
-  // kWarmingUp (>= 0). Point the camera at the empty scene for them.
-  int warmup_frames = 30;
-  // Learning rate during the warm-up: -1 automatic (1 / frames so far), else in [0, 1].
-  double warmup_learning_rate = -1.0;
-  // Learning rate after the warm-up: -1 automatic (1 / history), else in [0, 1].
-  // Small, so that a person standing still for a minute is not absorbed into
-  // the background (MOG2 absorbs a static object after about
-  // 0.1 / learning_rate frames).
-  double learning_rate = 0.0002;
-  // Undo a global change of brightness (camera auto-exposure and white
-  // balance react to a dark-clothed person filling the view) before
-  // subtraction: each channel of the frame goes through the brightness
-  // transfer function that maps it onto the background image (medians per
-  // intensity bin over a sparse grid of pixels).
-  bool compensate_exposure = true;
-
-  // --- Silhouette ---
-  // Raw-mask values of at least this are foreground (MOG2/KNN write 255 for
-  // foreground and 127 for shadow), in [1, 255].
-  int foreground_threshold = 200;
-  // Side of the square opening kernel that removes specks, in pixels (0 = off).
-  int open_kernel_px = 3;
-  // Side of the square closing kernel that joins fragments of one body (0 = off).
-  int close_kernel_px = 9;
-  // Fill holes inside blobs (a person in clothes of the background's colour).
-  bool fill_holes = true;
-  // Blobs smaller than this many pixels are noise (> 0).
-  double min_blob_area_px = 400.0;
-  // The status is kSeveralBlobs when the second largest blob has at least this
-  // fraction of the largest one's area (another person, or a body cut in
-  // two); smaller blobs are counted in num_blobs but are clutter. In (0, 1].
-  double several_blobs_min_fraction = 0.2;
-
+struct DetectorOptions : SegmentationOptions, StarSkeletonOptions {
+  // --- Background subtraction and silhouette: SegmentationOptions ---
   // --- Star skeleton: contour_samples, smoothing_window, min_peak_prominence (StarSkeletonOptions) ---
   // A candidate this prominent (fraction of the blob height) gets confidence 1,
   // less prominent ones proportionally less (> 0).
@@ -172,18 +123,12 @@ class SilhouetteDetector : public Detector {
     int frames_unseen = 0;
   };
 
-  void EnsureModel(const cv::Mat& bgr);
-  cv::Mat CompensateExposure(const cv::Mat& bgr);
   Detection FromMask(const cv::Mat& raw_mask, uint64_t frame_index, int64_t time_ns);
   void LabelPoints(const DetectorReport& report, FrameObservation* observation);
   void AgeTracks();
 
   DetectorOptions options_;
-  cv::Ptr<cv::BackgroundSubtractor> model_;
-  cv::Size model_size_;
-  int frames_learned_ = 0;
-  cv::Mat exposure_reference_;  // background image the exposure is matched to
-  int frames_since_reference_ = 0;
+  BackgroundModel background_;
   std::array<Track, kNumExtremities> tracks_{};
 };
 

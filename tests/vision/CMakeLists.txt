@@ -4,6 +4,7 @@ target_sources(vision_test PRIVATE
   io/points_io_test.cc
   options_check_test.cc
   pipeline_test.cc
+  segmentation_test.cc
   silhouette_detector_real_video_test.cc
   silhouette_detector_test.cc
   star_skeleton_test.cc

@@ -1,0 +1,260 @@
+#include "vision/segmentation.h"
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/background_segm.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "core/common/error.h"
+#include "vision/options_check.h"
+
+namespace hgpt::vision {
+namespace {
+
+bool ValidRate(double v) { return v == -1.0 || (std::isfinite(v) && v >= 0.0 && v <= 1.0); }
+
+}  // namespace
+
+bool SegmentationOptions::Check(std::string* error) const {
+  constexpr auto Fail = internal::FailField;
+  if (background_method != BackgroundMethod::kMog2 && background_method != BackgroundMethod::kKnn)
+    return Fail(error, "background_method", "kMog2 or kKnn", static_cast<int>(background_method));
+  if (history <= 0) return Fail(error, "history", "> 0", history);
+  if (!(mog2_var_threshold > 0.0) || !std::isfinite(mog2_var_threshold))
+    return Fail(error, "mog2_var_threshold", "> 0", mog2_var_threshold);
+  if (!(knn_dist2_threshold > 0.0) || !std::isfinite(knn_dist2_threshold))
+    return Fail(error, "knn_dist2_threshold", "> 0", knn_dist2_threshold);
+  if (warmup_frames < 0) return Fail(error, "warmup_frames", ">= 0", warmup_frames);
+  if (!ValidRate(warmup_learning_rate))
+    return Fail(error, "warmup_learning_rate", "-1 or in [0, 1]", warmup_learning_rate);
+  if (!ValidRate(learning_rate)) return Fail(error, "learning_rate", "-1 or in [0, 1]", learning_rate);
+  if (foreground_threshold < 1 || foreground_threshold > 255)
+    return Fail(error, "foreground_threshold", "in [1, 255]", foreground_threshold);
+  if (open_kernel_px < 0) return Fail(error, "open_kernel_px", ">= 0", open_kernel_px);
+  if (close_kernel_px < 0) return Fail(error, "close_kernel_px", ">= 0", close_kernel_px);
+  if (!(min_blob_area_px > 0.0) || !std::isfinite(min_blob_area_px))
+    return Fail(error, "min_blob_area_px", "> 0", min_blob_area_px);
+  if (!(several_blobs_min_fraction > 0.0 && several_blobs_min_fraction <= 1.0))
+    return Fail(error, "several_blobs_min_fraction", "in (0, 1]", several_blobs_min_fraction);
+  return true;
+}
+
+cv::Mat MaskToBinary(const cv::Mat& mask) {
+  if (mask.empty()) throw std::invalid_argument("MaskToBinary: empty mask");
+  if (mask.channels() > 4)
+    throw std::invalid_argument("MaskToBinary: expected 1 to 4 channels (got " + std::to_string(mask.channels()) +
+                                ")");
+  std::vector<cv::Mat> planes;
+  cv::split(mask, planes);
+  cv::Mat out = cv::Mat::zeros(mask.size(), CV_8UC1);
+  for (const cv::Mat& plane : planes) {
+    cv::Mat nonzero;
+    cv::compare(plane, 0, nonzero, cv::CMP_NE);
+    out |= nonzero;
+  }
+  return out;
+}
+
+cv::Mat CleanForeground(const cv::Mat& raw_mask, const SegmentationOptions& options) {
+  cv::Mat fg;
+  cv::threshold(raw_mask, fg, options.foreground_threshold - 1, 255, cv::THRESH_BINARY);
+  if (options.open_kernel_px > 0) {
+    const cv::Size k(options.open_kernel_px, options.open_kernel_px);
+    cv::morphologyEx(fg, fg, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_ELLIPSE, k));
+  }
+  if (options.close_kernel_px > 0) {
+    const cv::Size k(options.close_kernel_px, options.close_kernel_px);
+    cv::morphologyEx(fg, fg, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, k));
+  }
+  return fg;
+}
+
+DetectorReport SelectPersonBlob(const cv::Mat& fg, const SegmentationOptions& options) {
+  if (fg.type() != CV_8UC1) throw std::invalid_argument("SelectPersonBlob: expected a CV_8UC1 foreground mask");
+  DetectorReport report;
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(fg, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+
+  std::vector<int> kept;
+  std::vector<double> areas;
+  for (size_t i = 0; i < contours.size(); ++i) {
+    const double area = cv::contourArea(contours[i]);
+    if (area >= options.min_blob_area_px) {
+      kept.push_back(static_cast<int>(i));
+      areas.push_back(area);
+    }
+  }
+  report.num_blobs = static_cast<int>(kept.size());
+  report.foreground = cv::Mat::zeros(fg.size(), CV_8UC1);
+  for (int i : kept) cv::drawContours(report.foreground, contours, i, cv::Scalar(255), cv::FILLED);
+  if (!options.fill_holes) report.foreground &= fg;
+  if (kept.empty()) {
+    report.status = DetectionStatus::kNoPerson;
+    return report;
+  }
+
+  const size_t largest = static_cast<size_t>(std::max_element(areas.begin(), areas.end()) - areas.begin());
+  std::vector<cv::Point>& contour = contours[static_cast<size_t>(kept[largest])];
+  const cv::Moments m = cv::moments(contour);
+  if (!(m.m00 > 0.0)) {
+    report.status = DetectionStatus::kNoPerson;
+    return report;
+  }
+  double second_area = 0.0;
+  for (size_t i = 0; i < areas.size(); ++i) {
+    if (i != largest) second_area = std::max(second_area, areas[i]);
+  }
+  report.status = second_area >= options.several_blobs_min_fraction * areas[largest] ? DetectionStatus::kSeveralBlobs
+                                                                                       : DetectionStatus::kOk;
+  report.blob_area_px = areas[largest];
+  report.blob_box = cv::boundingRect(contour);
+  report.centroid_px = cv::Point2d(m.m10 / m.m00, m.m01 / m.m00);
+  report.silhouette = cv::Mat::zeros(fg.size(), CV_8UC1);
+  cv::drawContours(report.silhouette, std::vector<std::vector<cv::Point>>{contour}, 0, cv::Scalar(255), cv::FILLED);
+  if (!options.fill_holes) report.silhouette &= fg;
+  report.contour = std::move(contour);
+  return report;
+}
+
+DetectorReport SegmentForeground(const cv::Mat& raw_mask, const SegmentationOptions& options) {
+  return SelectPersonBlob(CleanForeground(raw_mask, options), options);
+}
+
+cv::Mat MatchExposure(const cv::Mat& bgr, const cv::Mat& reference_bgr) {
+  if (bgr.type() != CV_8UC3 || reference_bgr.type() != CV_8UC3 || bgr.size() != reference_bgr.size() || bgr.empty())
+    throw std::invalid_argument("MatchExposure: expected two CV_8UC3 images of one size");
+  // Camera tone curves make the change depend on the intensity (a white wall
+  // +8 %, a dark floor +40 %), so a gain is not enough: per channel, the
+  // median frame value of the pixels whose background value falls in each of
+  // 32 bins gives a monotone brightness transfer function, inverted into a
+  // LUT. A person covers a minority of each bin's pixels; the median ignores them.
+  constexpr int kBins = 32;
+  constexpr int kMinSamples = 12;
+  const int step = std::max(1, std::min(bgr.cols, bgr.rows) / 96);
+  std::array<std::array<std::vector<uchar>, kBins>, 3> frame_values;
+  std::array<std::array<double, kBins>, 3> reference_sum{};
+  for (int y = step / 2; y < bgr.rows; y += step) {
+    const cv::Vec3b* f = bgr.ptr<cv::Vec3b>(y);
+    const cv::Vec3b* r = reference_bgr.ptr<cv::Vec3b>(y);
+    for (int x = step / 2; x < bgr.cols; x += step) {
+      for (int c = 0; c < 3; ++c) {
+        const int bin = r[x][c] * kBins / 256;
+        frame_values[c][bin].push_back(f[x][c]);
+        reference_sum[c][bin] += r[x][c];
+      }
+    }
+  }
+  cv::Mat lut(1, 256, CV_8UC3);
+  for (int c = 0; c < 3; ++c) {
+    std::vector<double> from, to;  // frame value -> background value
+    for (int b = 0; b < kBins; ++b) {
+      std::vector<uchar>& v = frame_values[c][b];
+      if (static_cast<int>(v.size()) < kMinSamples) continue;
+      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+      const double median = v[v.size() / 2];
+      // Monotone: a brighter background never maps from a darker frame value.
+      if (!from.empty() && median <= from.back()) continue;
+      from.push_back(median);
+      to.push_back(reference_sum[c][b] / static_cast<double>(v.size()));
+    }
+    if (from.size() < 2) return bgr;
+    for (int value = 0; value < 256; ++value) {
+      double mapped;
+      if (value <= from.front()) {
+        mapped = to.front() + (value - from.front());
+      } else if (value >= from.back()) {
+        mapped = to.back() + (value - from.back());
+      } else {
+        const size_t k = static_cast<size_t>(std::upper_bound(from.begin(), from.end(), value) - from.begin());
+        const double t = (value - from[k - 1]) / (from[k] - from[k - 1]);
+        mapped = to[k - 1] + t * (to[k] - to[k - 1]);
+      }
+      lut.at<cv::Vec3b>(0, value)[c] = cv::saturate_cast<uchar>(mapped);
+    }
+  }
+  cv::Mat out;
+  cv::LUT(bgr, lut, out);
+  return out;
+}
+
+// ---------------------------------------------------------------------------
+
+BackgroundModel::BackgroundModel(const SegmentationOptions& options) : options_(options) { ThrowIfInvalid(options_); }
+BackgroundModel::~BackgroundModel() = default;
+BackgroundModel::BackgroundModel(BackgroundModel&&) noexcept = default;
+BackgroundModel& BackgroundModel::operator=(BackgroundModel&&) noexcept = default;
+
+void BackgroundModel::Reset() {
+  model_.reset();
+  model_size_ = cv::Size();
+  frames_learned_ = 0;
+  exposure_reference_.release();
+  frames_since_reference_ = 0;
+}
+
+bool BackgroundModel::IsWarmedUp() const { return model_ && frames_learned_ >= options_.warmup_frames; }
+
+bool BackgroundModel::EnsureModel(const cv::Mat& bgr) {
+  if (model_ && bgr.size() == model_size_) return false;
+  Reset();
+  if (options_.background_method == BackgroundMethod::kMog2) {
+    model_ = cv::createBackgroundSubtractorMOG2(options_.history, options_.mog2_var_threshold,
+                                                options_.detect_shadows);
+  } else {
+    model_ = cv::createBackgroundSubtractorKNN(options_.history, options_.knn_dist2_threshold,
+                                               options_.detect_shadows);
+  }
+  model_size_ = bgr.size();
+  return true;
+}
+
+bool BackgroundModel::Learn(const cv::Mat& image, double learning_rate) {
+  if (image.empty()) throw std::invalid_argument("BackgroundModel::Learn: empty image");
+  if (!ValidRate(learning_rate))
+    throw std::invalid_argument("BackgroundModel::Learn: learning_rate must be -1 or in [0, 1] (got " +
+                                internal::FormatNumber(learning_rate) + ")");
+  const cv::Mat bgr = ToBgr8(image);
+  const bool restarted = EnsureModel(bgr);
+  cv::Mat unused;
+  model_->apply(bgr, unused, learning_rate);
+  ++frames_learned_;
+  return restarted;
+}
+
+BackgroundResult BackgroundModel::Apply(const cv::Mat& image) {
+  if (image.empty()) throw std::invalid_argument("BackgroundModel::Apply: empty image");
+  const cv::Mat bgr = ToBgr8(image);
+  BackgroundResult result;
+  result.restarted = EnsureModel(bgr);
+  cv::Mat raw;
+  if (frames_learned_ < options_.warmup_frames) {
+    model_->apply(bgr, raw, options_.warmup_learning_rate);
+    ++frames_learned_;
+    result.warming_up = true;
+    return result;
+  }
+  const cv::Mat matched = options_.compensate_exposure ? CompensateExposure(bgr) : bgr;
+  model_->apply(matched, raw, options_.learning_rate);
+  result.raw_mask = raw;
+  return result;
+}
+
+cv::Mat BackgroundModel::CompensateExposure(const cv::Mat& bgr) {
+  // The reference is the model's background image, refreshed now and then so
+  // that it follows slow changes the model has learned.
+  constexpr int kRefreshFrames = 100;
+  if (exposure_reference_.empty() || ++frames_since_reference_ >= kRefreshFrames) {
+    cv::Mat background;
+    model_->getBackgroundImage(background);
+    if (background.size() == bgr.size() && background.type() == CV_8UC3) exposure_reference_ = background;
+    frames_since_reference_ = 0;
+  }
+  if (exposure_reference_.empty()) return bgr;
+  return MatchExposure(bgr, exposure_reference_);
+}
+
+}  // namespace hgpt::vision

@@ -1,0 +1,156 @@
+#pragma once
+// The person's silhouette in a frame of a static camera: a background model
+// (MOG2 or KNN, with a warm-up on the empty scene and exposure compensation)
+// gives a raw foreground mask; the mask is cleaned (threshold, opening,
+// closing) and its largest blob is the person (method.md 6). The result is a
+// DetectorReport without star-skeleton peaks.
+
+#include <opencv2/core.hpp>
+
+#include <string>
+
+#include "vision/detector.h"
+
+namespace cv {
+class BackgroundSubtractor;
+}
+
+namespace hgpt::vision {
+
+enum class BackgroundMethod { kMog2, kKnn };
+
+struct SegmentationOptions {
+  // --- Background subtraction ---
+  // cv::BackgroundSubtractorMOG2 or cv::BackgroundSubtractorKNN.
+  BackgroundMethod background_method = BackgroundMethod::kMog2;
+  // Frames of history of the background model (> 0).
+  int history = 500;
+  // MOG2: squared Mahalanobis distance for a pixel to match the model (> 0).
+  double mog2_var_threshold = 16.0;
+  // KNN: squared distance for a pixel to match a sample (> 0).
+  double knn_dist2_threshold = 400.0;
+  // Mark shadows (grey in the raw mask) so that they are dropped.
+  bool detect_shadows = true;
+  // The first frames given to Detect() (BackgroundModel::Apply) only train
+  // the background and report kWarmingUp (>= 0). Point the camera at the
+  // empty scene for them.
+  int warmup_frames = 30;
+  // Learning rate during the warm-up: -1 automatic (1 / frames so far), else in [0, 1].
+  double warmup_learning_rate = -1.0;
+  // Learning rate after the warm-up: -1 automatic (1 / history), else in [0, 1].
+  // Small, so that a person standing still for a minute is not absorbed into
+  // the background (MOG2 absorbs a static object after about
+  // 0.1 / learning_rate frames).
+  double learning_rate = 0.0002;
+  // Undo a global change of brightness (camera auto-exposure and white
+  // balance react to a dark-clothed person filling the view) before
+  // subtraction: each channel of the frame goes through the brightness
+  // transfer function that maps it onto the background image (medians per
+  // intensity bin over a sparse grid of pixels).
+  bool compensate_exposure = true;
+
+  // --- Silhouette ---
+  // Raw-mask values of at least this are foreground (MOG2/KNN write 255 for
+  // foreground and 127 for shadow), in [1, 255].
+  int foreground_threshold = 200;
+  // Side of the square opening kernel that removes specks, in pixels (0 = off).
+  int open_kernel_px = 3;
+  // Side of the square closing kernel that joins fragments of one body (0 = off).
+  int close_kernel_px = 9;
+  // Fill holes inside blobs (a person in clothes of the background's colour).
+  bool fill_holes = true;
+  // Blobs smaller than this many pixels are noise (> 0).
+  double min_blob_area_px = 400.0;
+  // The status is kSeveralBlobs when the second largest blob has at least this
+  // fraction of the largest one's area (another person, or a body cut in
+  // two); smaller blobs are counted in num_blobs but are clutter. In (0, 1].
+  double several_blobs_min_fraction = 0.2;
+
+  // False (with the field and value in *error unless error is null) when a field is out of range.
+  bool Check(std::string* error) const;
+};
+
+// A foreground mask (CV_8UC1, 0/255) from a caller's mask: non-zero in any
+// channel is foreground. Any depth, 1 to 4 channels; throws
+// std::invalid_argument for an empty mask or more channels.
+cv::Mat MaskToBinary(const cv::Mat& mask);
+
+// The cleaned foreground (CV_8UC1, 0/255) of a raw CV_8UC1 mask: values of at
+// least foreground_threshold, opened with open_kernel_px and closed with
+// close_kernel_px (elliptic kernels).
+cv::Mat CleanForeground(const cv::Mat& raw_mask, const SegmentationOptions& options);
+
+// The person in a cleaned foreground (CV_8UC1, 0/255): the blobs (outer
+// contours) of at least min_blob_area_px, the largest one chosen. Fills
+// status (kOk, kSeveralBlobs or kNoPerson), num_blobs, the foreground of
+// every kept blob and, with a person, the chosen blob's area, box, centroid,
+// contour and silhouette (holes filled when fill_holes); never the peaks.
+// Throws std::invalid_argument for another image type.
+DetectorReport SelectPersonBlob(const cv::Mat& foreground, const SegmentationOptions& options);
+
+// CleanForeground, then SelectPersonBlob.
+DetectorReport SegmentForeground(const cv::Mat& raw_mask, const SegmentationOptions& options);
+
+// `bgr` with each channel mapped onto `reference_bgr` (both CV_8UC3 of one
+// size) by a monotone brightness transfer function: the median frame value
+// of the sparse-grid pixels whose reference value falls in each of 32 bins,
+// interpolated into a lookup table. Returns `bgr` itself when a channel has
+// fewer than two usable bins. Throws std::invalid_argument for other images.
+cv::Mat MatchExposure(const cv::Mat& bgr, const cv::Mat& reference_bgr);
+
+// What the background model made of one frame.
+struct BackgroundResult {
+  bool restarted = false;   // the model started afresh at this frame (the first one, or a new frame size)
+  bool warming_up = false;  // the frame trained the model only; raw_mask is empty
+  cv::Mat raw_mask;         // CV_8UC1: 255 foreground, 127 shadow (detect_shadows), 0 background
+};
+
+// The background model of a static camera: trained on the empty scene (the
+// warm-up), then learning slowly while it separates the person.
+class BackgroundModel {
+ public:
+  // Throws OptionsError when options.Check() fails.
+  explicit BackgroundModel(const SegmentationOptions& options = {});
+  ~BackgroundModel();
+  BackgroundModel(BackgroundModel&&) noexcept;
+  BackgroundModel& operator=(BackgroundModel&&) noexcept;
+
+  // Trains on a frame known to show the empty scene (learning_rate -1:
+  // automatic); counts towards the warm-up. Any depth, 1, 3 or 4 channels
+  // (ToBgr8). Returns true when the frame restarted the model (see
+  // BackgroundResult::restarted). Throws std::invalid_argument for an empty
+  // image or a learning rate outside -1 or [0, 1].
+  bool Learn(const cv::Mat& image, double learning_rate = -1.0);
+
+  // One frame (any depth, 1, 3 or 4 channels): during the warm-up
+  // (warmup_frames frames learned) it trains the model at
+  // warmup_learning_rate; after it, the raw mask of the frame (exposure
+  // matched to the background image when compensate_exposure), the model
+  // learning at learning_rate. A frame of another size than the previous
+  // ones restarts the model and its warm-up. Throws std::invalid_argument for
+  // an empty image.
+  BackgroundResult Apply(const cv::Mat& image);
+
+  // True once warmup_frames frames have trained the model.
+  bool IsWarmedUp() const;
+
+  // Frames that trained the model since it started.
+  int FramesLearned() const { return frames_learned_; }
+
+  // Forgets the model and the warm-up count.
+  void Reset();
+
+ private:
+  // Restarts the model unless it is of the frame's size; true when it did.
+  bool EnsureModel(const cv::Mat& bgr);
+  cv::Mat CompensateExposure(const cv::Mat& bgr);
+
+  SegmentationOptions options_;
+  cv::Ptr<cv::BackgroundSubtractor> model_;
+  cv::Size model_size_;
+  int frames_learned_ = 0;
+  cv::Mat exposure_reference_;  // background image the exposure is matched to
+  int frames_since_reference_ = 0;
+};
+
+}  // namespace hgpt::vision
