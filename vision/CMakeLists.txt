@@ -5,6 +5,7 @@ target_link_libraries(hgpt_vision PUBLIC hgpt::core nlohmann_json::nlohmann_json
 target_sources(hgpt_vision PRIVATE
   detector.cc
   io/points_io.cc
+  labelling.cc
   overlay.cc
   pipeline.cc
   segmentation.cc

@@ -6,69 +6,31 @@
 // pelvis from the silhouette; labels kept stable across frames by matching
 // each point to its prediction from the previous frames.
 //
-// Left/right: a silhouette cannot tell them apart. With no history, left_*
-// is the point with the smaller image x (the body seen from behind); later
-// frames keep each label on the point nearest its prediction. The tracker's
-// likelihood is swap invariant, so a consistent labelling is what matters.
+// The three parts, each usable and tested alone: segmentation.h (background
+// model, mask cleaning, person blob), star_skeleton.h (extremity candidates),
+// labelling.h (which candidate is which, stable across frames; left/right).
 
 #include <opencv2/core.hpp>
 
-#include <array>
 #include <cstdint>
 #include <memory>
-#include <optional>
 #include <string>
-#include <vector>
 
 #include "vision/detector.h"
+#include "vision/labelling.h"
 #include "vision/segmentation.h"
 #include "vision/star_skeleton.h"
 
 namespace hgpt::vision {
 
-struct DetectorOptions : SegmentationOptions, StarSkeletonOptions {
-  // --- Background subtraction and silhouette: SegmentationOptions ---
-  // --- Star skeleton: contour_samples, smoothing_window, min_peak_prominence (StarSkeletonOptions) ---
-  // A candidate this prominent (fraction of the blob height) gets confidence 1,
-  // less prominent ones proportionally less (> 0).
-  double full_confidence_prominence = 0.12;
-
-  // --- Labelling (fractions of the blob height, measured from the centroid) ---
-  // The head is the candidate above the centroid by at least this much ...
-  double head_min_above_centroid = 0.15;
-  // ... and within this horizontal distance of the body axis, nearest the
-  // upward vertical.
-  double head_max_axis_offset = 0.25;
-  // ... and within this distance of the blob top (a lower candidate is a
-  // shoulder or a table edge: the head is then not visible), in (0, 1).
-  double head_max_below_top = 0.25;
-  // Feet are the (up to two) lowest candidates at least this far below the centroid.
-  double feet_min_below_centroid = 0.2;
-  // Hands are the (up to two) most prominent remaining candidates at least
-  // this far from the centroid.
-  double hand_min_distance = 0.15;
-  // ... and at least this far from the head point when the head was found
-  // (a shoulder corner beside the head is a contour maximum too, and in front
-  // and back views, where a hand hangs inside the silhouette, it used to win),
-  // in [0, 1); 0 turns the rule off.
-  double hand_min_distance_from_head = 0.25;
-  // Pelvis height: this fraction of the way from the head top (or the blob
-  // top when the head is not found) down to the blob bottom, in (0, 1); its x
-  // is the middle of the silhouette's run of pixels on that row nearest the
-  // centroid. (On rendered CMU subjects the root sits at 0.41-0.42 of the
-  // head-top-to-sole height, measured against the renderer's truth.)
-  double pelvis_height_fraction = 0.42;
-
-  // --- Temporal association ---
-  // A point farther than this (fraction of the blob height, relative to the
-  // body centroid) from its prediction is not the same point: it is marked not
-  // visible (> 0).
-  double max_jump = 0.3;
-  // A label unseen for more than this many frames forgets its history and is
-  // assigned again by the geometric rule (>= 0).
-  int max_track_gap_frames = 5;
-
-  // False (with the field and value in *error unless error is null) when a field is out of range.
+// Every setting of the silhouette detector; one key each in the settings
+// file's "detector" section. The fields live in the options of the three
+// parts (segmentation.h, star_skeleton.h, labelling.h) so that each part
+// takes its own slice and is tested alone, while the settings reader, the GUI
+// and the tests keep writing options.history, options.max_jump, ...
+struct DetectorOptions : SegmentationOptions, StarSkeletonOptions, LabellingOptions {
+  // False (with the field and value in *error unless error is null) when a
+  // field is out of range: every part's Check(), in the order above.
   bool Check(std::string* error) const;
 };
 
@@ -112,24 +74,15 @@ class SilhouetteDetector : public Detector {
   std::string Name() const override;
 
   // The options the detector was made with.
-
   const DetectorOptions& options() const { return options_; }
 
  private:
-  struct Track {
-    bool active = false;
-    cv::Point2d offset;    // position relative to the centroid, in blob heights
-    cv::Point2d velocity;  // per frame, in blob heights
-    int frames_unseen = 0;
-  };
-
+  // Segmentation, star skeleton and labelling of a raw foreground mask.
   Detection FromMask(const cv::Mat& raw_mask, uint64_t frame_index, int64_t time_ns);
-  void LabelPoints(const DetectorReport& report, FrameObservation* observation);
-  void AgeTracks();
 
   DetectorOptions options_;
   BackgroundModel background_;
-  std::array<Track, kNumExtremities> tracks_{};
+  ExtremityLabeller labeller_;
 };
 
 // A SilhouetteDetector behind the interface (the pipeline's and the GUI's

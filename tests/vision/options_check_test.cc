@@ -36,9 +36,21 @@ TEST(OptionsCheck, EveryCheckOfVisionAcceptsANullErrorPointer) {
   PipelineOptions pipeline;
   pipeline.queue_capacity = 0;
   ExpectNullErrorIsAllowed(pipeline, "queue_capacity");
+  SegmentationOptions segmentation;
+  segmentation.history = 0;
+  ExpectNullErrorIsAllowed(segmentation, "history");
+  StarSkeletonOptions star;
+  star.contour_samples = 8;
+  ExpectNullErrorIsAllowed(star, "contour_samples");
+  LabellingOptions labelling;
+  labelling.max_track_gap_frames = -1;
+  ExpectNullErrorIsAllowed(labelling, "max_track_gap_frames");
   DetectorOptions detector;
   detector.max_jump = 0.0;
   ExpectNullErrorIsAllowed(detector, "max_jump");
+  detector = {};
+  detector.learning_rate = 3.0;
+  ExpectNullErrorIsAllowed(detector, "learning_rate");
 }
 
 TEST(OptionsCheck, NumbersAreShortAndMessagesNameTheField) {
