@@ -1,4 +1,4 @@
-# vision: video I/O, 2-D detector, pipeline stages; links core and OpenCV.
+# vision: video I/O, 2-D detectors, pipeline stages; links core and OpenCV.
 hgpt_add_module(vision)
 target_link_libraries(hgpt_vision PUBLIC hgpt::core nlohmann_json::nlohmann_json
                       opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_video)
@@ -8,6 +8,7 @@ target_sources(hgpt_vision PRIVATE
   labelling.cc
   overlay.cc
   pipeline.cc
+  points_detector.cc
   segmentation.cc
   silhouette_detector.cc
   star_skeleton.cc

@@ -9,6 +9,7 @@ const char* DetectionStatusName(DetectionStatus status) {
     case DetectionStatus::kNoPerson: return "no_person";
     case DetectionStatus::kDecodeFailure: return "decode_failure";
     case DetectionStatus::kWarmingUp: return "warming_up";
+    case DetectionStatus::kGiven: return "given";
   }
   return "unknown";
 }

@@ -20,12 +20,13 @@ namespace hgpt::vision {
 enum class DetectionStatus {
   kOk,             // one person blob
   kSeveralBlobs,   // a second blob of comparable size (several_blobs_min_fraction): the largest is used
-  kNoPerson,       // no blob of at least min_blob_area_px
+  kNoPerson,       // no blob of at least min_blob_area_px; no points given for the frame
   kDecodeFailure,  // the frame could not be decoded (VideoFrame status)
   kWarmingUp,      // the frame trained the background model only
+  kGiven,          // the points were given (a points file), not detected
 };
 
-// Short name of a status ("ok", "several_blobs", "no_person", ...).
+// Short name of a status ("ok", "several_blobs", "no_person", "given", ...).
 const char* DetectionStatusName(DetectionStatus status);
 
 // A local maximum of the star skeleton's distance signal.

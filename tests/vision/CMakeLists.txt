@@ -5,6 +5,7 @@ target_sources(vision_test PRIVATE
   labelling_test.cc
   options_check_test.cc
   pipeline_test.cc
+  points_detector_test.cc
   segmentation_test.cc
   silhouette_detector_real_video_test.cc
   silhouette_detector_test.cc

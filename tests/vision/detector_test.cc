@@ -43,7 +43,7 @@ TEST(Detector, DefaultsNeedNoWarmUpAndIgnoreTheEmptyScene) {
 
 TEST(Detector, StatusNamesAreShortAndDistinct) {
   const DetectionStatus all[] = {DetectionStatus::kOk, DetectionStatus::kSeveralBlobs, DetectionStatus::kNoPerson,
-                                 DetectionStatus::kDecodeFailure, DetectionStatus::kWarmingUp};
+                                 DetectionStatus::kDecodeFailure, DetectionStatus::kWarmingUp, DetectionStatus::kGiven};
   std::set<std::string> names;
   for (DetectionStatus s : all) names.insert(DetectionStatusName(s));
   EXPECT_EQ(names.size(), std::size(all));
@@ -52,6 +52,7 @@ TEST(Detector, StatusNamesAreShortAndDistinct) {
   EXPECT_STREQ(DetectionStatusName(DetectionStatus::kNoPerson), "no_person");
   EXPECT_STREQ(DetectionStatusName(DetectionStatus::kDecodeFailure), "decode_failure");
   EXPECT_STREQ(DetectionStatusName(DetectionStatus::kWarmingUp), "warming_up");
+  EXPECT_STREQ(DetectionStatusName(DetectionStatus::kGiven), "given");
 }
 
 // The interface's warm-up: LearnEmptyScene trains the silhouette detector's
