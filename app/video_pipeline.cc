@@ -196,7 +196,8 @@ void RunVideoTrackingInto(vision::FrameSource& source, const HierarchicalModelSe
   result.stages = {{"detect"}, {"track"}, {"overlay"}, {"write"}};
   const vision::FrameSourceInfo info = source.Info();
   const double fps = info.fps > 0 ? info.fps : models.fps;
-  DetectStage detect{vision::MakeSilhouetteDetector(options.detector), &result.stages[0]};
+  DetectStage detect{options.make_detector ? options.make_detector() : vision::MakeSilhouetteDetector(options.detector),
+                     &result.stages[0]};
   TrackStage track{MakeTracker(options.kind, models, options.tracker), &result.stages[1]};
   OverlayStage overlay{models, !options.overlay_mp4.empty() || !options.snapshot_png.empty(), &result.stages[2], TopologyFromSkeleton(models.skeleton),
                        nullptr};

@@ -5,6 +5,8 @@
 // timestamp carried end to end.
 
 #include <atomic>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,9 @@ struct VideoTrackOptions {
   TrackerKind kind = TrackerKind::kHierarchical;  // which tracker
   TrackerOptions tracker;                          // its options
   vision::DetectorOptions detector;                // the 2-D detector's
+  // Makes the 2-D detector instead (e.g. a vision::PointsDetector for points
+  // given in a file); empty: a vision::SilhouetteDetector with `detector`.
+  std::function<std::unique_ptr<vision::Detector>()> make_detector;
   std::string overlay_mp4;     // overlay video to write (detections + skeleton | 3-D view); empty: none
   std::string snapshot_png;    // PNG of one overlay frame; empty: none
   int64_t snapshot_frame = 0;  // which frame (frame_index) goes to snapshot_png

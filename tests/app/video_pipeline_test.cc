@@ -35,6 +35,7 @@
 #include "core/mocap/features.h"
 #include "core/tracking/model_set_io.h"
 #include "tests/test_data.h"
+#include "vision/points_detector.h"
 #include "vision/video_source.h"
 
 extern char** environ;
@@ -267,6 +268,83 @@ TEST(VideoPipeline, EveryFrameOnceInOrderAndEqualToTheSingleThreadedRun) {
     }
     EXPECT_NEAR(std::stod(row[last_joint_y]), jf["joints_m"].back()[1].get<double>(), 1e-6);
   }
+}
+
+// Points given in a file go through the same pipeline as a video
+// (PointsFrameSource -> PointsDetector -> tracker -> writer) and give what
+// `track --points` computes frame by frame; a video paired with those points
+// gives the same estimates and an overlay of every frame.
+TEST(VideoPipeline, PointsGoThroughTheSamePipelineAsAVideo) {
+  const Scene& scene = TheScene();
+  ObservationSequence seq;
+  seq.fps = 30.0;
+  seq.image_width = 320;
+  seq.image_height = 240;
+  {
+    vision::VideoFileSource video(scene.mp4);
+    vision::SilhouetteDetector detector(Options().detector);
+    while (std::optional<vision::VideoFrame> f = video.Next()) {
+      // Every third frame missing, as in a hand-made file.
+      if (f->frame_index % 3 == 1) continue;
+      seq.frames.push_back(detector.Process(std::move(*f)).observation);
+    }
+  }
+  VideoTrackOptions o = Options();
+  o.make_detector = [&seq] { return std::make_unique<vision::PointsDetector>(seq); };
+  vision::PointsFrameSource source(seq);
+  const VideoTrackResult r = RunVideoTracking(source, scene.models, o);
+  ASSERT_EQ(r.frames.size(), seq.frames.size());
+  EXPECT_EQ(r.decode_failures, 0);
+
+  // The reference: the tracker stepped on each points frame, as `track --points` does.
+  TrackerOptions one_thread = o.tracker;
+  one_thread.max_threads = 1;
+  std::unique_ptr<Tracker> tracker = MakeTracker(o.kind, scene.models, one_thread);
+  int started = 0;
+  for (size_t i = 0; i < seq.frames.size(); ++i) {
+    SCOPED_TRACE("frame " + std::to_string(seq.frames[i].frame_index));
+    const PoseEstimate e = tracker->Step(seq.frames[i]);
+    const TrackOutputFrame& got = r.frames[i];
+    EXPECT_EQ(got.detection, "given");
+    EXPECT_EQ(r.detections[i].report.status, vision::DetectionStatus::kGiven);
+    EXPECT_EQ(got.observation.frame_index, seq.frames[i].frame_index);
+    EXPECT_EQ(got.observation.time_ns, seq.frames[i].time_ns);
+    for (int j = 0; j < kNumTrackedPoints; ++j) {
+      EXPECT_EQ(got.observation.visible[j], seq.frames[i].visible[j]);
+      EXPECT_EQ(got.observation.points_px[j], seq.frames[i].points_px[j]);
+      EXPECT_EQ(got.observation.confidence[j], seq.frames[i].confidence[j]);
+    }
+    EXPECT_EQ(got.estimate.started, e.started);
+    EXPECT_EQ(got.estimate.y_all, e.y_all);
+    EXPECT_EQ(got.estimate.x_all, e.x_all);
+    EXPECT_EQ(got.estimate.view.theta_deg, e.view.theta_deg);
+    EXPECT_EQ(got.estimate.scale_px_per_m, e.scale_px_per_m);
+    EXPECT_EQ(got.estimate.ess, e.ess);
+    started += e.started ? 1 : 0;
+  }
+  EXPECT_GE(started, kWalkFrames / 2);  // the comparison is not on waiting frames only
+
+  // The video with those points: frames without an entry see nobody, the
+  // others track as above.
+  const fs::path dir = testing::TempDir("out");
+  o.overlay_mp4 = (dir / "paired.mp4").string();
+  vision::VideoFileSource video(scene.mp4);
+  const VideoTrackResult paired = RunVideoTracking(video, scene.models, o);
+  ASSERT_EQ(paired.frames.size(), static_cast<size_t>(kFrames));
+  size_t k = 0;
+  for (const TrackOutputFrame& f : paired.frames) {
+    if (f.observation.frame_index % 3 == 1) {
+      EXPECT_EQ(f.detection, "no_person");
+      EXPECT_EQ(f.observation.NumVisibleExtremities(), 0);
+      continue;
+    }
+    ASSERT_LT(k, r.frames.size());
+    EXPECT_EQ(f.detection, "given");
+    EXPECT_EQ(f.observation.points_px[kHeadIndex], r.frames[k].observation.points_px[kHeadIndex]);
+    ++k;
+  }
+  EXPECT_EQ(k, r.frames.size());
+  EXPECT_EQ(CountFrames(o.overlay_mp4), kFrames);
 }
 
 TEST(VideoPipeline, TruncatedFileEndsCleanlyAndReportsTheShortfall) {
