@@ -34,6 +34,9 @@ struct DetectorOptions : SegmentationOptions, StarSkeletonOptions, LabellingOpti
   bool Check(std::string* error) const;
 };
 
+// The detector of this file: a BackgroundModel, then SegmentForeground,
+// StarSkeletonPeaks and an ExtremityLabeller on each frame. One per video
+// stream (it learns the background and keeps the label history).
 class SilhouetteDetector : public Detector {
  public:
   // Throws OptionsError when options.Check() fails.

@@ -309,7 +309,8 @@ TEST_P(BackgroundModelTest, ExposureCompensationKeepsABrighterSceneBackground) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Methods, BackgroundModelTest, ::testing::Values(BackgroundMethod::kMog2, BackgroundMethod::kKnn));
+INSTANTIATE_TEST_SUITE_P(Methods, BackgroundModelTest,
+                         ::testing::Values(BackgroundMethod::kMog2, BackgroundMethod::kKnn));
 
 TEST(SegmentationOptions, BadFieldsAreNamed) {
   EXPECT_TRUE(SegmentationOptions{}.Check(nullptr));
