@@ -271,7 +271,7 @@ void GuiWorker::Run() {
         state_.frame_count = info.frame_count;
         state_.fps = fps;
       }
-      detector = std::make_unique<vision::SilhouetteDetector>(c.settings.detector);
+      detector = vision::MakeSilhouetteDetector(c.settings.detector);
       const cv::Mat empty = clip_->EmptyScene();
       if (!empty.empty())
         for (int i = 0; i < c.settings.detector.warmup_frames; ++i) detector->LearnEmptyScene(empty);
@@ -280,7 +280,7 @@ void GuiWorker::Run() {
       vision::VideoFrame skipped;
       for (int64_t k = 0; k < restart_at; ++k) {
         if (source->Read(&skipped) == vision::FrameStatus::kEndOfStream) break;
-        if (!detector->IsWarmedUp() && skipped.status == vision::FrameStatus::kOk) detector->Process(skipped);
+        if (!detector->IsWarmedUp()) detector->Process(skipped);
       }
       applied_seek = c.seek_generation;
       since_start = 0;

@@ -21,7 +21,7 @@
 
 #include "core/common/option_table.h"
 #include "core/tracking/tracker.h"
-#include "vision/detector.h"
+#include "vision/silhouette_detector.h"
 
 namespace hgpt::pipeline {
 

@@ -20,7 +20,7 @@
 #include "pipeline/track_output.h"
 #include "render/body_draw_list.h"
 #include "render/body_renderer.h"
-#include "vision/detector.h"
+#include "vision/silhouette_detector.h"
 #include "vision/pipeline.h"
 #include "vision/video_source.h"
 

@@ -4,7 +4,7 @@
 // GUI's ranges.
 
 #include "core/common/option_table.h"
-#include "vision/detector.h"
+#include "vision/silhouette_detector.h"
 
 namespace hgpt::vision {
 

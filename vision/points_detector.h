@@ -1,10 +1,14 @@
 #pragma once
-// Given 2-D points as a detector and as a frame source (docs/architecture.md,
-// "A detector"): `track --points FILE` runs the same pipeline as a video, with
-// the file's frames as the source and its points as the detections; with a
-// VIDEO the video is the source and the points replace the detector.
+// Points given in a file (vision/io/points_io.h) instead of detected: a
+// Detector that looks each frame's points up by frame_index, and a
+// FrameSource that yields one image-less frame per points frame. Together
+// they run `track --points` through the same pipeline as a video
+// (PointsFrameSource -> PointsDetector -> tracker); a video source with a
+// PointsDetector pairs a video with hand-made points, for overlays.
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/tracking/observation.h"
 #include "vision/detector.h"
@@ -14,30 +18,51 @@ namespace hgpt::vision {
 
 class PointsDetector : public Detector {
  public:
-  // Throws InputError naming `source` when two frames share an index.
-  PointsDetector(ObservationSequence sequence, const std::string& source = "points");
-  // The observation of frame.frame_index, with status kGiven; a frame the
-  // file does not list has nothing visible and status kNoPerson.
+  // Throws InputError naming `source_name` (the file) when the frame indices
+  // of the sequence do not increase.
+  explicit PointsDetector(ObservationSequence sequence, std::string source_name = "points");
+
+  // The observation whose frame_index is frame.frame_index, as given (its
+  // time_ns too), with status kGiven; no entry: nothing visible, kNoPerson,
+  // the frame's index and time. A frame that failed to decode gives
+  // kDecodeFailure with no visible point. The frame's image (empty for a
+  // PointsFrameSource) is passed on for overlays.
   Detection Process(VideoFrame frame) override;
+
+  // Nothing to forget: each frame is looked up on its own.
   void Reset() override {}
-  std::string Name() const override { return "points"; }
 
- private:
-  ObservationSequence sequence_;  // frames sorted by index
-};
+  // "points".
+  std::string Name() const override;
 
-// One frame per points frame, in the file's order, with its frame_index and
-// time_ns and an empty image.
-class PointsFrameSource : public FrameSource {
- public:
-  PointsFrameSource(ObservationSequence sequence, std::string description);
-  FrameStatus Read(VideoFrame* frame) override;
-  FrameSourceInfo Info() const override;
-  std::string Description() const override { return description_; }
+  // The points it gives.
+  const ObservationSequence& sequence() const { return sequence_; }
 
  private:
   ObservationSequence sequence_;
-  std::string description_;
+};
+
+// One frame per frame of a points sequence: its frame_index and time_ns,
+// status kOk and an empty image; gaps in the frame indices stay gaps.
+class PointsFrameSource : public FrameSource {
+ public:
+  // Throws InputError naming `source_name` when the frame indices do not
+  // increase.
+  explicit PointsFrameSource(const ObservationSequence& sequence, std::string source_name = "points");
+
+  FrameStatus Read(VideoFrame* frame) override;
+  // The sequence's fps and image size (0 x 0 when unknown), its frame count.
+  FrameSourceInfo Info() const override { return info_; }
+  std::string Description() const override { return source_name_; }
+
+ private:
+  struct Stamp {
+    uint64_t frame_index;
+    int64_t time_ns;
+  };
+  std::string source_name_;
+  std::vector<Stamp> stamps_;
+  FrameSourceInfo info_;
   size_t next_ = 0;
 };
 

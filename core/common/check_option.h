@@ -12,6 +12,8 @@
 #include <string>
 #include <utility>
 
+#include "core/common/number_format.h"
+
 namespace hgpt {
 
 class OptionFailure {
@@ -28,5 +30,13 @@ class OptionFailure {
   std::string* error_;
   std::string prefix_;
 };
+
+// Stores `message` in *error when error is not null; returns false.
+inline bool FailCheck(std::string* error, const std::string& message) { return OptionFailure(error)(message); }
+
+// FailCheck with "<name> must be <rule> (got <value>)".
+inline bool FailField(std::string* error, const char* name, const char* rule, double value) {
+  return FailCheck(error, std::string(name) + " must be " + rule + " (got " + FormatNumber(value) + ")");
+}
 
 }  // namespace hgpt

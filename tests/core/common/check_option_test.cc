@@ -4,6 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <random>
+
+#include "core/common/number_format.h"
+
 #include "core/geometry/view_sphere.h"
 #include "core/gp/gpdm.h"
 #include "core/tracking/tracker.h"
@@ -33,6 +40,26 @@ TEST(OptionFailure, ChecksAcceptANullErrorPointer) {
   std::string error;
   EXPECT_FALSE(gpdm.Check(&error));
   EXPECT_NE(error.find("latent_dim"), std::string::npos) << error;
+}
+
+// The one number format: plain decimals in the usual range, and every value
+// reads back exactly (strtod as the independent reference).
+TEST(NumberFormat, ShortPlainAndRoundTrips) {
+  EXPECT_EQ(FormatNumber(3.0), "3");
+  EXPECT_EQ(FormatNumber(0.0002), "0.0002");
+  EXPECT_EQ(FormatNumber(-1.5), "-1.5");
+  EXPECT_EQ(FormatNumber(579.5), "579.5");
+  EXPECT_EQ(FormatNumber(0.0), "0");
+  EXPECT_EQ(FormatNumber(1e-7), "1e-07");
+  EXPECT_EQ(FormatNumber(std::numeric_limits<double>::infinity()), "inf");
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> mantissa(-1.0, 1.0);
+  std::uniform_int_distribution<int> exponent(-300, 300);
+  for (int i = 0; i < 20000; ++i) {
+    const double v = std::ldexp(mantissa(rng), exponent(rng));
+    const std::string text = FormatNumber(v);
+    EXPECT_EQ(std::strtod(text.c_str(), nullptr), v) << text;
+  }
 }
 
 }  // namespace
