@@ -63,20 +63,6 @@ void ParseSize(const std::string& text, int* width, int* height) {
   if (*width <= 0 || *height <= 0) throw OptionsError("--size must be positive (got '" + text + "')");
 }
 
-cv::Mat WithOverlay(const cv::Mat& image, const FrameTruth& t) {
-  cv::Mat out = image.clone();
-  TrackedPoints2D points;
-  for (int i = 0; i < kNumTrackedPoints; ++i) {
-    points[i].px = t.points[i].px;
-    points[i].visible = t.points[i].visible && !t.points[i].occluded;
-    points[i].confidence = 1.0;
-  }
-  PointOverlayOptions options;
-  options.draw_confidence = false;
-  DrawTrackedPoints(points, &out, options);
-  return out;
-}
-
 int RunRenderMocap(const RenderArgs& a) {
   if (a.output.empty() && a.png.empty())
     throw OptionsError("render-mocap needs -o OUT.mp4 and/or --frame K --png OUT.png");
@@ -115,7 +101,7 @@ int RunRenderMocap(const RenderArgs& a) {
   }
   bool png_written = false;
   const RenderedFrameSink sink = [&](const cv::Mat& image, const FrameTruth& t) {
-    const cv::Mat shown = a.overlay ? WithOverlay(image, t) : image;
+    const cv::Mat shown = a.overlay ? WithTruthOverlay(image, t) : image;
     if (writer) writer->Write(shown);
     if (!a.png.empty() && static_cast<int>(t.frame) == a.png_frame) {
       MakeParentDirectories(a.png);

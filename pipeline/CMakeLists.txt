@@ -7,7 +7,9 @@ hgpt_add_module(pipeline)
 target_sources(hgpt_pipeline PRIVATE
   gui_worker.cc
   latent_plot.cc
+  mocap_summary.cc
   output_files.cc
+  regression_report.cc
   render_trial.cc
   reprojection.cc
   scoring.cc

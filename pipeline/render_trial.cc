@@ -1,4 +1,6 @@
 #include "pipeline/render_trial.h"
+
+#include "render/overlay.h"
 #include "core/common/check_option.h"
 #include "pipeline/output_files.h"
 
@@ -206,6 +208,20 @@ void WriteTruthFiles(const TrialTruth& truth, const std::string& json_path, cons
     WriteTextFile(csv_path, vision::FormatPointsCsv(ToObservations(truth)));
     WriteTextFile(Truth3dCsvPath(csv_path), FormatTruthCsv3d(truth));
   }
+}
+
+cv::Mat WithTruthOverlay(const cv::Mat& image, const FrameTruth& t) {
+  cv::Mat out = image.clone();
+  TrackedPoints2D points;
+  for (int i = 0; i < kNumTrackedPoints; ++i) {
+    points[i].px = t.points[i].px;
+    points[i].visible = t.points[i].visible && !t.points[i].occluded;
+    points[i].confidence = 1.0;
+  }
+  PointOverlayOptions options;
+  options.draw_confidence = false;
+  DrawTrackedPoints(points, &out, options);
+  return out;
 }
 
 }  // namespace hgpt::pipeline

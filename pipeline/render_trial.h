@@ -106,6 +106,9 @@ using RenderedFrameSink = std::function<void(const cv::Mat& image, const FrameTr
 TrialTruth RenderMocapTrial(const Motion& motion, int source_step, const RenderTrialOptions& options,
                             BodyRenderer* renderer, const RenderedFrameSink& sink, const ProgressCallback& progress = {});
 
+// The frame with its six true points drawn (occluded ones as not visible).
+cv::Mat WithTruthOverlay(const cv::Mat& image, const FrameTruth& truth);
+
 // The 2-D part as an observation sequence (hgptrack-points).
 ObservationSequence ToObservations(const TrialTruth& truth);
 // The JSON document described above.
