@@ -111,10 +111,13 @@ bool DrawControls(GuiWorker* worker, const GuiWorkerState& state, const GuiFrame
     const bool detector = std::string(section) == "detector";
     if (!ImGui::CollapsingHeader(header, detector ? 0 : ImGuiTreeNodeFlags_DefaultOpen)) continue;
     if (detector) ImGui::TextDisabled("changes restart the background model");
+    // Half the panel for the control, half for the key (the longest keys are 27 characters).
+    ImGui::PushItemWidth(ImGui::GetContentRegionAvail().x * 0.42f);
     for (const auto& f : SettingsFields().fields) {
       if (f.section != section) continue;
       apply |= DrawField(f, &cs->edit);
     }
+    ImGui::PopItemWidth();
   }
   if (ImGui::CollapsingHeader("Settings file", ImGuiTreeNodeFlags_DefaultOpen)) {
     ImGui::SetNextItemWidth(-1.0f);
