@@ -38,7 +38,7 @@ namespace hgpt::app {
 namespace {
 
 struct DemoArgs {
-  std::string data = "../shared/data";
+  std::string data;  // empty: DefaultDataDir(), the repository's assets/
   std::string train = "35_01";
   std::string test = "35_02";
   std::string model = "models/demo.hgpm";
@@ -192,7 +192,7 @@ void RegisterDemoCommand(CLI::App& app, CommandRunner* run) {
   auto args = std::make_shared<DemoArgs>();
   CLI::App* cmd = app.add_subcommand(
       "demo", "The main job, no camera needed: train/load models, render an unseen CMU trial, track it, score it");
-  cmd->add_option("--data", args->data, "folder holding mocap/cmu/")->capture_default_str();
+  cmd->add_option("--data", args->data, "folder holding mocap/cmu/ (default: the repository's assets/)");
   cmd->add_option("--train", args->train, "CMU trial the models learn from")->capture_default_str();
   cmd->add_option("--test", args->test, "CMU trial rendered and tracked (not a training trial)")->capture_default_str();
   cmd->add_option("--model", args->model, "model set: loaded when it exists, else trained and saved here")

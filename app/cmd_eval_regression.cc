@@ -26,7 +26,7 @@ namespace hgpt::app {
 namespace {
 
 struct EvalRegressionArgs {
-  std::string data = "../shared/data";
+  std::string data;  // empty: DefaultDataDir(), the repository's assets/
   std::string walk = "35_01";
   std::string jog = "35_17";
   bool no_jog = false;
@@ -190,7 +190,7 @@ void RegisterEvalRegressionCommand(CLI::App& eval, CommandRunner* run) {
   CLI::App* cmd = eval.add_subcommand(
       "regression", "Regression experiment E1 (paper 4.1): lift extremity-angle latents to the full body "
                     "with linear, RBF and linear+RBF GP regression");
-  cmd->add_option("--data", args->data, "folder holding mocap/cmu/")->capture_default_str();
+  cmd->add_option("--data", args->data, "folder holding mocap/cmu/ (default: the repository's assets/)");
   cmd->add_option("--walk", args->walk, "CMU subject-35 walk trial")->capture_default_str();
   cmd->add_option("--jog", args->jog, "CMU subject-35 jog trial")->capture_default_str();
   cmd->add_flag("--no-jog", args->no_jog, "skip the jog");

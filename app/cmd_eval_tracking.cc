@@ -24,7 +24,7 @@ namespace hgpt::app {
 namespace {
 
 struct EvalTrackingArgs {
-  std::string data = "../shared/data";
+  std::string data;  // empty: DefaultDataDir(), the repository's assets/
   std::string train = "35_01";
   std::string model;       // load instead of training
   std::string save_model;  // keep the trained set
@@ -158,7 +158,7 @@ int RunEvalTracking(EvalTrackingArgs a) {
 void RegisterEvalTrackingCommand(CLI::App& eval, CommandRunner* run) {
   auto args = std::make_shared<EvalTrackingArgs>();
   CLI::App* cmd = eval.add_subcommand("tracking", "Tracking experiments E2-E4 and beyond, both trackers");
-  cmd->add_option("--data", args->data, "folder holding mocap/cmu/")->capture_default_str();
+  cmd->add_option("--data", args->data, "folder holding mocap/cmu/ (default: the repository's assets/)");
   cmd->add_option("--train", args->train, "CMU subject-35 trial to train on")->capture_default_str();
   cmd->add_option("--model", args->model, "load this model set instead of training")->check(CLI::ExistingFile);
   cmd->add_option("--save-model", args->save_model, "save the trained model set here");

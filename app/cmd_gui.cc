@@ -24,7 +24,7 @@ struct GuiArgs {
   std::string model;
   std::string settings;
   std::string tracker = "hierarchical";
-  std::string data = "../shared/data";
+  std::string data;  // empty: DefaultDataDir(), the repository's assets/
   std::string trial = "07_01";
   std::vector<double> demo_view{90.0, 10.0};
   std::vector<double> view;
@@ -118,7 +118,7 @@ void RegisterGuiCommand(CLI::App& app, CommandRunner* run) {
       ->expected(2);
   a->flags = std::make_shared<SettingsFlags>(cmd, DetectorInputDefaults(),
                                              std::vector<std::string>{"tracker", "view_prior", "detector"});
-  cmd->add_option("--data", a->data, "demo: folder holding mocap/cmu/")->capture_default_str();
+  cmd->add_option("--data", a->data, "demo: folder holding mocap/cmu/ (default: the repository's assets/)");
   cmd->add_option("--trial", a->trial, "demo: CMU trial SUBJECT_TRIAL to render")->capture_default_str();
   cmd->add_option("--demo-view", a->demo_view, "demo: camera view THETA PHI relative to the walker, degrees")
       ->expected(2)

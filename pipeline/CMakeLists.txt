@@ -22,3 +22,5 @@ target_sources(hgpt_pipeline PRIVATE
 )
 target_link_libraries(hgpt_pipeline PUBLIC hgpt::core hgpt::vision hgpt::render nlohmann_json::nlohmann_json
                       opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+# Where DefaultDataDir() finds assets/ when the executable is not installed.
+target_compile_definitions(hgpt_pipeline PRIVATE HGPT_SOURCE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")

@@ -25,10 +25,25 @@ std::vector<TrainingTrial> LoadTrials(const std::string& asf, const std::vector<
 }
 
 std::string DataFile(const std::string& data_dir, const std::string& relative) {
-  const std::filesystem::path p = std::filesystem::path(data_dir) / relative;
+  const std::filesystem::path p = std::filesystem::path(data_dir.empty() ? DefaultDataDir() : data_dir) / relative;
   if (!std::filesystem::exists(p))
     throw InputError(p.string(), "data file not found (point --data at the folder holding mocap/cmu/)");
   return p.string();
+}
+
+std::string DefaultDataDir() {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> candidates;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) candidates.push_back(exe.parent_path().parent_path() / "share" / "hgptrack" / "assets");
+  candidates.push_back(fs::path(HGPT_SOURCE_ASSETS_DIR));
+  std::string looked;
+  for (const fs::path& c : candidates) {
+    if (fs::exists(c / "mocap" / "cmu" / "35.asf", ec)) return c.string();
+    looked += (looked.empty() ? "" : ", ") + c.string();
+  }
+  throw InputError("assets", "no default data folder (looked in " + looked + "); give --data");
 }
 
 }  // namespace hgpt::pipeline

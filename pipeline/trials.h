@@ -12,8 +12,16 @@ namespace hgpt::pipeline {
 // Each trial is named after its file. Throws InputError.
 std::vector<TrainingTrial> LoadTrials(const std::string& asf, const std::vector<std::string>& motions);
 
-// A file under the shared data folder, e.g. DataFile(data, "mocap/cmu/35.asf");
-// throws InputError naming the path when it does not exist.
+// A file under a data folder (empty: DefaultDataDir()), e.g.
+// DataFile(data, "mocap/cmu/35.asf"); throws InputError naming the path when
+// it does not exist.
 std::string DataFile(const std::string& data_dir, const std::string& relative);
+
+// The folder the commands read their CMU files from by default: the
+// repository's assets/ (assets/README.md), looked for beside the executable's
+// install prefix (<prefix>/share/hgptrack/assets) and then in the source tree
+// it was built from; never the current folder. Throws InputError naming the
+// places looked at when neither holds assets/mocap/cmu/35.asf.
+std::string DefaultDataDir();
 
 }  // namespace hgpt::pipeline

@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# The main job: install, build (Release) and run `hgptrack demo` on the shared
-# data (or on the folder given with --data). Extra arguments go to the demo.
+# The main job: install, build hgptrack (Release) and run `hgptrack demo`.
+# The demo reads the CMU files shipped in assets/ unless --data says
+# otherwise; every argument goes to the demo (--quick, --data DIR, --view T P, ...).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-./scripts/build.sh release
-exec ./build/release/app/hgptrack demo --data ../shared/data "$@"
+./scripts/install-deps.sh
+cmake --preset release >/dev/null
+cmake --build --preset release -j "$(nproc)" --target hgptrack
+exec ./build/release/app/hgptrack demo "$@"

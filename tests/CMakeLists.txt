@@ -32,9 +32,13 @@ set_tests_properties(pipeline/test PROPERTIES TIMEOUT 1200)
 
 # The demo end to end (small settings): train, render, detect, track, score.
 add_test(NAME app/demo
-         COMMAND ${CMAKE_COMMAND} -DHGPTRACK=$<TARGET_FILE:hgptrack> -DDATA_DIR=${HGPT_DATA_DIR}
+         COMMAND ${CMAKE_COMMAND} -DHGPTRACK=$<TARGET_FILE:hgptrack> -DDATA_DIR=${PROJECT_SOURCE_DIR}/assets
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/app_demo -P ${CMAKE_CURRENT_SOURCE_DIR}/app/demo_test.cmake)
 set_tests_properties(app/demo PROPERTIES TIMEOUT 900)
+
+# The CMU files shipped in assets/ against assets/mocap/cmu/SHA256SUMS.
+add_test(NAME assets/sha256
+         COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/assets/mocap/cmu -P ${CMAKE_CURRENT_SOURCE_DIR}/assets_test.cmake)
 
 # The window under Xvfb: a screenshot of `hgptrack gui` after 10 frames.
 # Fails (never skips) when xvfb-run is missing.

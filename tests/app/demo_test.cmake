@@ -6,7 +6,7 @@
 # under 30 degrees (measured 17.8). The bounds leave room for another
 # machine's float rounding but not for a broken tracker, whose joint error
 # on a walk is 20+ degrees.
-# cmake -DHGPTRACK=<exe> -DDATA_DIR=<shared data> -DWORK_DIR=<scratch> -P demo_test.cmake
+# cmake -DHGPTRACK=<exe> -DDATA_DIR=<the assets folder> -DWORK_DIR=<scratch> -P demo_test.cmake
 cmake_minimum_required(VERSION 3.25)
 foreach(var HGPTRACK DATA_DIR WORK_DIR)
   if(NOT DEFINED ${var})
@@ -18,7 +18,9 @@ if(NOT EXISTS "${DATA_DIR}/mocap/cmu/35_02.amc")
 endif()
 file(REMOVE_RECURSE "${WORK_DIR}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
-execute_process(COMMAND "${HGPTRACK}" demo --quick -q --data "${DATA_DIR}" --model "${WORK_DIR}/models.hgpm"
+# No --data: the demo finds the repository's assets/ itself (DATA_DIR is that
+# folder, checked above), as it does in a clone with nothing beside it.
+execute_process(COMMAND "${HGPTRACK}" demo --quick -q --model "${WORK_DIR}/models.hgpm"
                         -o "${WORK_DIR}/demo"
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
