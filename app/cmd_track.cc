@@ -118,16 +118,14 @@ int RunTrack(const TrackArgs& a) {
   const double fps = source->Info().fps > 0 ? source->Info().fps : models.fps;
   WarnOnFpsMismatch(input, fps, models.fps);
   const std::string name = TrackerKindName(vo.kind);
-  TrackFileSink bvh(TrackFileSink::Format::kBvh, a.output + ".bvh", models, fps, name);
-  TrackFileSink json(TrackFileSink::Format::kJson, a.output + ".json", models, fps, name);
-  TrackFileSink csv(TrackFileSink::Format::kCsv, a.output + ".csv", models, fps, name);
+  TrackFileSink files(TrackFilePaths::WithPrefix(a.output), models, fps, name);
 
   ConfigureMallocForSoftwareRendering();
   std::signal(SIGINT, OnInterrupt);
   ProgressBar bar(a.quiet);
   VideoTrackResult r;
   try {
-    RunVideoTrackingInto(*source, detector.get(), models, vo, {&bvh, &json, &csv}, &r, &g_stop, bar.Callback());
+    RunVideoTrackingInto(*source, detector.get(), models, vo, {&files}, &r, &g_stop, bar.Callback());
   } catch (...) {
     // A stage failed (a read error, a file that cannot be written): the sinks
     // were closed with the frames tracked before the error; report the error.

@@ -2,6 +2,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <exception>
 #include <utility>
 
 #include "core/common/error.h"
@@ -18,9 +19,9 @@ TrackOutputFrame ToTrackRecord(const TrackedFrame& f) {
   return out;
 }
 
-TrackFileSink::TrackFileSink(Format format, std::string path, const HierarchicalModelSet& models, double fps,
+TrackFileSink::TrackFileSink(TrackFilePaths paths, const HierarchicalModelSet& models, double fps,
                              std::string tracker_name, uint64_t first_frame)
-    : format_(format), path_(std::move(path)), models_(models), fps_(fps), tracker_name_(std::move(tracker_name)),
+    : paths_(std::move(paths)), models_(models), fps_(fps), tracker_name_(std::move(tracker_name)),
       first_frame_(first_frame) {}
 
 void TrackFileSink::Write(const TrackedFrame& frame) {
@@ -30,17 +31,19 @@ void TrackFileSink::Write(const TrackedFrame& frame) {
 
 void TrackFileSink::Close() {
   if (frames_.empty()) return;
-  switch (format_) {
-    case Format::kBvh:
-      WriteTrackBvh(path_, models_, frames_, fps_);
-      break;
-    case Format::kJson:
-      WriteTrackJson(path_, models_, frames_, fps_, tracker_name_);
-      break;
-    case Format::kCsv:
-      WriteTrackCsv(path_, models_, frames_);
-      break;
-  }
+  std::exception_ptr first;
+  auto attempt = [&first](const std::string& path, const auto& write) {
+    if (path.empty()) return;
+    try {
+      write();
+    } catch (...) {
+      if (!first) first = std::current_exception();
+    }
+  };
+  attempt(paths_.bvh, [&] { WriteTrackBvh(paths_.bvh, models_, frames_, fps_); });
+  attempt(paths_.json, [&] { WriteTrackJson(paths_.json, models_, frames_, fps_, tracker_name_); });
+  attempt(paths_.csv, [&] { WriteTrackCsv(paths_.csv, models_, frames_); });
+  if (first) std::rethrow_exception(first);
 }
 
 void OverlayVideoSink::Write(const TrackedFrame& frame) {

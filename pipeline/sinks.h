@@ -44,21 +44,32 @@ class FrameSink {
   virtual void Close() = 0;
 };
 
-// BVH, JSON or CSV of the estimate (pipeline/track_output.h), written at
-// Close() from the frames received. Frames with frame_index < first_frame are
-// left out (the demo's empty opening). Nothing is written when no frame came.
+// The track files of the estimate (pipeline/track_output.h): BVH, JSON and
+// CSV, written at Close() from one record list of the frames received (an
+// empty path is not written). Frames with frame_index < first_frame are left
+// out (the demo's empty opening). Nothing is written when no frame came.
+struct TrackFilePaths {
+  std::string bvh;
+  std::string json;
+  std::string csv;
+  // PREFIX.bvh, PREFIX.json, PREFIX.csv.
+  static TrackFilePaths WithPrefix(const std::string& prefix) {
+    return {prefix + ".bvh", prefix + ".json", prefix + ".csv"};
+  }
+};
+
 class TrackFileSink : public FrameSink {
  public:
-  enum class Format { kBvh, kJson, kCsv };
-  TrackFileSink(Format format, std::string path, const HierarchicalModelSet& models, double fps,
-                std::string tracker_name, uint64_t first_frame = 0);
+  TrackFileSink(TrackFilePaths paths, const HierarchicalModelSet& models, double fps, std::string tracker_name,
+                uint64_t first_frame = 0);
   void Write(const TrackedFrame& frame) override;
+  // Writes every file; when one fails the others are still written, then the
+  // first error is rethrown.
   void Close() override;
   const std::vector<TrackOutputFrame>& frames() const { return frames_; }
 
  private:
-  Format format_;
-  std::string path_;
+  TrackFilePaths paths_;
   const HierarchicalModelSet& models_;
   double fps_;
   std::string tracker_name_;
