@@ -50,19 +50,22 @@ struct DemoArgs {
   bool quick = false;
   bool retrain = false;
   bool quiet = false;
-  TrackerOptions tracker;
   std::shared_ptr<SettingsFlags> flags;
 };
+
+// The demo tracks the detector's output with 300 particles.
+AppSettings DemoDefaults() {
+  AppSettings s = DetectorInputDefaults();
+  s.tracker.num_particles = 300;
+  return s;
+}
 
 std::string SubjectAsf(const std::string& data, const std::string& trial) {
   return DataFile(data, "mocap/cmu/" + trial.substr(0, trial.find('_')) + ".asf");
 }
 
 int RunDemo(DemoArgs a) {
-  if (a.quick) {
-    a.grid_step = std::max(a.grid_step, 30.0);
-    a.tracker.num_particles = std::min(a.tracker.num_particles, 100);
-  }
+  if (a.quick) a.grid_step = std::max(a.grid_step, 30.0);
   ConfigureMallocForSoftwareRendering();
   ProgressBar bar(a.quiet);
 
@@ -130,17 +133,15 @@ int RunDemo(DemoArgs a) {
               a.view[0], a.view[1], a.distance_m);
 
   // 3. The whole pipeline on the video file. The view is "given roughly"
-  // (paper 5.3): the true start view is the prior unless the command line
-  // says otherwise.
-  AppSettings defaults = DetectorInputDefaults();
-  defaults.tracker = a.tracker;
+  // (paper 5.3): the true start view is the prior, and the rendered camera's
+  // focal length the focal, unless the command line says otherwise.
+  AppSettings defaults = DemoDefaults();
   defaults.tracker.initial_view = truth.frames.front().view;
   defaults.tracker.initial_view_spread_deg = 15.0;
   defaults.tracker.focal_px = truth.frames.front().camera.Intrinsics()(0, 0);
   defaults.detector.warmup_frames = a.warmup_frames;
-  ExplicitSettings given = a.flags->Explicit();
-  std::erase_if(given.given, [](const std::string& p) { return p.rfind("tracker.", 0) == 0; });  // in a.tracker
-  const AppSettings settings = ResolveSettings(defaults, "", given);
+  AppSettings settings = ResolveSettings(defaults, "", a.flags->Explicit());
+  if (a.quick) settings.tracker.num_particles = std::min(settings.tracker.num_particles, 100);
   std::unique_ptr<vision::FrameSource> source = vision::OpenFrameSource(input_video);
   VideoTrackOptions vo;
   vo.tracker = settings.tracker;
@@ -152,13 +153,11 @@ int RunDemo(DemoArgs a) {
   // empty opening out, so they hold the walk only.
   const std::string name = TrackerKindName(vo.kind);
   const auto first = static_cast<uint64_t>(a.warmup_frames);
-  TrackFileSink bvh(TrackFileSink::Format::kBvh, a.output + ".bvh", models, models.fps, name, first);
-  TrackFileSink json(TrackFileSink::Format::kJson, a.output + ".json", models, models.fps, name, first);
-  TrackFileSink csv(TrackFileSink::Format::kCsv, a.output + ".csv", models, models.fps, name, first);
+  TrackFileSink files(TrackFilePaths::WithPrefix(a.output), models, models.fps, name, first);
   VideoTrackResult r;
-  RunVideoTrackingInto(*source, nullptr, models, vo, {&bvh, &json, &csv}, &r, nullptr, bar.Callback());
+  RunVideoTrackingInto(*source, nullptr, models, vo, {&files}, &r, nullptr, bar.Callback());
   bar.Finish();
-  const std::vector<TrackOutputFrame>& walk = bvh.frames();
+  const std::vector<TrackOutputFrame>& walk = files.frames();
   if (walk.size() != truth.frames.size())
     throw InputError(input_video, "read back " + std::to_string(walk.size()) + " walk frames, rendered " +
                                       std::to_string(truth.frames.size()));
@@ -208,14 +207,9 @@ void RegisterDemoCommand(CLI::App& app, CommandRunner* run) {
   cmd->add_option("--warmup", args->warmup_frames, "empty frames before the walk (background model)")
       ->capture_default_str();
   cmd->add_flag("--quick", args->quick, "small settings (CI): coarse view grid, fewer iterations and particles");
-  AppSettings shown = DetectorInputDefaults();
-  shown.tracker.num_particles = 300;
-  args->flags = std::make_shared<SettingsFlags>(cmd, shown, std::vector<std::string>{"tracker", "view_prior"});
+  args->flags = std::make_shared<SettingsFlags>(cmd, DemoDefaults(), std::vector<std::string>{"tracker", "view_prior"});
   cmd->add_flag("-q,--quiet", args->quiet, "no progress bars");
-  cmd->callback([run, args, shown] {
-    args->tracker = ResolveSettings(shown, "", args->flags->Explicit()).tracker;
-    *run = [args] { return RunDemo(*args); };
-  });
+  cmd->callback([run, args] { *run = [args] { return RunDemo(*args); }; });
 }
 
 }  // namespace hgpt::app
