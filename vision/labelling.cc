@@ -12,12 +12,6 @@
 namespace hgpt::vision {
 namespace {
 
-constexpr int kHead = static_cast<int>(Extremity::kHead);
-constexpr int kLeftHand = static_cast<int>(Extremity::kLeftHand);
-constexpr int kRightHand = static_cast<int>(Extremity::kRightHand);
-constexpr int kLeftFoot = static_cast<int>(Extremity::kLeftFoot);
-constexpr int kRightFoot = static_cast<int>(Extremity::kRightFoot);
-
 bool InUnit(double v) { return std::isfinite(v) && v > 0.0 && v < 1.0; }
 
 double Norm(const cv::Point2d& p) { return std::hypot(p.x, p.y); }
@@ -154,9 +148,9 @@ void ExtremityLabeller::Label(const DetectorReport& report, FrameObservation* ob
       chosen[cost(ta, found[0]) <= cost(tb, found[0]) ? label_a : label_b] = found[0];
     }
   };
-  chosen[kHead] = head;
-  assign_pair(hands, kLeftHand, kRightHand);
-  assign_pair(feet, kLeftFoot, kRightFoot);
+  chosen[kHeadIndex] = head;
+  assign_pair(hands, kLeftHandIndex, kRightHandIndex);
+  assign_pair(feet, kLeftFootIndex, kRightFootIndex);
 
   for (int label = 0; label < kNumExtremities; ++label) {
     Track& track = tracks_[label];
@@ -192,7 +186,7 @@ void ExtremityLabeller::Label(const DetectorReport& report, FrameObservation* ob
   // Pelvis: a fixed fraction of the body height below the head top, in the
   // middle of the silhouette's run on that row nearest the centroid.
   const int bottom = report.blob_box.y + report.blob_box.height - 1;
-  const double top = obs->visible[kHead] ? obs->points_px[kHead].y() : report.blob_box.y;
+  const double top = obs->visible[kHeadIndex] ? obs->points_px[kHeadIndex].y() : report.blob_box.y;
   const int row = std::clamp(static_cast<int>(std::lround(top + options_.pelvis_height_fraction * (bottom - top))),
                              0, size.height - 1);
   const uchar* pixels = report.silhouette.ptr<uchar>(row);
@@ -216,7 +210,7 @@ void ExtremityLabeller::Label(const DetectorReport& report, FrameObservation* ob
   obs->visible[kPelvisIndex] = true;
   // Measured from the head top the height is reliable; from the blob top
   // (raised hands, hair, a cut-off head) less so.
-  obs->confidence[kPelvisIndex] = obs->visible[kHead] ? 1.0 : 0.5;
+  obs->confidence[kPelvisIndex] = obs->visible[kHeadIndex] ? 1.0 : 0.5;
 }
 
 }  // namespace hgpt::vision

@@ -1,5 +1,7 @@
 #include "core/geometry/pinhole.h"
 
+#include "core/common/check_option.h"
+
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -13,11 +15,6 @@ std::string VecText(const Vec3& v) {
   char text[96];
   std::snprintf(text, sizeof(text), "(%g, %g, %g)", v.x(), v.y(), v.z());
   return text;
-}
-
-bool Fail(const std::string& message, std::string* error) {
-  if (error) *error = message;
-  return false;
 }
 
 // u = f x / z + cx, v = f y / z + cy of a point in the camera frame.
@@ -42,17 +39,17 @@ Mat3 LookAtRotation(const Vec3& position_m, const Vec3& target_m, const Vec3& up
 }
 
 bool CheckLookAt(const Vec3& position_m, const Vec3& target_m, const Vec3& up, std::string* error) {
-  if (!position_m.allFinite()) return Fail("position_m must be finite (got " + VecText(position_m) + ")", error);
-  if (!target_m.allFinite()) return Fail("target_m must be finite (got " + VecText(target_m) + ")", error);
+  if (!position_m.allFinite()) return FailCheck(error, "position_m must be finite (got " + VecText(position_m) + ")");
+  if (!target_m.allFinite()) return FailCheck(error, "target_m must be finite (got " + VecText(target_m) + ")");
   const Vec3 axis = target_m - position_m;
   if (!(axis.norm() > 1e-9))
-    return Fail("position_m and target_m must differ (both " + VecText(position_m) + ")", error);
+    return FailCheck(error, "position_m and target_m must differ (both " + VecText(position_m) + ")");
   if (!(up.norm() > 1e-12) || !up.allFinite())
-    return Fail("up must be a non-zero finite vector (got " + VecText(up) + ")", error);
+    return FailCheck(error, "up must be a non-zero finite vector (got " + VecText(up) + ")");
   // sin of the angle between up and the axis; below ~0.06 degrees the image
   // roll is numerically undefined.
   if (!(axis.normalized().cross(up.normalized()).norm() > 1e-3))
-    return Fail("up " + VecText(up) + " is parallel to the viewing direction " + VecText(axis.normalized()), error);
+    return FailCheck(error, "up " + VecText(up) + " is parallel to the viewing direction " + VecText(axis.normalized()));
   return true;
 }
 
@@ -75,15 +72,15 @@ PinholeCamera PinholeCamera::LookAt(const Vec3& position_m, const Vec3& target_m
 
 bool PinholeCamera::Check(std::string* error) const {
   if (!(focal_px > 0.0) || !std::isfinite(focal_px))
-    return Fail("focal_px must be > 0 (got " + std::to_string(focal_px) + ")", error);
-  if (width <= 0) return Fail("width must be > 0 (got " + std::to_string(width) + ")", error);
-  if (height <= 0) return Fail("height must be > 0 (got " + std::to_string(height) + ")", error);
-  if (principal_point_px && !principal_point_px->allFinite()) return Fail("principal_point_px must be finite", error);
-  if (!position_m.allFinite()) return Fail("position_m must be finite (got " + VecText(position_m) + ")", error);
+    return FailCheck(error, "focal_px must be > 0 (got " + std::to_string(focal_px) + ")");
+  if (width <= 0) return FailCheck(error, "width must be > 0 (got " + std::to_string(width) + ")");
+  if (height <= 0) return FailCheck(error, "height must be > 0 (got " + std::to_string(height) + ")");
+  if (principal_point_px && !principal_point_px->allFinite()) return FailCheck(error, "principal_point_px must be finite");
+  if (!position_m.allFinite()) return FailCheck(error, "position_m must be finite (got " + VecText(position_m) + ")");
   if (!camera_from_world.allFinite() ||
       !((camera_from_world * camera_from_world.transpose() - Mat3::Identity()).cwiseAbs().maxCoeff() < 1e-9) ||
       !(camera_from_world.determinant() > 0.0))
-    return Fail("camera_from_world must be a rotation", error);
+    return FailCheck(error, "camera_from_world must be a rotation");
   return true;
 }
 

@@ -19,12 +19,6 @@
 namespace hgpt::vision {
 namespace {
 
-constexpr int kHead = static_cast<int>(Extremity::kHead);
-constexpr int kLeftHand = static_cast<int>(Extremity::kLeftHand);
-constexpr int kRightHand = static_cast<int>(Extremity::kRightHand);
-constexpr int kLeftFoot = static_cast<int>(Extremity::kLeftFoot);
-constexpr int kRightFoot = static_cast<int>(Extremity::kRightFoot);
-
 struct Peak {
   double x, y, prominence;
 };
@@ -70,17 +64,17 @@ const std::vector<Peak> kStanding = {{150, 52, 30}, {195, 120, 12}, {180, 248, 2
 TEST(ExtremityLabeller, GeometricRuleWithoutHistory) {
   ExtremityLabeller labeller;
   const FrameObservation o = Label(labeller, Blob(kStanding));
-  ExpectAt(o, kHead, 150, 52);
-  ExpectAt(o, kLeftHand, 105, 120);  // smaller image x
-  ExpectAt(o, kRightHand, 195, 120);
-  ExpectAt(o, kLeftFoot, 120, 248);
-  ExpectAt(o, kRightFoot, 180, 248);
+  ExpectAt(o, kHeadIndex, 150, 52);
+  ExpectAt(o, kLeftHandIndex, 105, 120);  // smaller image x
+  ExpectAt(o, kRightHandIndex, 195, 120);
+  ExpectAt(o, kLeftFootIndex, 120, 248);
+  ExpectAt(o, kRightFootIndex, 180, 248);
   // Confidence: prominence / (0.12 * 200 px), at most 1.
-  EXPECT_DOUBLE_EQ(o.confidence[kHead], 1.0);
-  EXPECT_DOUBLE_EQ(o.confidence[kLeftHand], 0.25);
-  EXPECT_DOUBLE_EQ(o.confidence[kRightHand], 0.5);
-  EXPECT_DOUBLE_EQ(o.confidence[kLeftFoot], 1.0);
-  EXPECT_DOUBLE_EQ(o.confidence[kRightFoot], 1.0);
+  EXPECT_DOUBLE_EQ(o.confidence[kHeadIndex], 1.0);
+  EXPECT_DOUBLE_EQ(o.confidence[kLeftHandIndex], 0.25);
+  EXPECT_DOUBLE_EQ(o.confidence[kRightHandIndex], 0.5);
+  EXPECT_DOUBLE_EQ(o.confidence[kLeftFootIndex], 1.0);
+  EXPECT_DOUBLE_EQ(o.confidence[kRightFootIndex], 1.0);
   // Pelvis: 0.42 of the way from the head top (52) to the blob bottom (249),
   // in the middle of the silhouette's run on that row.
   ExpectAt(o, kPelvisIndex, 149.5, std::lround(52 + 0.42 * (249 - 52)));
@@ -94,33 +88,33 @@ TEST(ExtremityLabeller, EachRuleRejectsWhatItShould) {
     SCOPED_TRACE("the head too far below the blob top: a shoulder");
     ExtremityLabeller labeller(options);
     const FrameObservation o = Label(labeller, Blob({{150, 110, 30}, {120, 248, 30}}));
-    EXPECT_FALSE(o.visible[kHead]);
-    EXPECT_EQ(o.points_px[kHead], Vec2::Zero());
-    EXPECT_EQ(o.confidence[kHead], 0.0);
+    EXPECT_FALSE(o.visible[kHeadIndex]);
+    EXPECT_EQ(o.points_px[kHeadIndex], Vec2::Zero());
+    EXPECT_EQ(o.confidence[kHeadIndex], 0.0);
     // Pelvis from the blob top, with half the confidence.
     ExpectAt(o, kPelvisIndex, 149.5, std::lround(50 + 0.42 * (249 - 50)));
     EXPECT_DOUBLE_EQ(o.confidence[kPelvisIndex], 0.5);
-    EXPECT_FALSE(labeller.HasTrack(kHead));
+    EXPECT_FALSE(labeller.HasTrack(kHeadIndex));
   }
   {
     SCOPED_TRACE("the head off the body axis");
     ExtremityLabeller labeller(options);
-    EXPECT_FALSE(Label(labeller, Blob({{210, 52, 30}})).visible[kHead]);
+    EXPECT_FALSE(Label(labeller, Blob({{210, 52, 30}})).visible[kHeadIndex]);
   }
   {
     SCOPED_TRACE("a hand beside the head (a shoulder corner) is no hand");
     ExtremityLabeller labeller(options);
     const FrameObservation o = Label(labeller, Blob({{150, 52, 30}, {185, 70, 30}}));
-    EXPECT_TRUE(o.visible[kHead]);
-    EXPECT_FALSE(o.visible[kLeftHand]);
-    EXPECT_FALSE(o.visible[kRightHand]);
+    EXPECT_TRUE(o.visible[kHeadIndex]);
+    EXPECT_FALSE(o.visible[kLeftHandIndex]);
+    EXPECT_FALSE(o.visible[kRightHandIndex]);
   }
   {
     SCOPED_TRACE("one hand: its side of the centroid picks the label");
     ExtremityLabeller labeller(options);
     const FrameObservation o = Label(labeller, Blob({{150, 52, 30}, {196, 130, 30}}));
-    EXPECT_FALSE(o.visible[kLeftHand]);
-    ExpectAt(o, kRightHand, 196, 130);
+    EXPECT_FALSE(o.visible[kLeftHandIndex]);
+    ExpectAt(o, kRightHandIndex, 196, 130);
   }
   {
     SCOPED_TRACE("three hand candidates: the two most prominent; three feet: the two lowest");
@@ -129,17 +123,17 @@ TEST(ExtremityLabeller, EachRuleRejectsWhatItShould) {
     const FrameObservation o = Label(
         labeller, Blob({{150, 52, 30}, {100, 110, 5}, {102, 140, 20}, {198, 125, 9}, {110, 200, 3}, {130, 240, 10},
                         {170, 246, 10}}));
-    ExpectAt(o, kLeftHand, 102, 140);
-    ExpectAt(o, kRightHand, 198, 125);
-    ExpectAt(o, kLeftFoot, 130, 240);
-    ExpectAt(o, kRightFoot, 170, 246);
+    ExpectAt(o, kLeftHandIndex, 102, 140);
+    ExpectAt(o, kRightHandIndex, 198, 125);
+    ExpectAt(o, kLeftFootIndex, 130, 240);
+    ExpectAt(o, kRightFootIndex, 170, 246);
   }
   {
     SCOPED_TRACE("a tip on the image border is where the body is cut off");
     ExtremityLabeller labeller(options);
     DetectorReport r = Blob({{150, 52, 30}, {120, 248, 30}});
     r.silhouette = r.silhouette(cv::Rect(0, 0, 640, 249)).clone();  // the image ends just below the feet
-    EXPECT_FALSE(Label(labeller, r).visible[kLeftFoot]);
+    EXPECT_FALSE(Label(labeller, r).visible[kLeftFootIndex]);
   }
   ExtremityLabeller labeller(options);
   FrameObservation o;
@@ -158,14 +152,14 @@ TEST(ExtremityLabeller, TracksKeepLabelsWhenTheXOrderSwaps) {
     SCOPED_TRACE("frame " + std::to_string(f));
     const double upper_x = 60 + 3 * f, lower_x = 96 - 3 * f;  // 60 -> 96, 96 -> 60
     const FrameObservation o = Label(labeller, Blob({{150, 52, 30}, {upper_x, 100, 20}, {lower_x, 140, 20}}));
-    ExpectAt(o, kLeftHand, upper_x, 100);
-    ExpectAt(o, kRightHand, lower_x, 140);
+    ExpectAt(o, kLeftHandIndex, upper_x, 100);
+    ExpectAt(o, kRightHandIndex, lower_x, 140);
     swapped_x += upper_x > lower_x ? 1 : 0;
   }
   EXPECT_GE(swapped_x, 6);
   // Without history the geometric rule labels by x again.
   labeller.Reset();
-  ExpectAt(Label(labeller, Blob({{150, 52, 30}, {96, 100, 20}, {60, 140, 20}})), kLeftHand, 60, 140);
+  ExpectAt(Label(labeller, Blob({{150, 52, 30}, {96, 100, 20}, {60, 140, 20}})), kLeftHandIndex, 60, 140);
 }
 
 // Offsets are measured from the centroid: a body moving across the image
@@ -175,7 +169,7 @@ TEST(ExtremityLabeller, ABodyMovingAcrossTheImageKeepsItsLabels) {
   for (int f = 0; f < 5; ++f) {
     const FrameObservation o = Label(labeller, Blob(kStanding, {90.0 * f, 5.0 * f}));
     for (int j = 0; j < kNumTrackedPoints; ++j) EXPECT_TRUE(o.visible[j]) << "frame " << f << " " << j;
-    ExpectAt(o, kLeftHand, 105 + 90.0 * f, 120 + 5.0 * f);
+    ExpectAt(o, kLeftHandIndex, 105 + 90.0 * f, 120 + 5.0 * f);
   }
 }
 
@@ -188,18 +182,18 @@ TEST(ExtremityLabeller, AJumpBeyondMaxJumpIsNotVisible) {
   std::vector<Peak> jumped = kStanding;
   jumped[2] = {250, 248, 24};  // was the right foot at x 180
   const FrameObservation o = Label(labeller, Blob(jumped));
-  ExpectAt(o, kLeftFoot, 120, 248);
-  EXPECT_FALSE(o.visible[kRightFoot]);
-  EXPECT_EQ(o.confidence[kRightFoot], 0.0);
-  EXPECT_TRUE(labeller.HasTrack(kRightFoot));
+  ExpectAt(o, kLeftFootIndex, 120, 248);
+  EXPECT_FALSE(o.visible[kRightFootIndex]);
+  EXPECT_EQ(o.confidence[kRightFootIndex], 0.0);
+  EXPECT_TRUE(labeller.HasTrack(kRightFootIndex));
   // Back where it was: the track takes it again.
-  ExpectAt(Label(labeller, Blob(kStanding)), kRightFoot, 180, 248);
+  ExpectAt(Label(labeller, Blob(kStanding)), kRightFootIndex, 180, 248);
 
   LabellingOptions tolerant;
   tolerant.max_jump = 0.5;
   ExtremityLabeller wide(tolerant);
   Label(wide, Blob(kStanding));
-  EXPECT_TRUE(Label(wide, Blob(jumped)).visible[kRightFoot]);
+  EXPECT_TRUE(Label(wide, Blob(jumped)).visible[kRightFootIndex]);
 }
 
 // A label unseen for more than max_track_gap_frames forgets its history.
@@ -217,11 +211,11 @@ TEST(ExtremityLabeller, TracksForgetAfterTheGap) {
   Label(labeller, Blob(kStanding));
   const std::vector<Peak> no_hands = {{150, 52, 30}, {180, 248, 24}, {120, 248, 48}};
   for (int i = 0; i < 3; ++i) Label(labeller, Blob(no_hands));
-  EXPECT_TRUE(labeller.HasTrack(kLeftHand));
+  EXPECT_TRUE(labeller.HasTrack(kLeftHandIndex));
   Label(labeller, Blob(no_hands));
-  EXPECT_FALSE(labeller.HasTrack(kLeftHand));
-  EXPECT_FALSE(labeller.HasTrack(kRightHand));
-  EXPECT_TRUE(labeller.HasTrack(kHead));
+  EXPECT_FALSE(labeller.HasTrack(kLeftHandIndex));
+  EXPECT_FALSE(labeller.HasTrack(kRightHandIndex));
+  EXPECT_TRUE(labeller.HasTrack(kHeadIndex));
   EXPECT_FALSE(labeller.HasTrack(-1));
   EXPECT_FALSE(labeller.HasTrack(kNumExtremities));
 
@@ -230,7 +224,7 @@ TEST(ExtremityLabeller, TracksForgetAfterTheGap) {
   ExtremityLabeller forgetful(options);
   Label(forgetful, Blob(kStanding));
   forgetful.SkipFrame();
-  EXPECT_FALSE(forgetful.HasTrack(kHead));
+  EXPECT_FALSE(forgetful.HasTrack(kHeadIndex));
 }
 
 // With one foot found and both tracked, it goes to the nearer prediction,
@@ -239,12 +233,12 @@ TEST(ExtremityLabeller, OnePointOfATrackedPairGoesToTheNearerPrediction) {
   const std::vector<Peak> wide_stance = {{150, 52, 30}, {120, 248, 30}, {200, 248, 30}};
   const std::vector<Peak> one_foot = {{150, 52, 30}, {155, 246, 30}};  // right of the centroid, nearer the left foot
   ExtremityLabeller fresh;
-  ExpectAt(Label(fresh, Blob(one_foot)), kRightFoot, 155, 246);
+  ExpectAt(Label(fresh, Blob(one_foot)), kRightFootIndex, 155, 246);
   ExtremityLabeller labeller;
   Label(labeller, Blob(wide_stance));
   const FrameObservation o = Label(labeller, Blob(one_foot));
-  ExpectAt(o, kLeftFoot, 155, 246);
-  EXPECT_FALSE(o.visible[kRightFoot]);
+  ExpectAt(o, kLeftFootIndex, 155, 246);
+  EXPECT_FALSE(o.visible[kRightFootIndex]);
 }
 
 TEST(LabellingOptions, BadFieldsAreNamed) {

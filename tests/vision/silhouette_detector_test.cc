@@ -21,12 +21,6 @@ using testing::StickMask;
 using testing::StickPose;
 using testing::StickTips;
 
-constexpr int kHead = static_cast<int>(Extremity::kHead);
-constexpr int kLeftHand = static_cast<int>(Extremity::kLeftHand);
-constexpr int kRightHand = static_cast<int>(Extremity::kRightHand);
-constexpr int kLeftFoot = static_cast<int>(Extremity::kLeftFoot);
-constexpr int kRightFoot = static_cast<int>(Extremity::kRightFoot);
-
 const cv::Size kSize(640, 480);
 
 cv::Point2d Point(const FrameObservation& o, int j) { return {o.points_px[j].x(), o.points_px[j].y()}; }
@@ -61,7 +55,7 @@ void ExpectPose(const StickPose& pose, const std::string& name, bool expect_hand
   const auto drawn = Drawn(tips);
   for (int j = 0; j < kNumTrackedPoints; ++j) {
     SCOPED_TRACE(kExtremityNames[j]);
-    const bool is_hand = j == kLeftHand || j == kRightHand;
+    const bool is_hand = j == kLeftHandIndex || j == kRightHandIndex;
     if (is_hand && !expect_hands) continue;
     ASSERT_TRUE(d.observation.visible[j]);
     const double bound = (j == kPelvisIndex ? kPelvisBound : kTipBound) * pose.height;
@@ -116,11 +110,11 @@ TEST(StarSkeleton, ArmsAlongTheBodyAreNotGuessed) {
   SilhouetteDetector detector(testing::StickFigureOptions());
   const Detection d = detector.DetectInMask(mask);
   ASSERT_EQ(d.report.status, DetectionStatus::kOk);
-  EXPECT_TRUE(d.observation.visible[kHead]);
-  EXPECT_TRUE(d.observation.visible[kLeftFoot]);
-  EXPECT_TRUE(d.observation.visible[kRightFoot]);
+  EXPECT_TRUE(d.observation.visible[kHeadIndex]);
+  EXPECT_TRUE(d.observation.visible[kLeftFootIndex]);
+  EXPECT_TRUE(d.observation.visible[kRightFootIndex]);
   const auto drawn = Drawn(tips);
-  for (int j : {kLeftHand, kRightHand}) {
+  for (int j : {kLeftHandIndex, kRightHandIndex}) {
     if (d.observation.visible[j]) {
       EXPECT_LT(Distance(Point(d.observation, j), drawn[j]), kTipBound * pose.height);
     }
@@ -160,8 +154,8 @@ TEST(Detector, SeveralBlobsPicksTheLargest) {
   EXPECT_EQ(d.report.status, DetectionStatus::kSeveralBlobs);
   EXPECT_EQ(d.report.num_blobs, 2);
   EXPECT_TRUE(d.report.blob_box.contains(cv::Point(200, 250)));
-  ASSERT_TRUE(d.observation.visible[kHead]);
-  EXPECT_LT(Distance(Point(d.observation, kHead), big_tips.head), kTipBound * big.height);
+  ASSERT_TRUE(d.observation.visible[kHeadIndex]);
+  EXPECT_LT(Distance(Point(d.observation, kHeadIndex), big_tips.head), kTipBound * big.height);
   EXPECT_LT(Distance(Point(d.observation, kPelvisIndex), big_tips.hip), kPelvisBound * big.height);
   // The silhouette for overlays holds the chosen blob only.
   EXPECT_EQ(d.report.silhouette.at<uchar>(300, 500), 0);
@@ -304,8 +298,8 @@ TEST_P(BackgroundSubtraction, FindsAMovingFigureAfterWarmUp) {
     ASSERT_NE(d.report.status, DetectionStatus::kNoPerson);
     EXPECT_EQ(d.report.num_blobs, 1);
     EXPECT_TRUE(d.report.blob_box.contains(cv::Point(cvRound(pose.hip.x), cvRound(pose.hip.y))));
-    if (d.observation.visible[kHead] &&
-        Distance(Point(d.observation, kHead), tips.head) < kTipBound * pose.height &&
+    if (d.observation.visible[kHeadIndex] &&
+        Distance(Point(d.observation, kHeadIndex), tips.head) < kTipBound * pose.height &&
         Distance(Point(d.observation, kPelvisIndex), tips.hip) < kPelvisBound * pose.height) {
       ++found;
     }
@@ -358,9 +352,9 @@ TEST(LabelStability, NoLeftRightFlipBetweenFrames) {
       for (int k = 0; k < kNumExtremities; ++k) nearest = std::min(nearest, Distance(Point(o, j), drawn[k]));
       EXPECT_LT(nearest, kTipBound * pose.height) << kExtremityNames[j];
     }
-    if (!(o.visible[kLeftFoot] && o.visible[kRightFoot])) ++merged_frames;
+    if (!(o.visible[kLeftFootIndex] && o.visible[kRightFootIndex])) ++merged_frames;
     if (previous) {
-      for (const auto& [l, r] : {std::pair{kLeftHand, kRightHand}, std::pair{kLeftFoot, kRightFoot}}) {
+      for (const auto& [l, r] : {std::pair{kLeftHandIndex, kRightHandIndex}, std::pair{kLeftFootIndex, kRightFootIndex}}) {
         if (!(o.visible[l] && o.visible[r] && previous->visible[l] && previous->visible[r])) continue;
         ++pairs_checked;
         EXPECT_LE(PairCost(*previous, o, l, r, false), PairCost(*previous, o, l, r, true))
@@ -397,16 +391,16 @@ TEST(LabelStability, HandsKeepTheirLabelsWhenTheirXOrderSwaps) {
     const FrameObservation o = detector.DetectInMask(mask, static_cast<uint64_t>(f)).observation;
     SCOPED_TRACE("frame " + std::to_string(f));
     if (tips.left_hand.x < tips.right_hand.x) x_order_swapped = true;
-    if (!(o.visible[kLeftHand] && o.visible[kRightHand])) continue;
+    if (!(o.visible[kLeftHandIndex] && o.visible[kRightHandIndex])) continue;
     ++both_visible;
     // Each label stays on the same drawn hand; which one it started on is
     // the geometric rule's choice (image x) in the first frame.
-    const bool left_on_sweeping = Distance(Point(o, kLeftHand), tips.left_hand) < kTipBound * pose.height;
-    const bool left_on_still = Distance(Point(o, kLeftHand), tips.right_hand) < kTipBound * pose.height;
+    const bool left_on_sweeping = Distance(Point(o, kLeftHandIndex), tips.left_hand) < kTipBound * pose.height;
+    const bool left_on_still = Distance(Point(o, kLeftHandIndex), tips.right_hand) < kTipBound * pose.height;
     EXPECT_TRUE(left_on_sweeping || left_on_still);
-    if (previous && previous->visible[kLeftHand] && previous->visible[kRightHand]) {
-      EXPECT_LE(PairCost(*previous, o, kLeftHand, kRightHand, false),
-                PairCost(*previous, o, kLeftHand, kRightHand, true));
+    if (previous && previous->visible[kLeftHandIndex] && previous->visible[kRightHandIndex]) {
+      EXPECT_LE(PairCost(*previous, o, kLeftHandIndex, kRightHandIndex, false),
+                PairCost(*previous, o, kLeftHandIndex, kRightHandIndex, true));
     }
     if (f == 0) {
       // Frame 0: the still hand is the image-left one, so it gets left_hand.
