@@ -1,5 +1,5 @@
 // hgptrack gui: the tracking pipeline in a window with live tuning
-// (docs/method.md 6). With no VIDEO it renders its own demo clip.
+// (docs/method.md, section 6 "The product and its pipeline"). With no VIDEO it renders its own demo clip.
 #include <cstdio>
 #include <memory>
 #include <string>

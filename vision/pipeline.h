@@ -196,7 +196,7 @@ class Pipeline {
 };
 
 // A single-slot mailbox: the pipeline's last stage puts its latest result,
-// the GUI thread takes it when it draws (docs/style.md: GUI reads the latest).
+// the GUI thread takes it when it draws (docs/style.md: Pipeline and threads).
 template <typename T>
 class Mailbox {
  public:

@@ -1,6 +1,6 @@
 #pragma once
-// The failure branch of every Options::Check() (docs/style.md: Options and
-// errors): one helper in place of a hand-written lambda per struct, and the
+// The failure branch of every Options::Check() (docs/style.md, section
+// "Options and errors"): one helper in place of a hand-written lambda per struct, and the
 // one place that guards against a null `error` pointer.
 //
 //   bool FooOptions::Check(std::string* error) const {
