@@ -6,7 +6,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libtbb-dev liblbfgspp-dev
-  libopencv-dev
+  libopencv-dev libavformat-dev libavcodec-dev libavutil-dev libswscale-dev
   libglfw3-dev libimgui-dev libosmesa6-dev libgl-dev
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
