@@ -287,55 +287,62 @@ Motion ParseBvh(const std::string& text, const std::string& path, const BvhReadO
   return motion;
 }
 
-std::string FormatBvh(const Motion& motion, const BvhWriteOptions& options) {
-  ThrowIfInvalid(options);
-  const Skeleton& skeleton = motion.skeleton;
-  const int n = skeleton.NumJoints();
+BvhFormatter::BvhFormatter(const Skeleton& skeleton, double fps, const BvhWriteOptions& options)
+    : skeleton_(skeleton), fps_(fps), options_(options) {
+  ThrowIfInvalid(options_);
+  const int n = skeleton_.NumJoints();
   if (n == 0) throw std::invalid_argument("FormatBvh: empty skeleton");
-  if (motion.frames.cols() != skeleton.NumChannels()) {
-    throw std::invalid_argument("FormatBvh: frames do not match the skeleton");
-  }
-  if (!(motion.fps > 0.0)) throw std::invalid_argument("FormatBvh: fps must be > 0");
-  const double to_unit = 1.0 / options.length_unit_m;
-  const int precision = options.precision;
-
+  if (!(fps_ > 0.0) || !std::isfinite(fps_)) throw std::invalid_argument("FormatBvh: fps must be > 0");
   // Rest frames: G_j = G_P * pre_j. The BVH joint j is world-aligned at rest:
   // its frame is world_from_j * G_j^-1, so its local rotation is
   // L_j = G_P * pre_j * Channels_j * pre_j^-1 * G_P^-1 and offsets and tips
   // are re-expressed in world-aligned axes (G_P * offset_j, G_j * tip_j).
-  std::vector<Mat3> rest(n);
-  std::vector<bool> writes_position(n, false);
+  rest_.resize(n);
+  writes_position_.assign(n, false);
   for (int j = 0; j < n; ++j) {
-    const Joint& joint = skeleton.joint(j);
-    rest[j] = (joint.parent < 0 ? Mat3::Identity() : rest[joint.parent]) * joint.pre_rotation;
+    const Joint& joint = skeleton_.joint(j);
+    rest_[j] = (joint.parent < 0 ? Mat3::Identity() : rest_[joint.parent]) * joint.pre_rotation;
     for (ChannelKind kind : joint.channels) {
-      if (!IsRotation(kind)) writes_position[j] = true;
+      if (!IsRotation(kind)) writes_position_[j] = true;
     }
   }
-  writes_position[0] = true;
-  const auto parent_rest = [&](int j) {
-    const int p = skeleton.joint(j).parent;
-    return p < 0 ? Mat3::Identity() : rest[p];
-  };
-
-  std::string out;
-  out.reserve(4096 + static_cast<size_t>(motion.NumFrames()) * n * 3 * 10);
-  out += "HIERARCHY\n";
+  writes_position_[0] = true;
   // BVH names are single tokens; sanitising may make two equal, so keep
   // them unique (the reader rejects duplicates).
-  std::vector<std::string> names(n);
-  {
-    std::unordered_set<std::string> used;
-    for (int j = 0; j < n; ++j) {
-      std::string name = BvhName(skeleton.joint(j).name, j);
-      if (used.count(name)) name += "_" + std::to_string(j);
-      while (used.count(name)) name += "_";
-      used.insert(name);
-      names[j] = name;
-    }
+  names_.resize(n);
+  std::unordered_set<std::string> used;
+  for (int j = 0; j < n; ++j) {
+    std::string name = BvhName(skeleton_.joint(j).name, j);
+    if (used.count(name)) name += "_" + std::to_string(j);
+    while (used.count(name)) name += "_";
+    used.insert(name);
+    names_[j] = name;
   }
-  std::vector<std::vector<int>> children(n);
-  for (int j = 1; j < n; ++j) children[skeleton.joint(j).parent].push_back(j);
+  children_.resize(n);
+  for (int j = 1; j < n; ++j) children_[skeleton_.joint(j).parent].push_back(j);
+  // Frame values follow the written (depth-first) joint order, which differs
+  // from joint order for skeletons stored breadth-first.
+  std::vector<int> stack = {0};
+  while (!stack.empty()) {
+    const int j = stack.back();
+    stack.pop_back();
+    written_order_.push_back(j);
+    for (auto c = children_[j].rbegin(); c != children_[j].rend(); ++c) stack.push_back(*c);
+  }
+  previous_.assign(n, Vec3::Zero());
+}
+
+Mat3 BvhFormatter::ParentRest(int j) const {
+  const int p = skeleton_.joint(j).parent;
+  return p < 0 ? Mat3::Identity() : rest_[p];
+}
+
+std::string BvhFormatter::Header(const std::string& frame_count_text) const {
+  const double to_unit = 1.0 / options_.length_unit_m;
+  const int precision = options_.precision;
+  std::string out;
+  out.reserve(4096);
+  out += "HIERARCHY\n";
   // Iterative depth-first writing; -1 - j on the stack closes joint j.
   std::vector<int> stack = {0};
   int depth = 0;
@@ -351,12 +358,12 @@ std::string FormatBvh(const Motion& motion, const BvhWriteOptions& options) {
     stack.pop_back();
     if (item < 0) {
       const int j = -1 - item;
-      const Joint& joint = skeleton.joint(j);
+      const Joint& joint = skeleton_.joint(j);
       // End Site for leaves; for a non-leaf only when its tip is not where its
       // first child starts (our reader's rule), so no tip is lost.
       const bool tip_is_first_child =
-          !children[j].empty() &&
-          (skeleton.joint(children[j].front()).offset_m - joint.tip_offset_m).norm() < 1e-12;
+          !children_[j].empty() &&
+          (skeleton_.joint(children_[j].front()).offset_m - joint.tip_offset_m).norm() < 1e-12;
       if (!tip_is_first_child) {
         indent(depth);
         out += "End Site\n";
@@ -364,7 +371,7 @@ std::string FormatBvh(const Motion& motion, const BvhWriteOptions& options) {
         out += "{\n";
         indent(depth + 1);
         out += "OFFSET";
-        vec(rest[j] * joint.tip_offset_m);
+        vec(rest_[j] * joint.tip_offset_m);
         out += '\n';
         indent(depth);
         out += "}\n";
@@ -375,68 +382,74 @@ std::string FormatBvh(const Motion& motion, const BvhWriteOptions& options) {
       continue;
     }
     const int j = item;
-    const Joint& joint = skeleton.joint(j);
+    const Joint& joint = skeleton_.joint(j);
     indent(depth);
-    out += (j == 0 ? "ROOT " : "JOINT ") + names[j] + "\n";
+    out += (j == 0 ? "ROOT " : "JOINT ") + names_[j] + "\n";
     indent(depth);
     out += "{\n";
     ++depth;
     indent(depth);
     out += "OFFSET";
-    vec(j == 0 ? Vec3::Zero() : Vec3(parent_rest(j) * joint.offset_m));
+    vec(j == 0 ? Vec3::Zero() : Vec3(ParentRest(j) * joint.offset_m));
     out += '\n';
     indent(depth);
-    out += writes_position[j] ? "CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n"
-                              : "CHANNELS 3 Zrotation Yrotation Xrotation\n";
+    out += writes_position_[j] ? "CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n"
+                               : "CHANNELS 3 Zrotation Yrotation Xrotation\n";
     stack.push_back(-1 - j);
-    for (auto c = children[j].rbegin(); c != children[j].rend(); ++c) stack.push_back(*c);
+    for (auto c = children_[j].rbegin(); c != children_[j].rend(); ++c) stack.push_back(*c);
   }
-  out += "MOTION\nFrames: " + std::to_string(motion.NumFrames()) + "\nFrame Time: ";
-  AppendNumber(&out, 1.0 / motion.fps, 9);
+  out += "MOTION\nFrames: " + frame_count_text + "\nFrame Time: ";
+  AppendNumber(&out, 1.0 / fps_, 9);
   out += '\n';
+  return out;
+}
 
-  // Frame values follow the written (depth-first) joint order, which differs
-  // from joint order for skeletons stored breadth-first.
-  std::vector<int> written_order;
-  stack = {0};
-  while (!stack.empty()) {
-    const int j = stack.back();
-    stack.pop_back();
-    written_order.push_back(j);
-    for (auto c = children[j].rbegin(); c != children[j].rend(); ++c) stack.push_back(*c);
-  }
+std::string BvhFormatter::FrameLine(const VecX& frame) {
+  if (frame.size() != skeleton_.NumChannels()) throw std::invalid_argument("FormatBvh: frames do not match the skeleton");
+  const double to_unit = 1.0 / options_.length_unit_m;
+  const int precision = options_.precision;
   const std::array<ChannelKind, 3> zyx = {ChannelKind::kRz, ChannelKind::kRy, ChannelKind::kRx};
-  std::vector<Vec3> previous(n, Vec3::Zero());
-  for (int f = 0; f < motion.NumFrames(); ++f) {
-    const VecX frame = motion.frames.row(f).transpose();
-    bool first_value = true;
-    for (int j : written_order) {
-      const Joint& joint = skeleton.joint(j);
-      const Mat3 g = parent_rest(j);
-      if (writes_position[j]) {
-        Vec3 local = joint.offset_m;
-        for (size_t c = 0; c < joint.channels.size(); ++c) {
-          if (!IsRotation(joint.channels[c])) local(TranslationAxis(joint.channels[c])) += frame(joint.first_channel + c);
-        }
-        const Vec3 p = g * local * to_unit;
-        for (int i = 0; i < 3; ++i) {
-          if (!first_value) out += ' ';
-          first_value = false;
-          AppendNumber(&out, p(i), precision);
-        }
+  std::string out;
+  out.reserve(static_cast<size_t>(skeleton_.NumJoints()) * 3 * 12);
+  bool first_value = true;
+  for (int j : written_order_) {
+    const Joint& joint = skeleton_.joint(j);
+    const Mat3 g = ParentRest(j);
+    if (writes_position_[j]) {
+      Vec3 local = joint.offset_m;
+      for (size_t c = 0; c < joint.channels.size(); ++c) {
+        if (!IsRotation(joint.channels[c])) local(TranslationAxis(joint.channels[c])) += frame(joint.first_channel + c);
       }
-      const Mat3 local_rotation =
-          g * joint.pre_rotation * skeleton.ChannelRotation(j, frame) * joint.pre_rotation.transpose() * g.transpose();
-      const Vec3 angles = EulerFromRotation(local_rotation, zyx, f == 0 ? nullptr : &previous[j]);
-      previous[j] = angles;
+      const Vec3 p = g * local * to_unit;
       for (int i = 0; i < 3; ++i) {
         if (!first_value) out += ' ';
         first_value = false;
-        AppendNumber(&out, angles(i), precision);
+        AppendNumber(&out, p(i), precision);
       }
     }
-    out += '\n';
+    const Mat3 local_rotation =
+        g * joint.pre_rotation * skeleton_.ChannelRotation(j, frame) * joint.pre_rotation.transpose() * g.transpose();
+    const Vec3 angles = EulerFromRotation(local_rotation, zyx, frames_ == 0 ? nullptr : &previous_[j]);
+    previous_[j] = angles;
+    for (int i = 0; i < 3; ++i) {
+      if (!first_value) out += ' ';
+      first_value = false;
+      AppendNumber(&out, angles(i), precision);
+    }
   }
+  out += '\n';
+  ++frames_;
+  return out;
+}
+
+std::string FormatBvh(const Motion& motion, const BvhWriteOptions& options) {
+  if (motion.frames.cols() != motion.skeleton.NumChannels()) {
+    throw std::invalid_argument("FormatBvh: frames do not match the skeleton");
+  }
+  BvhFormatter formatter(motion.skeleton, motion.fps, options);
+  std::string out = formatter.Header(std::to_string(motion.NumFrames()));
+  out.reserve(out.size() + static_cast<size_t>(motion.NumFrames()) * motion.skeleton.NumJoints() * 3 * 10);
+  for (int f = 0; f < motion.NumFrames(); ++f) out += formatter.FrameLine(motion.frames.row(f).transpose());
   return out;
 }
 

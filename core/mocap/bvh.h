@@ -18,7 +18,9 @@
 // Blender; never needed for ASF skeletons, whose children start at the
 // parent's end; all extremity points are leaves), so no tip is lost.
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/mocap/skeleton.h"
 
@@ -40,6 +42,40 @@ struct BvhWriteOptions {
   int precision = 6;            // significant digits of written numbers
   // True when length_unit_m > 0 and precision is in [1, 17].
   bool Check(std::string* error) const;
+};
+
+// The BVH text of a skeleton, a header and then a line per frame, for files
+// written as frames arrive (docs/formats.md: Track files). FormatBvh is the
+// header with the count and every frame's line.
+class BvhFormatter {
+ public:
+  // Throws std::invalid_argument for an empty skeleton or fps <= 0, and
+  // OptionsError for bad options.
+  BvhFormatter(const Skeleton& skeleton, double fps, const BvhWriteOptions& options = {});
+  // HIERARCHY ... MOTION, "Frames: <frame_count_text>", "Frame Time: 1/fps".
+  // A writer that does not know the count yet passes a placeholder padded
+  // with spaces and overwrites it in place at the end (readers skip the
+  // spaces).
+  std::string Header(const std::string& frame_count_text) const;
+  // The line (ending in '\n') of one frame of skeleton.NumChannels() values.
+  // Successive calls keep each joint's Euler angles continuous, so frames
+  // must come in order.
+  std::string FrameLine(const VecX& frame);
+  int64_t FramesFormatted() const { return frames_; }
+
+ private:
+  Mat3 ParentRest(int j) const;
+
+  Skeleton skeleton_;
+  double fps_;
+  BvhWriteOptions options_;
+  std::vector<Mat3> rest_;
+  std::vector<bool> writes_position_;
+  std::vector<std::string> names_;
+  std::vector<std::vector<int>> children_;
+  std::vector<int> written_order_;
+  std::vector<Vec3> previous_;
+  int64_t frames_ = 0;
 };
 
 // Writes a motion as BVH. Skeletons with pre-rotations (from ASF) are baked
