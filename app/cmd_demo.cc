@@ -4,6 +4,7 @@
 // (detector -> tracker -> overlay -> writers) and scores it against the
 // rendered ground truth: joint-angle RMS error, view error, 2-D detection
 // error, frames per second.
+#include <nlohmann/json.hpp>
 #include <opencv2/videoio.hpp>
 
 #include <algorithm>
@@ -50,6 +51,9 @@ struct DemoArgs {
   bool quick = false;
   bool retrain = false;
   bool quiet = false;
+  std::string json;  // summary file; empty: none
+  double bvh_unit_m = 0.01;
+  std::string video_codec = "auto";
   std::shared_ptr<SettingsFlags> flags;
 };
 
@@ -71,6 +75,7 @@ int RunDemo(DemoArgs a) {
 
   // 1. Models: load, or learn and keep them for the next run.
   HierarchicalModelSet models;
+  bool trained = false;
   if (!a.retrain && std::filesystem::exists(a.model)) {
     models = LoadModelSet(a.model);
     std::printf("models      %s (%d views, trained on %s)\n", a.model.c_str(), models.NumTrainedViews(),
@@ -91,6 +96,7 @@ int RunDemo(DemoArgs a) {
     models = TrainModelSet(trials, mo, bar.Callback(), [&](const HierarchicalModelSet& p) { SaveModelSet(p, a.model); });
     bar.Finish();
     SaveModelSet(models, a.model);
+    trained = true;
     std::printf("models      trained on %s: %d views every %.0f deg -> %s\n", a.train.c_str(), models.NumTrainedViews(),
                 a.grid_step, a.model.c_str());
   }
@@ -111,7 +117,7 @@ int RunDemo(DemoArgs a) {
   BodyRenderer renderer(ro.renderer);
   MakeParentDirectories(a.output);
   const std::string input_video = a.output + "_input.mp4";
-  Mp4Writer input(input_video, models.fps);
+  Mp4Writer input(input_video, models.fps, ParseVideoCodec(a.video_codec));
   cv::Size size;
   int rendered = 0;
   const TrialTruth truth = RenderMocapTrial(
@@ -147,17 +153,23 @@ int RunDemo(DemoArgs a) {
   vo.tracker = settings.tracker;
   vo.detector = settings.detector;
   vo.overlay_mp4 = a.output + ".mp4";
+  vo.overlay_codec = ParseVideoCodec(a.video_codec);
   vo.snapshot_png = a.output + ".png";
   vo.snapshot_frame = a.warmup_frames + static_cast<int64_t>(truth.frames.size()) / 2;
   // The tracker starts on the first frame with a person: the files leave the
   // empty opening out, so they hold the walk only.
   const std::string name = TrackerKindName(vo.kind);
   const auto first = static_cast<uint64_t>(a.warmup_frames);
-  TrackFileSink files(TrackFilePaths::WithPrefix(a.output), models, models.fps, name, first);
+  TrackFileOptions file_options;
+  file_options.bvh_unit_m = a.bvh_unit_m;
+  file_options.focal_px = settings.tracker.focal_px;
+  TrackFileSink files(TrackFilePaths::WithPrefix(a.output), models, models.fps, name, file_options, first);
   VideoTrackResult r;
   RunVideoTrackingInto(*source, nullptr, models, vo, {&files}, &r, nullptr, bar.Callback());
   bar.Finish();
-  const std::vector<TrackOutputFrame>& walk = files.frames();
+  std::vector<TrackOutputFrame> walk;
+  for (TrackOutputFrame& f : r.frames)
+    if (f.estimate.frame_index >= first) walk.push_back(std::move(f));
   if (walk.size() != truth.frames.size())
     throw InputError(input_video, "read back " + std::to_string(walk.size()) + " walk frames, rendered " +
                                       std::to_string(truth.frames.size()));
@@ -179,9 +191,36 @@ int RunDemo(DemoArgs a) {
   std::printf("%-40s %10.1f\n", "pipeline frames per second", r.frames_written / std::max(1e-9, r.wall_s));
   std::printf("%-40s %10.1f\n", "particle filter frames per second", 1000.0 / std::max(1e-9, track_ms));
   std::printf("%-40s %10d\n", "particles", vo.tracker.num_particles);
-  std::printf("\noutputs     %s.{bvh,json,csv} (the estimate), %s.mp4 (overlay), %s.png (one overlay frame),\n"
+  std::printf("\noutputs     %s.{bvh,json,jsonl,csv} (the estimate), %s.mp4 (overlay, %s), %s.png (one overlay frame),\n"
               "            %s_input.mp4 and %s_truth.json (the rendered input and its ground truth)\n",
-              a.output.c_str(), a.output.c_str(), a.output.c_str(), a.output.c_str(), a.output.c_str());
+              a.output.c_str(), a.output.c_str(), r.overlay_codec.c_str(), a.output.c_str(), a.output.c_str(),
+              a.output.c_str());
+  if (!a.json.empty()) {
+    // docs/formats.md: Demo summary.
+    nlohmann::json doc;
+    doc["format"] = "hgptrack-demo";
+    doc["version"] = 1;
+    doc["hgptrack_version"] = BuildVersionString();
+    doc["train"] = a.train;
+    doc["test"] = a.test;
+    doc["quick"] = a.quick;
+    doc["camera"] = {{"theta_deg", a.view[0]}, {"phi_deg", a.view[1]}, {"distance_m", a.distance_m}};
+    doc["models"] = {{"path", a.model}, {"views", models.NumTrainedViews()}, {"trained", trained}};
+    doc["frames"] = {{"empty", a.warmup_frames}, {"walk", walk.size()}};
+    doc["particles"] = vo.tracker.num_particles;
+    doc["results"] = {{"joint_angle_rms_deg", rms},
+                      {"view_error_deg", view_err},
+                      {"detection_error_px", det.MeanPx()},
+                      {"detection_recall", det.Recall()},
+                      {"pipeline_fps", r.frames_written / std::max(1e-9, r.wall_s)},
+                      {"filter_fps", 1000.0 / std::max(1e-9, track_ms)}};
+    const std::string o = a.output;
+    doc["outputs"] = {{"bvh", o + ".bvh"},   {"json", o + ".json"},        {"jsonl", o + ".jsonl"},
+                      {"csv", o + ".csv"},   {"overlay_mp4", o + ".mp4"},  {"overlay_codec", r.overlay_codec},
+                      {"png", o + ".png"},   {"input_mp4", input_video},   {"truth_json", o + "_truth.json"}};
+    WriteTextFile(a.json, doc.dump(1) + "\n");
+    std::printf("summary     %s\n", a.json.c_str());
+  }
   return 0;
 }
 
@@ -208,6 +247,15 @@ void RegisterDemoCommand(CLI::App& app, CommandRunner* run) {
       ->capture_default_str();
   cmd->add_flag("--quick", args->quick, "small settings (CI): coarse view grid, fewer iterations and particles");
   args->flags = std::make_shared<SettingsFlags>(cmd, DemoDefaults(), std::vector<std::string>{"tracker", "view_prior"});
+  cmd->add_option("--json", args->json, "also write the summary as JSON (docs/formats.md: Demo summary)");
+  cmd->add_option("--bvh-unit-m", args->bvh_unit_m,
+                  "metres per BVH unit: 0.01 writes centimetres, 1 metres (Blender imports 1 unit as 1 m)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--video-codec", args->video_codec,
+                  "codec of the MP4s: auto (H.264 when this FFmpeg has it, else MPEG-4), h264, mpeg4")
+      ->check(CLI::IsMember({"auto", "h264", "mpeg4"}))
+      ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "no progress bars");
   cmd->callback([run, args] { *run = [args] { return RunDemo(*args); }; });
 }

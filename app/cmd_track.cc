@@ -48,6 +48,8 @@ struct TrackArgs {
   std::vector<double> view{0.0, 0.0};
   bool stats = false;
   bool quiet = false;
+  double bvh_unit_m = 0.01;
+  std::string video_codec = "auto";
   std::string settings;     // settings file: defaults that explicit options override
   CLI::App* cmd = nullptr;  // to tell explicit options from defaults
   std::shared_ptr<SettingsFlags> flags;
@@ -115,10 +117,14 @@ int RunTrack(const TrackArgs& a) {
   vo.snapshot_frame = a.png_frame;
   MakeParentDirectories(a.output);
   if (!a.no_overlay && !a.video.empty()) vo.overlay_mp4 = a.output + ".mp4";
+  vo.overlay_codec = ParseVideoCodec(a.video_codec);
   const double fps = source->Info().fps > 0 ? source->Info().fps : models.fps;
   WarnOnFpsMismatch(input, fps, models.fps);
   const std::string name = TrackerKindName(vo.kind);
-  TrackFileSink files(TrackFilePaths::WithPrefix(a.output), models, fps, name);
+  TrackFileOptions file_options;
+  file_options.bvh_unit_m = a.bvh_unit_m;
+  file_options.focal_px = settings.tracker.focal_px;
+  TrackFileSink files(TrackFilePaths::WithPrefix(a.output), models, fps, name, file_options);
 
   ConfigureMallocForSoftwareRendering();
   std::signal(SIGINT, OnInterrupt);
@@ -131,15 +137,16 @@ int RunTrack(const TrackArgs& a) {
     // were closed with the frames tracked before the error; report the error.
     bar.Finish();
     if (r.frames_written > 0)
-      std::printf("tracked %lld frames of %s before the error -> %s.{bvh,json,csv}\n",
+      std::printf("tracked %lld frames of %s before the error -> %s.{bvh,json,jsonl,csv}\n",
                   static_cast<long long>(r.frames_written), input.c_str(), a.output.c_str());
     throw;
   }
   bar.Finish();
   if (r.frames_written == 0) throw InputError(input, "no frame could be read");
-  std::printf("tracked %lld frames of %s with the %s tracker (%d particles) -> %s.{bvh,json,csv%s}%s\n",
+  std::printf("tracked %lld frames of %s with the %s tracker (%d particles) -> %s.{bvh,json,jsonl,csv%s}%s\n",
               static_cast<long long>(r.frames_written), input.c_str(), name.c_str(), vo.tracker.num_particles,
               a.output.c_str(), vo.overlay_mp4.empty() ? "" : ",mp4", g_stop.load() ? " (interrupted)" : "");
+  if (!r.overlay_codec.empty()) std::printf("overlay video: %s (%s)\n", vo.overlay_mp4.c_str(), r.overlay_codec.c_str());
   if (a.stats) PrintStageStats(r);
   if (r.decode_failures > 0)
     std::fprintf(stderr, "hgptrack: warning: %s: %lld frames could not be decoded (tracked as frames with no point seen)\n",
@@ -185,7 +192,17 @@ void RegisterTrackCommand(CLI::App& app, CommandRunner* run) {
                   "detector and are drawn on it")
       ->check(CLI::ExistingFile);
   cmd->add_option("--model", args->model, "model set file from `hgptrack train`")->required()->check(CLI::ExistingFile);
-  cmd->add_option("-o,--output", args->output, "output prefix: writes PREFIX.bvh, PREFIX.json, PREFIX.csv")
+  cmd->add_option("-o,--output", args->output,
+                  "output prefix: writes PREFIX.bvh, PREFIX.json, PREFIX.jsonl, PREFIX.csv (as it goes; "
+                  "`hgptrack recover PREFIX` finishes the files of a run that was killed) and PREFIX.mp4")
+      ->capture_default_str();
+  cmd->add_option("--bvh-unit-m", args->bvh_unit_m,
+                  "metres per BVH unit: 0.01 writes centimetres, 1 metres (Blender imports 1 unit as 1 m)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--video-codec", args->video_codec,
+                  "overlay codec: auto (H.264 when this FFmpeg has it, else MPEG-4), h264, mpeg4")
+      ->check(CLI::IsMember({"auto", "h264", "mpeg4"}))
       ->capture_default_str();
   cmd->add_option("--tracker", args->tracker, "hierarchical (the paper's) or baseline (conventional GPDM)")
       ->check(CLI::IsMember({"hierarchical", "baseline"}))

@@ -33,6 +33,12 @@ void RegisterEvalRegressionCommand(CLI::App& eval, CommandRunner* run);
 // `demo` (app/cmd_demo.cc).
 void RegisterDemoCommand(CLI::App& app, CommandRunner* run);
 
+// hgptrack recover PREFIX (app/cmd_recover.cc).
+void RegisterRecoverCommand(CLI::App& app, CommandRunner* run);
+
+// The version every output file records (the build's).
+std::string BuildVersionString();
+
 // `gui`: the pipeline in a GLFW + Dear ImGui window (app/cmd_gui.cc; only
 // when built with HGPT_WITH_GUI).
 void RegisterGuiCommand(CLI::App& app, CommandRunner* run);

@@ -9,12 +9,16 @@
 #include "app/commands.h"
 #include "core/common/error.h"
 
+namespace hgpt::app {
+std::string BuildVersionString() { return "0.1.0"; }
+}  // namespace hgpt::app
+
 int main(int argc, char** argv) {
   CLI::App app{
       "HGPTrack: full-body 3-D motion from the head, hand tips, foot tips and pelvis,\n"
       "with hierarchical Gaussian process dynamical models (Matsumoto, Wu, Matsuura)."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "hgptrack 0.1.0");
+  app.set_version_flag("--version", "hgptrack " + hgpt::app::BuildVersionString());
 
   hgpt::app::CommandRunner run;
   hgpt::app::RegisterMocapCommands(app, &run);
@@ -25,6 +29,7 @@ int main(int argc, char** argv) {
   hgpt::app::RegisterEvalTrackingCommand(*eval, &run);
   hgpt::app::RegisterEvalRegressionCommand(*eval, &run);
   hgpt::app::RegisterDemoCommand(app, &run);
+  hgpt::app::RegisterRecoverCommand(app, &run);
   hgpt::app::RegisterRenderCommands(app, &run);
 #ifdef HGPT_WITH_GUI
   hgpt::app::RegisterGuiCommand(app, &run);

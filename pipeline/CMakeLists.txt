@@ -11,6 +11,7 @@ target_sources(hgpt_pipeline PRIVATE
   output_files.cc
   regression_report.cc
   render_trial.cc
+  recover.cc
   reprojection.cc
   scoring.cc
   settings_io.cc
@@ -22,5 +23,9 @@ target_sources(hgpt_pipeline PRIVATE
 )
 target_link_libraries(hgpt_pipeline PUBLIC hgpt::core hgpt::vision hgpt::render nlohmann_json::nlohmann_json
                       opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+# The MP4 writer's FFmpeg libraries (pipeline/video_writer.h).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HGPT_FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
+target_link_libraries(hgpt_pipeline PRIVATE PkgConfig::HGPT_FFMPEG)
 # Where DefaultDataDir() finds assets/ when the executable is not installed.
 target_compile_definitions(hgpt_pipeline PRIVATE HGPT_SOURCE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/mocap/bvh.h"
 #include "core/mocap/skeleton.h"
 #include "core/tracking/model_set.h"
 #include "core/tracking/tracker.h"
@@ -44,46 +45,89 @@ class FrameSink {
   virtual void Close() = 0;
 };
 
-// The track files of the estimate (pipeline/track_output.h): BVH, JSON and
-// CSV, written at Close() from one record list of the frames received (an
-// empty path is not written). Frames with frame_index < first_frame are left
-// out (the demo's empty opening). Nothing is written when no frame came.
+// The track files of the estimate (docs/formats.md: Track files), written as
+// the frames arrive, so that a run that dies keeps what it tracked:
+// - PREFIX.jsonl: a header line, then one JSON object per frame;
+// - PREFIX.csv: a row per frame;
+// - PREFIX.bvh: the header with a padded frame count, then a line per frame;
+//   the count is set at Close();
+// - PREFIX.json: the single document, made at Close() from the JSON Lines.
+// The files are flushed together at most kFlushIntervalS apart (BVH, CSV,
+// then the JSON Lines, so the JSON Lines never hold a frame the others
+// lack). `hgptrack recover PREFIX` (pipeline/recover.h) finishes the files
+// of a run that was killed. An empty path is not written; a JSON document
+// needs its JSON Lines. Frames with frame_index < first_frame are left out
+// (the demo's empty opening). Nothing is written when no frame came.
 struct TrackFilePaths {
   std::string bvh;
   std::string json;
   std::string csv;
-  // PREFIX.bvh, PREFIX.json, PREFIX.csv.
+  std::string jsonl;
+  // PREFIX.bvh, PREFIX.json, PREFIX.csv, PREFIX.jsonl.
   static TrackFilePaths WithPrefix(const std::string& prefix) {
-    return {prefix + ".bvh", prefix + ".json", prefix + ".csv"};
+    return {prefix + ".bvh", prefix + ".json", prefix + ".csv", prefix + ".jsonl"};
   }
 };
 
+// The BVH frame-count field the streaming writer leaves and fills at the
+// end: wide enough for any int64.
+inline constexpr int kBvhFrameCountWidth = 20;
+
 class TrackFileSink : public FrameSink {
  public:
+  static constexpr double kFlushIntervalS = 0.5;
+
+  // Throws std::invalid_argument for a JSON path without a JSON Lines path,
+  // OptionsError for bad options.
   TrackFileSink(TrackFilePaths paths, const HierarchicalModelSet& models, double fps, std::string tracker_name,
-                uint64_t first_frame = 0);
+                TrackFileOptions options = {}, uint64_t first_frame = 0);
+  ~TrackFileSink() override;
+  // Appends the frame to every file (opened at the first frame); flushes
+  // when kFlushIntervalS has passed. Throws InputError naming the file that
+  // cannot be written; the others go on to Close().
   void Write(const TrackedFrame& frame) override;
-  // Writes every file; when one fails the others are still written, then the
-  // first error is rethrown.
+  // Flushes, sets the BVH frame count, writes the JSON document. When a file
+  // fails the others are still finished, then the first error is rethrown.
   void Close() override;
-  const std::vector<TrackOutputFrame>& frames() const { return frames_; }
+  int64_t FramesWritten() const { return frames_; }
 
  private:
+  class Stream;
+  void Open();
+  void Flush();
+
   TrackFilePaths paths_;
   const HierarchicalModelSet& models_;
   double fps_;
   std::string tracker_name_;
+  TrackFileOptions options_;
   uint64_t first_frame_;
-  std::vector<TrackOutputFrame> frames_;
+  std::unique_ptr<Stream> bvh_, csv_, jsonl_;
+  std::unique_ptr<BvhFormatter> bvh_formatter_;
+  std::unique_ptr<TrackBvhMotion> bvh_motion_;
+  int64_t bvh_count_offset_ = -1;  // byte offset of the BVH frame count
+  int64_t frames_ = 0;
+  double last_flush_s_ = 0.0;
+  bool opened_ = false;
+  bool closed_ = false;
 };
+
+// Writes the JSON document of a track from its JSON Lines (the first
+// `max_frames` frames; -1: all), streaming, through a temporary file renamed
+// at the end. Returns the frames written. Throws InputError naming the file
+// and line of a JSON Lines file that does not parse.
+int64_t WriteTrackJsonFromLines(const std::string& jsonl_path, const std::string& json_path,
+                                int64_t max_frames = -1);
 
 // The overlay images as an MP4 (frames without an overlay image are skipped).
 class OverlayVideoSink : public FrameSink {
  public:
-  OverlayVideoSink(std::string path, double fps) : writer_(std::move(path), fps) {}
+  OverlayVideoSink(std::string path, double fps, VideoCodec codec = VideoCodec::kAuto)
+      : writer_(std::move(path), fps, codec) {}
   void Write(const TrackedFrame& frame) override;
   void Close() override { writer_.Close(); }
   int64_t FramesWritten() const { return writer_.FramesWritten(); }
+  std::string Codec() const { return writer_.Codec(); }
 
  private:
   Mp4Writer writer_;

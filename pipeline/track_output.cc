@@ -8,7 +8,10 @@
 #include <stdexcept>
 
 #include "pipeline/output_files.h"
+#include "core/common/check_option.h"
 #include "core/common/error.h"
+#include "core/common/number_format.h"
+#include "core/geometry/view_sphere.h"
 #include "core/mocap/bvh.h"
 #include "core/mocap/extremities.h"
 
@@ -34,99 +37,178 @@ std::vector<Vec3> PelvisRelativeJoints(const SkeletonPose& pose) {
   return joints;
 }
 
-void WriteTrackBvh(const std::string& path, const HierarchicalModelSet& models,
-                   const std::vector<TrackOutputFrame>& frames, double fps) {
-  Motion motion;
-  motion.skeleton = models.skeleton;
-  motion.fps = fps;
-  motion.source = path;
-  motion.frames.resize(static_cast<Eigen::Index>(frames.size()), models.skeleton.NumChannels());
-  const double height = models.PelvisHeightM();
-  Vec3 position(0.0, height, 0.0);
-  for (size_t n = 0; n < frames.size(); ++n) {
-    const PoseEstimate& e = frames[n].estimate;
-    const double heading = -e.view.theta_deg;
-    if (n > 0 && frames[n - 1].estimate.started) {
-      // The training step of the frame nearest to the previous estimate,
-      // turned into the world by the previous heading (the body stands
-      // still while the filter waits).
-      const RootMotion& step = models.NextStep(frames[n - 1].estimate.nearest_training_frame);
-      const double h = -frames[n - 1].estimate.view.theta_deg * M_PI / 180.0;
-      position.x() += std::cos(h) * step.d_ground_m.x() + std::sin(h) * step.d_ground_m.y();
-      position.z() += -std::sin(h) * step.d_ground_m.x() + std::cos(h) * step.d_ground_m.y();
-    }
-    motion.frames.row(static_cast<Eigen::Index>(n)) =
-        FrameFromFeatures(models.skeleton, models.layout, e.y_all, heading, position).transpose();
-  }
-  WriteBvh(motion, path);
+bool TrackFileOptions::Check(std::string* error) const {
+  if (!(bvh_unit_m > 0.0) || !std::isfinite(bvh_unit_m))
+    return FailField(error, "bvh_unit_m", "> 0", bvh_unit_m);
+  if (!(focal_px >= 0.0) || !std::isfinite(focal_px))
+    return FailField(error, "focal_px", ">= 0", focal_px);
+  if (!(image_translation_gain >= 0.0 && image_translation_gain <= 1.0))
+    return FailField(error, "image_translation_gain", "in [0, 1]", image_translation_gain);
+  return true;
 }
 
-void WriteTrackJson(const std::string& path, const HierarchicalModelSet& models,
-                    const std::vector<TrackOutputFrame>& frames, double fps, const std::string& tracker_name) {
-  using nlohmann::json;
-  json doc;
+TrackBvhMotion::TrackBvhMotion(const HierarchicalModelSet& models, const TrackFileOptions& options)
+    : models_(models), options_(options), position_m_(0.0, models.PelvisHeightM(), 0.0) {
+  ThrowIfInvalid(options_);
+}
+
+VecX TrackBvhMotion::Next(const TrackOutputFrame& f) {
+  constexpr double kDegToRad = M_PI / 180.0;
+  const PoseEstimate& e = f.estimate;
+  if (have_previous_ && previous_.estimate.started) {
+    // The training step of the frame nearest to the previous estimate, turned
+    // into the world by the previous heading (the body stands still while
+    // the filter waits).
+    const RootMotion& step = models_.NextStep(previous_.estimate.nearest_training_frame);
+    const double h = heading_deg_ * kDegToRad;
+    Vec3 d(std::cos(h) * step.d_ground_m.x() + std::sin(h) * step.d_ground_m.y(), 0.0,
+           -std::sin(h) * step.d_ground_m.x() + std::cos(h) * step.d_ground_m.y());
+    // Sideways (the camera's right, +X) the pelvis's image motion measures
+    // the travel directly: du / S metres.
+    const FrameObservation& a = previous_.observation;
+    const FrameObservation& b = f.observation;
+    if (options_.image_translation_gain > 0.0 && a.visible[kPelvisIndex] && b.visible[kPelvisIndex] &&
+        e.scale_px_per_m > 0.0) {
+      const double measured_x = (b.points_px[kPelvisIndex].x() - a.points_px[kPelvisIndex].x()) / e.scale_px_per_m;
+      d.x() += options_.image_translation_gain * (measured_x - d.x());
+    }
+    position_m_ += d;
+  }
+  // The camera, on the first frame with a scale: focal / S away along +Z.
+  if (!camera_known_ && options_.focal_px > 0.0 && e.started && e.scale_px_per_m > 0.0) {
+    camera_m_ = Vec3(position_m_.x(), 0.0, position_m_.z() + options_.focal_px / e.scale_px_per_m);
+    camera_known_ = true;
+  }
+  const double bearing_deg =
+      camera_known_ ? std::atan2(camera_m_.x() - position_m_.x(), camera_m_.z() - position_m_.z()) / kDegToRad : 0.0;
+  const double heading = bearing_deg - e.view.theta_deg;
+  // Continuous over frames (no 360-degree jumps in the BVH's root yaw).
+  heading_deg_ = have_previous_ ? heading_deg_ + WrapDeg180(heading - heading_deg_) : WrapDeg180(heading);
+  previous_ = f;
+  have_previous_ = true;
+  return FrameFromFeatures(models_.skeleton, models_.layout, e.y_all, heading_deg_, position_m_);
+}
+
+nlohmann::json TrackJsonHeader(const HierarchicalModelSet& models, double fps, const std::string& tracker_name,
+                               const TrackFileOptions& options) {
+  nlohmann::json doc;
   doc["format"] = "hgptrack-track";
   doc["version"] = 1;
+  if (!options.hgptrack_version.empty()) doc["hgptrack_version"] = options.hgptrack_version;
   doc["fps"] = fps;
   doc["tracker"] = tracker_name;
   doc["columns"] = models.layout.names;
-  json joints = json::array();
+  nlohmann::json joints = nlohmann::json::array();
   for (const Joint& j : models.skeleton.joints()) joints.push_back(j.name);
   doc["joints"] = joints;
-  json jf = json::array();
-  for (const TrackOutputFrame& f : frames) {
-    const PoseEstimate& e = f.estimate;
-    json o;
-    o["frame"] = e.frame_index;
-    o["time_ns"] = e.time_ns;
-    o["view"] = {{"theta_deg", e.view.theta_deg}, {"phi_deg", e.view.phi_deg}};
-    o["scale_px_per_m"] = e.scale_px_per_m;
-    o["ess"] = e.ess;
-    o["resampled"] = e.resampled;
-    o["started"] = e.started;
-    if (!f.detection.empty()) o["detection"] = f.detection;
-    o["observed_points"] = e.observed_points;
-    o["step_ms"] = f.step_ms;
-    o["angles_deg"] = std::vector<double>(e.y_all.data(), e.y_all.data() + e.y_all.size());
-    json pts = json::array();
-    for (const Vec3& p : JointsOf(models, f)) pts.push_back({p.x(), p.y(), p.z()});
-    o["joints_m"] = pts;
-    json obs = json::array();
-    for (int j = 0; j < kNumTrackedPoints; ++j) {
-      obs.push_back({f.observation.points_px[j].x(), f.observation.points_px[j].y(),
-                     f.observation.visible[j] ? 1 : 0, f.observation.confidence[j]});
-    }
-    o["points_px"] = obs;
-    jf.push_back(o);
+  return doc;
+}
+
+nlohmann::json TrackJsonFrame(const HierarchicalModelSet& models, const TrackOutputFrame& f) {
+  using nlohmann::json;
+  const PoseEstimate& e = f.estimate;
+  json o;
+  o["frame"] = e.frame_index;
+  o["time_ns"] = e.time_ns;
+  o["view"] = {{"theta_deg", e.view.theta_deg}, {"phi_deg", e.view.phi_deg}};
+  o["scale_px_per_m"] = e.scale_px_per_m;
+  o["ess"] = e.ess;
+  o["resampled"] = e.resampled;
+  o["started"] = e.started;
+  if (!f.detection.empty()) o["detection"] = f.detection;
+  o["observed_points"] = e.observed_points;
+  o["step_ms"] = f.step_ms;
+  o["angles_deg"] = std::vector<double>(e.y_all.data(), e.y_all.data() + e.y_all.size());
+  json pts = json::array();
+  for (const Vec3& p : JointsOf(models, f)) pts.push_back({p.x(), p.y(), p.z()});
+  o["joints_m"] = pts;
+  json obs = json::array();
+  for (int j = 0; j < kNumTrackedPoints; ++j) {
+    obs.push_back({f.observation.points_px[j].x(), f.observation.points_px[j].y(), f.observation.visible[j] ? 1 : 0,
+                   f.observation.confidence[j]});
   }
-  doc["frames"] = jf;
-  WriteTextFile(path, doc.dump(1) + "\n");
+  o["points_px"] = obs;
+  return o;
+}
+
+std::string TrackJsonDocumentHead(const nlohmann::json& header) {
+  if (!header.is_object() || header.empty()) throw std::invalid_argument("TrackJsonDocumentHead: the header is not an object");
+  std::string text = header.dump(1);
+  // Reopen the object for the frames: drop its closing brace.
+  text.pop_back();
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  return text + ",\n \"frames\": [";
+}
+
+std::string TrackJsonDocumentFrame(const std::string& frame_line, bool first) {
+  return (first ? "\n  " : ",\n  ") + frame_line;
+}
+
+std::string TrackJsonDocumentTail() { return "\n ]\n}\n"; }
+
+std::string TrackJsonDocument(const nlohmann::json& header, const std::vector<std::string>& frame_lines) {
+  std::string text = TrackJsonDocumentHead(header);
+  for (size_t i = 0; i < frame_lines.size(); ++i) text += TrackJsonDocumentFrame(frame_lines[i], i == 0);
+  return text + TrackJsonDocumentTail();
+}
+
+std::string TrackCsvHeader(const HierarchicalModelSet& models, const TrackFileOptions& options) {
+  std::string out;
+  if (!options.hgptrack_version.empty()) out += "# hgptrack " + options.hgptrack_version + "\n";
+  out += "frame,time_ns,theta_deg,phi_deg,scale_px_per_m,ess,observed_points,step_ms";
+  for (const std::string& c : models.layout.names) out += "," + c;
+  out += ",started,detection";
+  for (const char* p : kExtremityNames) {
+    const std::string n(p);
+    out += "," + n + "_u_px," + n + "_v_px," + n + "_visible," + n + "_confidence";
+  }
+  for (const Joint& j : models.skeleton.joints()) out += "," + j.name + "_x_m," + j.name + "_y_m," + j.name + "_z_m";
+  out += "\n";
+  return out;
+}
+
+std::string TrackCsvRow(const HierarchicalModelSet& models, const TrackOutputFrame& f) {
+  std::ostringstream out;
+  out << std::setprecision(8);
+  const PoseEstimate& e = f.estimate;
+  out << e.frame_index << "," << e.time_ns << "," << e.view.theta_deg << "," << e.view.phi_deg << ","
+      << e.scale_px_per_m << "," << e.ess << "," << e.observed_points << "," << f.step_ms;
+  for (int c = 0; c < e.y_all.size(); ++c) out << "," << e.y_all(c);
+  out << "," << (e.started ? 1 : 0) << "," << f.detection;
+  const FrameObservation& o = f.observation;
+  for (int j = 0; j < kNumTrackedPoints; ++j)
+    out << "," << o.points_px[j].x() << "," << o.points_px[j].y() << "," << (o.visible[j] ? 1 : 0) << ","
+        << o.confidence[j];
+  for (const Vec3& p : JointsOf(models, f)) out << "," << p.x() << "," << p.y() << "," << p.z();
+  out << "\n";
+  return out.str();
+}
+
+void WriteTrackBvh(const std::string& path, const HierarchicalModelSet& models,
+                   const std::vector<TrackOutputFrame>& frames, double fps, const TrackFileOptions& options) {
+  BvhWriteOptions bvh;
+  bvh.length_unit_m = options.bvh_unit_m;
+  BvhFormatter formatter(models.skeleton, fps, bvh);
+  TrackBvhMotion motion(models, options);
+  std::string text = formatter.Header(std::to_string(frames.size()));
+  for (const TrackOutputFrame& f : frames) text += formatter.FrameLine(motion.Next(f));
+  WriteTextFile(path, text);
+}
+
+void WriteTrackJson(const std::string& path, const HierarchicalModelSet& models,
+                    const std::vector<TrackOutputFrame>& frames, double fps, const std::string& tracker_name,
+                    const TrackFileOptions& options) {
+  std::vector<std::string> lines;
+  lines.reserve(frames.size());
+  for (const TrackOutputFrame& f : frames) lines.push_back(TrackJsonFrame(models, f).dump());
+  WriteTextFile(path, TrackJsonDocument(TrackJsonHeader(models, fps, tracker_name, options), lines));
 }
 
 void WriteTrackCsv(const std::string& path, const HierarchicalModelSet& models,
-                   const std::vector<TrackOutputFrame>& frames) {
-  std::ostringstream out;
-  out << std::setprecision(8);
-  out << "frame,time_ns,theta_deg,phi_deg,scale_px_per_m,ess,observed_points,step_ms";
-  for (const std::string& c : models.layout.names) out << "," << c;
-  out << ",started,detection";
-  for (const char* p : kExtremityNames) out << "," << p << "_u_px," << p << "_v_px," << p << "_visible," << p << "_confidence";
-  for (const Joint& j : models.skeleton.joints()) out << "," << j.name << "_x_m," << j.name << "_y_m," << j.name << "_z_m";
-  out << "\n";
-  for (const TrackOutputFrame& f : frames) {
-    const PoseEstimate& e = f.estimate;
-    out << e.frame_index << "," << e.time_ns << "," << e.view.theta_deg << "," << e.view.phi_deg << ","
-        << e.scale_px_per_m << "," << e.ess << "," << e.observed_points << "," << f.step_ms;
-    for (int c = 0; c < e.y_all.size(); ++c) out << "," << e.y_all(c);
-    out << "," << (e.started ? 1 : 0) << "," << f.detection;
-    const FrameObservation& o = f.observation;
-    for (int j = 0; j < kNumTrackedPoints; ++j)
-      out << "," << o.points_px[j].x() << "," << o.points_px[j].y() << "," << (o.visible[j] ? 1 : 0) << ","
-          << o.confidence[j];
-    for (const Vec3& p : JointsOf(models, f)) out << "," << p.x() << "," << p.y() << "," << p.z();
-    out << "\n";
-  }
-  WriteTextFile(path, out.str());
+                   const std::vector<TrackOutputFrame>& frames, const TrackFileOptions& options) {
+  std::string text = TrackCsvHeader(models, options);
+  for (const TrackOutputFrame& f : frames) text += TrackCsvRow(models, f);
+  WriteTextFile(path, text);
 }
 
 }  // namespace hgpt::pipeline

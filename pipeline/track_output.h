@@ -3,10 +3,13 @@
 // CSV (joint angles, 3-D joint positions, view, scale, effective sample
 // size, timing).
 
+#include <nlohmann/json.hpp>
+
 #include <string>
 #include <vector>
 
 #include "core/tracking/observation.h"
+#include "core/tracking/model_set.h"
 #include "core/tracking/tracker.h"
 
 namespace hgpt::pipeline {
@@ -28,29 +31,82 @@ struct TrackOutputFrame {
 // The joints of a pose relative to its pelvis (joints_m above).
 std::vector<Vec3> PelvisRelativeJoints(const SkeletonPose& pose);
 
-// BVH of the estimated motion on the model set's skeleton. The body is placed
-// in a camera-centred world: the camera looks along -Z from +Z, so the body's
-// heading is minus the estimated azimuth; the root travels by the training
-// steps of the nearest training frames.
-void WriteTrackBvh(const std::string& path, const HierarchicalModelSet& models,
-                   const std::vector<TrackOutputFrame>& frames, double fps);
+// How the track files are written (docs/formats.md: Track files).
+struct TrackFileOptions {
+  double bvh_unit_m = 0.01;  // metres per BVH length unit: 0.01 (cm) or 1 (m, Blender's scale 1)
+  // The camera's focal length in pixels (the tracker's focal_px): with it the
+  // BVH root's heading also turns by the bearing of the camera as the person
+  // travels (paper Fig. 9); 0: a camera far away, the heading is -theta.
+  double focal_px = 0.0;
+  // Weight in [0, 1] of the pelvis's image motion (du / S, metres) against
+  // the learned step in the BVH root's sideways travel; 0: the step alone.
+  double image_translation_gain = 0.5;
+  std::string hgptrack_version;  // recorded in the JSON and CSV headers; empty: not written
+  bool Check(std::string* error) const;
+};
 
-// JSON: {"format": "hgptrack-track", "version": 1, "fps", "tracker", "columns": [...],
+// The BVH root of a tracked motion, frame by frame (docs/formats.md: Track
+// files, "BVH root"). The world: +Y up, the camera along -Z from +Z: the pelvis starts at (0, pelvis height, 0)
+// facing the camera's bearing minus theta; the root travels by the learned
+// step of the nearest training frame turned by the heading, sideways blended
+// with the pelvis's image motion; the heading is the bearing of the camera
+// from the pelvis minus the tracked azimuth theta.
+class TrackBvhMotion {
+ public:
+  TrackBvhMotion(const HierarchicalModelSet& models, const TrackFileOptions& options);
+  // The frame vector (skeleton channels) of the next frame; frames in order.
+  VecX Next(const TrackOutputFrame& frame);
+  double heading_deg() const { return heading_deg_; }
+  const Vec3& position_m() const { return position_m_; }
+
+ private:
+  const HierarchicalModelSet& models_;
+  TrackFileOptions options_;
+  bool have_previous_ = false;
+  TrackOutputFrame previous_;
+  bool camera_known_ = false;
+  Vec3 camera_m_ = Vec3::Zero();  // ground point below the camera (focal_px > 0)
+  Vec3 position_m_;
+  double heading_deg_ = 0.0;
+};
+
+// The track file contents, a piece at a time (the sinks stream them).
+nlohmann::json TrackJsonHeader(const HierarchicalModelSet& models, double fps, const std::string& tracker_name,
+                               const TrackFileOptions& options);
+nlohmann::json TrackJsonFrame(const HierarchicalModelSet& models, const TrackOutputFrame& frame);
+std::string TrackCsvHeader(const HierarchicalModelSet& models, const TrackFileOptions& options);
+std::string TrackCsvRow(const HierarchicalModelSet& models, const TrackOutputFrame& frame);
+// The single JSON document: the header's fields and "frames": [the frames].
+// `frame_lines` are TrackJsonFrame dumps, one per frame.
+std::string TrackJsonDocument(const nlohmann::json& header, const std::vector<std::string>& frame_lines);
+// The same in pieces, for a document written as it is read: the head (up to
+// "frames": [), each frame (`first` for the first), the tail.
+std::string TrackJsonDocumentHead(const nlohmann::json& header);
+std::string TrackJsonDocumentFrame(const std::string& frame_line, bool first);
+std::string TrackJsonDocumentTail();
+
+// BVH of the estimated motion on the model set's skeleton (TrackBvhMotion).
+void WriteTrackBvh(const std::string& path, const HierarchicalModelSet& models,
+                   const std::vector<TrackOutputFrame>& frames, double fps, const TrackFileOptions& options = {});
+
+// JSON: {"format": "hgptrack-track", "version": 1, "hgptrack_version", "fps", "tracker", "columns": [...],
 //        "joints": [...], "frames": [{frame, time_ns, view: {theta_deg, phi_deg},
 //        scale_px_per_m, ess, resampled, started (false: nothing seen yet, the filter waits),
 //        detection (the detector's status, video input only), observed_points, step_ms, angles_deg: [...],
 //        joints_m: [[x, y, z], ...] (heading frame, pelvis at the origin),
 //        points_px: [[u, v, visible, confidence] x 6]}]}
 void WriteTrackJson(const std::string& path, const HierarchicalModelSet& models,
-                    const std::vector<TrackOutputFrame>& frames, double fps, const std::string& tracker_name);
+                    const std::vector<TrackOutputFrame>& frames, double fps, const std::string& tracker_name,
+                    const TrackFileOptions& options = {});
 
-// CSV: one row per frame: frame, time_ns, theta_deg, phi_deg, scale_px_per_m,
+// CSV: a first line "# hgptrack VERSION" when the version is known, then a
+// header row and one row per frame: frame, time_ns, theta_deg, phi_deg, scale_px_per_m,
 // ess, observed_points, step_ms, one column per joint angle, started (0/1),
 // detection (the detector's status; empty for --points input),
 // the 2-D input as <point>_u_px, <point>_v_px, <point>_visible,
 // <point>_confidence for the six points, and the 3-D joints (heading frame,
 // pelvis at the origin, as in the JSON) as <joint>_x_m, <joint>_y_m, <joint>_z_m.
 void WriteTrackCsv(const std::string& path, const HierarchicalModelSet& models,
-                   const std::vector<TrackOutputFrame>& frames);
+                   const std::vector<TrackOutputFrame>& frames, const TrackFileOptions& options = {});
 
 }  // namespace hgpt::pipeline

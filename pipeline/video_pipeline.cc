@@ -171,7 +171,11 @@ void RunVideoTrackingInto(vision::FrameSource& source, vision::Detector* detecto
 
   // The sinks: the given ones, the overlay MP4 and PNG, and the result's record.
   std::vector<std::unique_ptr<FrameSink>> owned;
-  if (!options.overlay_mp4.empty()) owned.push_back(std::make_unique<OverlayVideoSink>(options.overlay_mp4, fps));
+  if (!options.overlay_mp4.empty()) {
+    auto video = std::make_unique<OverlayVideoSink>(options.overlay_mp4, fps, options.overlay_codec);
+    result.overlay_codec = video->Codec();
+    owned.push_back(std::move(video));
+  }
   if (!options.snapshot_png.empty())
     owned.push_back(std::make_unique<SnapshotSink>(options.snapshot_png, options.snapshot_frame));
   owned.push_back(std::make_unique<ResultSink>(&result, options.keep_frames));

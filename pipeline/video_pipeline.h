@@ -18,6 +18,7 @@
 #include "core/tracking/tracker.h"
 #include "pipeline/sinks.h"
 #include "pipeline/track_output.h"
+#include "pipeline/video_writer.h"
 #include "render/body_draw_list.h"
 #include "render/body_renderer.h"
 #include "vision/silhouette_detector.h"
@@ -96,6 +97,7 @@ struct VideoTrackOptions {
   TrackerOptions tracker;                          // its options
   vision::DetectorOptions detector;                // the silhouette detector's (when no detector is given)
   std::string overlay_mp4;     // overlay video to write (detections + skeleton | 3-D view); empty: none
+  VideoCodec overlay_codec = VideoCodec::kAuto;  // its codec (pipeline/video_writer.h)
   std::string snapshot_png;    // PNG of one overlay frame; empty: none
   int64_t snapshot_frame = 0;  // which frame (frame_index) goes to snapshot_png
   bool live = false;           // drop stale frames at the source instead of falling behind
@@ -122,6 +124,7 @@ struct VideoTrackResult {
   // file; 0 when it ended complete, was stopped, or has no count).
   int64_t frames_short_of_count = 0;
   int64_t stated_frame_count = -1;  // the source's frame count (-1: unknown)
+  std::string overlay_codec;        // the overlay video's codec ("h264", "mpeg4"); empty: no overlay video
 };
 
 // Runs the pipeline over a source until its end, an error (rethrown here

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <filesystem>
@@ -26,6 +27,7 @@
 #include <thread>
 #include <vector>
 
+#include "pipeline/recover.h"
 #include "pipeline/render_trial.h"
 #include "pipeline/settings_io.h"
 #include "pipeline/track_output.h"
@@ -621,6 +623,231 @@ TEST(TrackCommand, SettingsFileReachesTheDetector) {
     for (const auto& f : json["frames"]) started += f["started"].get<bool>() ? 1 : 0;
     EXPECT_GE(started, c.min_started);
     EXPECT_LE(started, c.max_started);
+  }
+}
+
+
+// The streamed track files are byte for byte what the whole-list writers
+// make of the same frames (an independent path through the same records).
+TEST(TrackFiles, StreamedFilesEqualTheWholeRunWriters) {
+  const Scene& scene = TheScene();
+  const fs::path dir = testing::TempDir("stream");
+  const std::string prefix = (dir / "s").string();
+  TrackFileOptions fo;
+  fo.focal_px = TheScene().focal_px;
+  fo.hgptrack_version = "test-version";
+  TrackFileSink sink(TrackFilePaths::WithPrefix(prefix), scene.models, 30.0, "hierarchical", fo);
+  vision::VideoFileSource source(scene.mp4);
+  VideoTrackResult r;
+  RunVideoTrackingInto(source, nullptr, scene.models, Options(), {&sink}, &r);
+  ASSERT_EQ(r.frames.size(), static_cast<size_t>(kFrames));
+  EXPECT_EQ(sink.FramesWritten(), kFrames);
+  const std::string whole = (dir / "w").string();
+  WriteTrackBvh(whole + ".bvh", scene.models, r.frames, 30.0, fo);
+  WriteTrackCsv(whole + ".csv", scene.models, r.frames, fo);
+  WriteTrackJson(whole + ".json", scene.models, r.frames, 30.0, "hierarchical", fo);
+  // The BVH differs only in the padding of the frame count.
+  std::string streamed_bvh = ReadText(prefix + ".bvh");
+  const size_t at = streamed_bvh.find("Frames: ") + 8;
+  const size_t end = streamed_bvh.find('\n', at);
+  EXPECT_EQ(end - at, static_cast<size_t>(kBvhFrameCountWidth));
+  streamed_bvh.replace(at, end - at, std::to_string(kFrames));
+  EXPECT_EQ(streamed_bvh, ReadText(whole + ".bvh"));
+  EXPECT_EQ(ReadText(prefix + ".csv"), ReadText(whole + ".csv"));
+  EXPECT_EQ(ReadText(prefix + ".json"), ReadText(whole + ".json"));
+  EXPECT_EQ(ReadBvh(prefix + ".bvh").frames.rows(), kFrames);
+  // The JSON Lines: a header line, then each frame as in the document.
+  std::ifstream lines(prefix + ".jsonl");
+  std::string line;
+  ASSERT_TRUE(std::getline(lines, line));
+  const nlohmann::json header = nlohmann::json::parse(line);
+  EXPECT_EQ(header["format"], "hgptrack-track-lines");
+  EXPECT_EQ(header["hgptrack_version"], "test-version");
+  std::ifstream json_in(prefix + ".json");
+  const nlohmann::json doc = nlohmann::json::parse(json_in);
+  EXPECT_EQ(doc["format"], "hgptrack-track");
+  EXPECT_EQ(doc["hgptrack_version"], "test-version");
+  int n = 0;
+  while (std::getline(lines, line)) EXPECT_EQ(nlohmann::json::parse(line), doc["frames"][n++]);
+  EXPECT_EQ(n, kFrames);
+  EXPECT_EQ(ReadText(prefix + ".csv").rfind("# hgptrack test-version\n", 0), 0u);
+}
+
+// Files cut anywhere, as a kill leaves them: recovery keeps the frames all of
+// them hold complete, and those frames are the run's first frames.
+TEST(TrackFiles, RecoveryOfFilesCutAnywhere) {
+  const Scene& scene = TheScene();
+  const fs::path dir = testing::TempDir("recover");
+  const std::string full = (dir / "full").string();
+  {
+    TrackFileSink sink(TrackFilePaths::WithPrefix(full), scene.models, 30.0, "hierarchical");
+    vision::VideoFileSource source(scene.mp4);
+    VideoTrackResult r;
+    RunVideoTrackingInto(source, nullptr, scene.models, Options(), {&sink}, &r);
+  }
+  std::ifstream json_in(full + ".json");
+  const nlohmann::json truth = nlohmann::json::parse(json_in);
+  const Motion truth_bvh = ReadBvh(full + ".bvh");
+  const auto cut = [&](const std::string& from, const std::string& to, double fraction) {
+    const std::string text = ReadText(from);
+    std::ofstream(to, std::ios::binary) << text.substr(0, static_cast<size_t>(text.size() * fraction));
+  };
+  // (jsonl, csv, bvh) fractions: the JSON Lines shortest (as the sink flushes
+  // them last), or not.
+  const std::vector<std::array<double, 3>> cases = {
+      {0.5, 0.6, 0.7}, {0.9, 0.55, 0.8}, {0.99, 0.99, 0.3}, {1.0, 1.0, 1.0}, {0.31, 0.77, 0.77}};
+  int k = 0;
+  for (const auto& c : cases) {
+    SCOPED_TRACE("case " + std::to_string(k));
+    const std::string prefix = (dir / ("cut" + std::to_string(k++))).string();
+    cut(full + ".jsonl", prefix + ".jsonl", c[0]);
+    cut(full + ".csv", prefix + ".csv", c[1]);
+    cut(full + ".bvh", prefix + ".bvh", c[2]);
+    const RecoverReport rep = RecoverTrackFiles(TrackFilePaths::WithPrefix(prefix));
+    EXPECT_EQ(rep.frames, std::min({rep.jsonl_frames, rep.csv_frames, rep.bvh_frames}));
+    ASSERT_GT(rep.frames, 0);
+    if (c[0] == 1.0) EXPECT_EQ(rep.frames, kFrames);
+    std::ifstream in(prefix + ".json");
+    const nlohmann::json doc = nlohmann::json::parse(in);
+    ASSERT_EQ(static_cast<int64_t>(doc["frames"].size()), rep.frames);
+    for (int64_t i = 0; i < rep.frames; ++i) EXPECT_EQ(doc["frames"][i], truth["frames"][i]);
+    const Motion bvh = ReadBvh(prefix + ".bvh");
+    ASSERT_EQ(bvh.frames.rows(), rep.frames);
+    EXPECT_TRUE(bvh.frames.isApprox(truth_bvh.frames.topRows(rep.frames), 1e-9));
+    const std::string csv = ReadText(prefix + ".csv");
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), rep.frames + 1);
+    // Recovering twice changes nothing.
+    EXPECT_EQ(RecoverTrackFiles(TrackFilePaths::WithPrefix(prefix)).frames, rep.frames);
+  }
+  // Damage before the end is not a crash's: an error naming file and line.
+  const std::string bad = (dir / "bad").string();
+  std::string text = ReadText(full + ".jsonl");
+  text.replace(text.find("\n{") + 1, 1, "[");
+  std::ofstream(bad + ".jsonl", std::ios::binary) << text;
+  try {
+    RecoverTrackFiles(TrackFilePaths::WithPrefix(bad));
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(bad + ".jsonl:2: a frame line that does not parse"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(RecoverTrackFiles(TrackFilePaths::WithPrefix((dir / "none").string())), InputError);
+}
+
+// Complete lines of a file being written (the header excluded).
+int64_t CompleteFrameLines(const std::string& path, int header_lines) {
+  const std::string text = ReadText(path);
+  const int64_t lines = std::count(text.begin(), text.end(), '\n');
+  return std::max<int64_t>(0, lines - header_lines);
+}
+
+// SIGKILL at three points of a run: the CSV and JSON Lines parse, they lost
+// at most the last second of frames (the files grew within the second
+// before the kill), `hgptrack recover` finishes a BVH and a JSON with the
+// same frames, and the overlay plays up to its last fragment.
+TEST(TrackCommand, SigkillLosesAtMostTheLastSecond) {
+  const Scene& scene = TheScene();
+  const fs::path dir = testing::TempDir("sigkill");
+  const fs::path settings = dir / "settings.json";
+  std::ofstream(settings) << R"({"detector": {"warmup_frames": )" << kWarmup << "}}";
+  constexpr int kTotal = kWarmup + 4 * kWalkFrames;
+  const std::vector<int> kill_after = {1, kWarmup + 2 * kWalkFrames, kTotal - 12};
+  for (size_t k = 0; k < kill_after.size(); ++k) {
+    SCOPED_TRACE("kill after " + std::to_string(kill_after[k]) + " frames");
+    const std::string prefix = (dir / ("k" + std::to_string(k))).string();
+    // Slow walk frames (many particles, one thread), as in the SIGINT test.
+    const pid_t pid = Spawn({"track", scene.long_mp4, "--model", scene.model_path, "-o", prefix, "--view", "90",
+                             "10", "--particles", "6000", "--threads", "1", "--settings", settings.string(), "-q"},
+                            dir / "stdout.txt", dir / "stderr.txt");
+    using Clock = std::chrono::steady_clock;
+    const auto deadline = Clock::now() + std::chrono::minutes(8);
+    int64_t seen = 0;
+    auto last_growth = Clock::now();
+    bool exited = false;
+    while (Clock::now() < deadline) {
+      int status = 0;
+      if (waitpid(pid, &status, WNOHANG) == pid) {
+        exited = true;
+        break;
+      }
+      const int64_t now_seen = fs::exists(prefix + ".jsonl") ? CompleteFrameLines(prefix + ".jsonl", 1) : 0;
+      if (now_seen > seen) {
+        seen = now_seen;
+        last_growth = Clock::now();
+      }
+      if (seen >= kill_after[k]) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ASSERT_FALSE(exited) << "hgptrack ended before the kill; stderr: " << ReadText(dir / "stderr.txt");
+    ASSERT_EQ(kill(pid, SIGKILL), 0);
+    const auto killed_at = Clock::now();
+    int status = 0;
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+    EXPECT_LE(std::chrono::duration<double>(killed_at - last_growth).count(), 1.0);
+
+    // Every complete line parses; a frame seen before the kill is still there.
+    const int64_t jsonl_frames = CompleteFrameLines(prefix + ".jsonl", 1);
+    EXPECT_GE(jsonl_frames, seen);
+    {
+      std::ifstream in(prefix + ".jsonl");
+      std::string line;
+      for (int64_t i = 0; i <= jsonl_frames && std::getline(in, line); ++i)
+        EXPECT_TRUE(nlohmann::json::accept(line)) << "line " << i + 1;
+    }
+    EXPECT_GE(CompleteFrameLines(prefix + ".csv", 1), jsonl_frames);  // flushed before the JSON Lines
+    EXPECT_FALSE(fs::exists(prefix + ".json"));                       // made only at the end
+
+    const pid_t rec = Spawn({"recover", prefix}, dir / "rec_out.txt", dir / "rec_err.txt");
+    ASSERT_EQ(ExitCode(rec, dir / "rec_err.txt"), 0) << ReadText(dir / "rec_err.txt");
+    std::ifstream json_in(prefix + ".json");
+    const nlohmann::json json = nlohmann::json::parse(json_in);
+    ASSERT_EQ(static_cast<int64_t>(json["frames"].size()), jsonl_frames);
+    for (int64_t i = 0; i < jsonl_frames; ++i) EXPECT_EQ(json["frames"][i]["frame"].get<int64_t>(), i);
+    EXPECT_EQ(ReadBvh(prefix + ".bvh").frames.rows(), jsonl_frames);
+    EXPECT_EQ(CompleteFrameLines(prefix + ".csv", 1), jsonl_frames);
+
+    // The overlay: every fragment closed before the kill plays (a fragment
+    // per second of video, 30 frames).
+    cv::VideoCapture cap(prefix + ".mp4", cv::CAP_FFMPEG);
+    int played = 0;
+    for (cv::Mat m; cap.isOpened() && cap.read(m);) ++played;
+    EXPECT_GE(played, jsonl_frames - 30 - 4) << "overlay frames that play";
+  }
+}
+
+// Each output on a full disk: exit 1, an error naming that file, and the
+// other outputs valid for the frames written until then.
+TEST(TrackCommand, AFullDiskFailsNamingTheFileAndTheOtherOutputsStayValid) {
+  const Scene& scene = TheScene();
+  const fs::path dir = testing::TempDir("full");
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this machine";
+  for (const std::string ext : {"bvh", "csv", "jsonl", "json", "mp4"}) {
+    SCOPED_TRACE(ext);
+    const std::string prefix = (dir / ext).string();
+    fs::create_symlink("/dev/full", prefix + "." + ext);
+    const pid_t pid = Spawn({"track", scene.mp4, "--model", scene.model_path, "-o", prefix, "--view", "90", "10",
+                             "--particles", "100", "-q"},
+                            dir / "stdout.txt", dir / "stderr.txt");
+    EXPECT_EQ(ExitCode(pid, dir / "stderr.txt"), 1);
+    const std::string err = ReadText(dir / "stderr.txt");
+    EXPECT_NE(err.find("hgptrack: error: " + prefix + "." + ext + ": "), std::string::npos) << err;
+    EXPECT_NE(err.find("No space left on device"), std::string::npos) << err;
+    if (ext != "jsonl") {
+      // The JSON Lines (and the JSON made from them) hold the frames tracked.
+      const int64_t n = CompleteFrameLines(prefix + ".jsonl", 1);
+      EXPECT_GT(n, 0);
+      if (ext != "json") {
+        std::ifstream json_in(prefix + ".json");
+        EXPECT_EQ(static_cast<int64_t>(nlohmann::json::parse(json_in)["frames"].size()), n);
+      }
+    }
+    if (ext != "bvh") EXPECT_GT(ReadBvh(prefix + ".bvh").frames.rows(), 0);
+    if (ext != "csv") EXPECT_GT(CompleteFrameLines(prefix + ".csv", 1), 0);
+    if (ext != "mp4") {
+      cv::VideoCapture cap(prefix + ".mp4", cv::CAP_FFMPEG);
+      EXPECT_TRUE(cap.isOpened());
+    }
   }
 }
 
