@@ -163,6 +163,8 @@ int RunDemo(DemoArgs a) {
   TrackFileOptions file_options;
   file_options.bvh_unit_m = a.bvh_unit_m;
   file_options.focal_px = settings.tracker.focal_px;
+  file_options.image_width = source->Info().frame_size.width;
+  file_options.image_height = source->Info().frame_size.height;
   TrackFileSink files(TrackFilePaths::WithPrefix(a.output), models, models.fps, name, file_options, first);
   VideoTrackResult r;
   RunVideoTrackingInto(*source, nullptr, models, vo, {&files}, &r, nullptr, bar.Callback());

@@ -1,5 +1,6 @@
 // hgptrack recover PREFIX: finishes the track files of a run that died
-// (pipeline/recover.h; docs/formats.md: Track files, "After a crash").
+// (pipeline/recover.h; docs/formats.md: Track output JSON Lines,
+// "Streaming and crashes").
 #include <cstdio>
 #include <memory>
 #include <string>

@@ -1,7 +1,7 @@
 #pragma once
 // Finishing the track files of a run that died (a crash, SIGKILL, a power
-// cut): `hgptrack recover PREFIX` (docs/formats.md: Track files, "After a
-// crash"). The streaming sink (pipeline/sinks.h) leaves the files valid up to
+// cut): `hgptrack recover PREFIX` (docs/formats.md: Track output JSON Lines,
+// "Streaming and crashes"). The streaming sink (pipeline/sinks.h) leaves the files valid up to
 // their last flush except for three things: the BVH frame count is still the
 // placeholder, the last line of each file may be cut off mid-write, and the
 // JSON document was never made. Recovery keeps the frames every file holds

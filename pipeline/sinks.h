@@ -45,7 +45,7 @@ class FrameSink {
   virtual void Close() = 0;
 };
 
-// The track files of the estimate (docs/formats.md: Track files), written as
+// The track files of the estimate (docs/formats.md: Track output JSON Lines, "Streaming and crashes"), written as
 // the frames arrive, so that a run that dies keeps what it tracked:
 // - PREFIX.jsonl: a header line, then one JSON object per frame;
 // - PREFIX.csv: a row per frame;

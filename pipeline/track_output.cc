@@ -11,6 +11,7 @@
 #include "core/common/check_option.h"
 #include "core/common/error.h"
 #include "core/common/number_format.h"
+#include "core/geometry/pinhole.h"
 #include "core/geometry/view_sphere.h"
 #include "core/mocap/bvh.h"
 #include "core/mocap/extremities.h"
@@ -55,28 +56,39 @@ TrackBvhMotion::TrackBvhMotion(const HierarchicalModelSet& models, const TrackFi
 VecX TrackBvhMotion::Next(const TrackOutputFrame& f) {
   constexpr double kDegToRad = M_PI / 180.0;
   const PoseEstimate& e = f.estimate;
+  const FrameObservation& b = f.observation;
+  const bool pelvis_seen = b.visible[kPelvisIndex] && e.started && e.scale_px_per_m > 0.0;
+  const bool centred = options_.focal_px > 0.0 && options_.image_width > 0 && options_.image_height > 0;
+  // The pelvis in the camera's frame from the image: sideways (u - cx) / S
+  // (camera right = world +X), along the axis focal / S.
+  Vec2 seen_m = Vec2::Zero();
+  if (pelvis_seen && centred) {
+    const double cx = ImageCentrePx(options_.image_width, options_.image_height).x();
+    seen_m = Vec2((b.points_px[kPelvisIndex].x() - cx) / e.scale_px_per_m, options_.focal_px / e.scale_px_per_m);
+  }
   if (have_previous_ && previous_.estimate.started) {
     // The training step of the frame nearest to the previous estimate, turned
     // into the world by the previous heading (the body stands still while
     // the filter waits).
     const RootMotion& step = models_.NextStep(previous_.estimate.nearest_training_frame);
     const double h = heading_deg_ * kDegToRad;
-    Vec3 d(std::cos(h) * step.d_ground_m.x() + std::sin(h) * step.d_ground_m.y(), 0.0,
-           -std::sin(h) * step.d_ground_m.x() + std::cos(h) * step.d_ground_m.y());
-    // Sideways (the camera's right, +X) the pelvis's image motion measures
-    // the travel directly: du / S metres.
-    const FrameObservation& a = previous_.observation;
-    const FrameObservation& b = f.observation;
-    if (options_.image_translation_gain > 0.0 && a.visible[kPelvisIndex] && b.visible[kPelvisIndex] &&
-        e.scale_px_per_m > 0.0) {
-      const double measured_x = (b.points_px[kPelvisIndex].x() - a.points_px[kPelvisIndex].x()) / e.scale_px_per_m;
-      d.x() += options_.image_translation_gain * (measured_x - d.x());
+    position_m_ += Vec3(std::cos(h) * step.d_ground_m.x() + std::sin(h) * step.d_ground_m.y(), 0.0,
+                        -std::sin(h) * step.d_ground_m.x() + std::cos(h) * step.d_ground_m.y());
+    const double g = options_.image_translation_gain;
+    if (g > 0.0 && pelvis_seen && camera_known_ && centred) {
+      const Vec3 measured(camera_m_.x() + seen_m.x(), position_m_.y(), camera_m_.z() - seen_m.y());
+      position_m_ += g * (measured - position_m_);
+    } else if (g > 0.0 && pelvis_seen && previous_.observation.visible[kPelvisIndex]) {
+      const double du = b.points_px[kPelvisIndex].x() - previous_.observation.points_px[kPelvisIndex].x();
+      const double step_x = position_m_.x() - previous_position_x_;
+      position_m_.x() += g * (du / e.scale_px_per_m - step_x);
     }
-    position_m_ += d;
   }
-  // The camera, on the first frame with a scale: focal / S away along +Z.
+  // The camera, on the first frame with a scale: focal / S away along +Z
+  // (and to the side the image puts it).
   if (!camera_known_ && options_.focal_px > 0.0 && e.started && e.scale_px_per_m > 0.0) {
-    camera_m_ = Vec3(position_m_.x(), 0.0, position_m_.z() + options_.focal_px / e.scale_px_per_m);
+    const double along = options_.focal_px / e.scale_px_per_m;
+    camera_m_ = Vec3(position_m_.x() - seen_m.x(), 0.0, position_m_.z() + along);
     camera_known_ = true;
   }
   const double bearing_deg =
@@ -85,6 +97,7 @@ VecX TrackBvhMotion::Next(const TrackOutputFrame& f) {
   // Continuous over frames (no 360-degree jumps in the BVH's root yaw).
   heading_deg_ = have_previous_ ? heading_deg_ + WrapDeg180(heading - heading_deg_) : WrapDeg180(heading);
   previous_ = f;
+  previous_position_x_ = position_m_.x();
   have_previous_ = true;
   return FrameFromFeatures(models_.skeleton, models_.layout, e.y_all, heading_deg_, position_m_);
 }

@@ -31,26 +31,32 @@ struct TrackOutputFrame {
 // The joints of a pose relative to its pelvis (joints_m above).
 std::vector<Vec3> PelvisRelativeJoints(const SkeletonPose& pose);
 
-// How the track files are written (docs/formats.md: Track files).
+// How the track files are written (docs/formats.md: Track output BVH, Track output JSON Lines).
 struct TrackFileOptions {
   double bvh_unit_m = 0.01;  // metres per BVH length unit: 0.01 (cm) or 1 (m, Blender's scale 1)
   // The camera's focal length in pixels (the tracker's focal_px): with it the
   // BVH root's heading also turns by the bearing of the camera as the person
   // travels (paper Fig. 9); 0: a camera far away, the heading is -theta.
   double focal_px = 0.0;
-  // Weight in [0, 1] of the pelvis's image motion (du / S, metres) against
-  // the learned step in the BVH root's sideways travel; 0: the step alone.
-  double image_translation_gain = 0.5;
+  // The image size (0 x 0: unknown): its centre is the principal point that
+  // places the pelvis in the camera's frame from its pixel position.
+  int image_width = 0;
+  int image_height = 0;
+  // Weight in [0, 1] per frame of the position measured in the image (with
+  // focal_px and the image size: sideways (u - cx) / S and along the axis
+  // focal / S; without: the sideways image motion du / S) against the
+  // position the learned steps reach; 0: the steps alone.
+  double image_translation_gain = 0.3;
   std::string hgptrack_version;  // recorded in the JSON and CSV headers; empty: not written
   bool Check(std::string* error) const;
 };
 
 // The BVH root of a tracked motion, frame by frame (docs/formats.md: Track
-// files, "BVH root"). The world: +Y up, the camera along -Z from +Z: the pelvis starts at (0, pelvis height, 0)
-// facing the camera's bearing minus theta; the root travels by the learned
-// step of the nearest training frame turned by the heading, sideways blended
-// with the pelvis's image motion; the heading is the bearing of the camera
-// from the pelvis minus the tracked azimuth theta.
+// output BVH, "BVH root"). The world: +Y up, the camera's optical axis along
+// -Z, the camera on the +Z side. The pelvis starts at (0, pelvis height, 0);
+// the root travels by the learned step of the nearest training frame turned
+// by the heading, pulled toward where the image puts it; the heading is the
+// bearing of the camera from the pelvis minus the tracked azimuth theta.
 class TrackBvhMotion {
  public:
   TrackBvhMotion(const HierarchicalModelSet& models, const TrackFileOptions& options);
@@ -67,6 +73,7 @@ class TrackBvhMotion {
   bool camera_known_ = false;
   Vec3 camera_m_ = Vec3::Zero();  // ground point below the camera (focal_px > 0)
   Vec3 position_m_;
+  double previous_position_x_ = 0.0;
   double heading_deg_ = 0.0;
 };
 

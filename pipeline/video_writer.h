@@ -1,7 +1,7 @@
 #pragma once
 // The product's one MP4 writer (track's overlay, the demo's rendered input,
 // render-mocap), on FFmpeg's libavformat/libavcodec (docs/formats.md: Overlay
-// video).
+// video (MP4)).
 //
 // - Codec: H.264 (libx264, which browsers and players play) when this FFmpeg
 //   build has it, else MPEG-4 Part 2 ("mp4v"); Codec() says which was used.
@@ -13,7 +13,7 @@
 //   by one black pixel (4:2:0 needs even sizes). Every error names the file.
 //
 // OpenCV's VideoWriter (4.6) cannot be asked for fragments: its MP4 keeps the
-// index to the end and is unplayable when cut off (docs/formats.md).
+// index to the end and is unplayable when cut off (docs/formats.md: Overlay video (MP4)).
 
 #include <opencv2/core.hpp>
 

@@ -24,6 +24,7 @@ target_sources(pipeline_test PRIVATE
   pipeline/render_trial_test.cc
   pipeline/settings_io_test.cc
   pipeline/video_pipeline_test.cc
+  pipeline/track_output_test.cc
   pipeline/video_writer_test.cc
 )
 target_link_libraries(pipeline_test PRIVATE hgpt_app_cli)

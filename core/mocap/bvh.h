@@ -45,7 +45,7 @@ struct BvhWriteOptions {
 };
 
 // The BVH text of a skeleton, a header and then a line per frame, for files
-// written as frames arrive (docs/formats.md: Track files). FormatBvh is the
+// written as frames arrive (docs/formats.md: Track output BVH). FormatBvh is the
 // header with the count and every frame's line.
 class BvhFormatter {
  public:

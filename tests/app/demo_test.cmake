@@ -1,6 +1,7 @@
 # CTest `app/demo`: the README's main job end to end with small settings
 # (coarse view grid): trains, renders an unseen trial, runs the pipeline on
-# the video and scores it. Fails unless it exits 0, writes every output, and
+# the video and scores it. Fails unless it exits 0, writes every output, and its
+# JSON summary (--json, read with string(JSON)) has every documented field and
 # reports errors under generous bounds: joint-angle RMS under 18 degrees
 # (measured 8.1 with --quick), 2-D detection under 25 px (measured 9.0), view
 # under 30 degrees (measured 17.8). The bounds leave room for another
@@ -21,35 +22,55 @@ file(MAKE_DIRECTORY "${WORK_DIR}")
 # No --data: the demo finds the repository's assets/ itself (DATA_DIR is that
 # folder, checked above), as it does in a clone with nothing beside it.
 execute_process(COMMAND "${HGPTRACK}" demo --quick -q --model "${WORK_DIR}/models.hgpm"
-                        -o "${WORK_DIR}/demo"
+                        -o "${WORK_DIR}/demo" --json "${WORK_DIR}/summary.json"
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "demo failed (exit ${rc})\nstdout: ${out}\nstderr: ${err}")
 endif()
 message(STATUS "${out}")
-foreach(f demo.bvh demo.json demo.csv demo.mp4 demo.png demo_input.mp4 demo_truth.json models.hgpm)
+foreach(f demo.bvh demo.json demo.jsonl demo.csv demo.mp4 demo.png demo_input.mp4 demo_truth.json models.hgpm
+          summary.json)
   if(NOT EXISTS "${WORK_DIR}/${f}")
     message(FATAL_ERROR "demo did not write ${f}")
   endif()
 endforeach()
-if(NOT out MATCHES "joint-angle RMS error \\[deg\\] +([0-9.]+)")
-  message(FATAL_ERROR "no joint-angle error in the demo's report:\n${out}")
+# The summary (docs/formats.md: Demo summary), read as JSON.
+file(READ "${WORK_DIR}/summary.json" summary)
+string(JSON format GET "${summary}" format)
+string(JSON version GET "${summary}" hgptrack_version)
+if(NOT format STREQUAL "hgptrack-demo" OR version STREQUAL "")
+  message(FATAL_ERROR "summary.json: format '${format}', hgptrack_version '${version}'")
 endif()
-set(rms "${CMAKE_MATCH_1}")
-if(rms GREATER 18)
-  message(FATAL_ERROR "demo joint-angle RMS error ${rms} deg exceeds the bound of 18 deg")
+foreach(field joint_angle_rms_deg view_error_deg detection_error_px detection_recall pipeline_fps filter_fps)
+  string(JSON value ERROR_VARIABLE missing GET "${summary}" results ${field})
+  if(missing)
+    message(FATAL_ERROR "summary.json has no results.${field}: ${missing}")
+  endif()
+  set(${field} "${value}")
+endforeach()
+foreach(field bvh json jsonl csv overlay_mp4 overlay_codec png input_mp4 truth_json)
+  string(JSON value ERROR_VARIABLE missing GET "${summary}" outputs ${field})
+  if(missing OR value STREQUAL "")
+    message(FATAL_ERROR "summary.json has no outputs.${field}")
+  endif()
+endforeach()
+string(JSON codec GET "${summary}" outputs overlay_codec)
+message(STATUS "overlay codec: ${codec}")
+if(joint_angle_rms_deg GREATER 18)
+  message(FATAL_ERROR "demo joint-angle RMS error ${joint_angle_rms_deg} deg exceeds the bound of 18 deg")
 endif()
-if(NOT out MATCHES "2-D detection error \\[px\\] +([0-9.]+)")
-  message(FATAL_ERROR "no detection error in the demo's report:\n${out}")
-endif()
-if(CMAKE_MATCH_1 GREATER 25)
-  message(FATAL_ERROR "demo 2-D detection error ${CMAKE_MATCH_1} px exceeds the bound of 25 px")
+if(detection_error_px GREATER 25)
+  message(FATAL_ERROR "demo 2-D detection error ${detection_error_px} px exceeds the bound of 25 px")
 endif()
 # Measured 17.8 deg with --quick (10.8 with the full settings); it was 30 deg
 # and more while the filter diffused through the empty warm-up frames.
-if(NOT out MATCHES "view error \\[deg\\] +([0-9.]+)")
-  message(FATAL_ERROR "no view error in the demo's report:\n${out}")
+if(view_error_deg GREATER 30)
+  message(FATAL_ERROR "demo view error ${view_error_deg} deg exceeds the bound of 30 deg")
 endif()
-if(CMAKE_MATCH_1 GREATER 30)
-  message(FATAL_ERROR "demo view error ${CMAKE_MATCH_1} deg exceeds the bound of 30 deg")
+if(detection_recall LESS 0.4)
+  message(FATAL_ERROR "demo found ${detection_recall} of the points in view (bound 0.4)")
+endif()
+# The printed table says the same as the JSON.
+if(NOT out MATCHES "joint-angle RMS error \\[deg\\] +([0-9.]+)")
+  message(FATAL_ERROR "no joint-angle error in the demo's report:\n${out}")
 endif()
