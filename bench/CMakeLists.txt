@@ -19,3 +19,9 @@ target_link_libraries(vision_bench PRIVATE hgpt::vision benchmark::benchmark)
 # Off-screen rendering (render/): frames per second with read-back.
 add_executable(render_bench render_bench.cc)
 target_link_libraries(render_bench PRIVATE hgpt::render benchmark::benchmark)
+
+# Soak (not a CTest): the pipeline over 100 000 synthetic frames with the
+# track-file sinks, resident memory printed as it goes (scripts/soak.sh).
+add_executable(soak_pipeline soak_pipeline.cc)
+target_link_libraries(soak_pipeline PRIVATE hgpt::pipeline)
+target_compile_definitions(soak_pipeline PRIVATE HGPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
