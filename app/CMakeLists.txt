@@ -10,6 +10,7 @@ add_executable(hgptrack
   cmd_track.cc
   cmd_train.cc
   main.cc
+  log.cc
   progress_bar.cc
 )
 # The command line of the settings fields: a library so its test runs it.

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/log.h"
 #include "app/option_cli.h"
 #include "pipeline/output_files.h"
 #include "app/progress_bar.h"
@@ -101,7 +102,7 @@ int RunDemo(DemoArgs a) {
                 a.grid_step, a.model.c_str());
   }
   if (std::find(models.trial_names.begin(), models.trial_names.end(), a.test) != models.trial_names.end())
-    std::printf("warning     the test trial %s is one of the training trials\n", a.test.c_str());
+    Warn("the test trial " + a.test + " is one of the training trials");
 
   // 2. Render the unseen trial, after an empty scene for the background model.
   const Skeleton skeleton = ReadAsf(SubjectAsf(a.data, a.test));
@@ -258,7 +259,7 @@ void RegisterDemoCommand(CLI::App& app, CommandRunner* run) {
                   "codec of the MP4s: auto (H.264 when this FFmpeg has it, else MPEG-4), h264, mpeg4")
       ->check(CLI::IsMember({"auto", "h264", "mpeg4"}))
       ->capture_default_str();
-  cmd->add_flag("-q,--quiet", args->quiet, "no progress bars");
+  cmd->add_flag("-q,--quiet", args->quiet, "no progress bar (as --log-level warning)");
   cmd->callback([run, args] { *run = [args] { return RunDemo(*args); }; });
 }
 

@@ -213,7 +213,7 @@ void RegisterEvalRegressionCommand(CLI::App& eval, CommandRunner* run) {
   cmd->add_option("--json", args->json, "results file")->capture_default_str();
   cmd->add_option("--png", args->png, "latent-trajectory plot (empty: none)")->capture_default_str();
   cmd->add_flag("--quick", args->quick, "small settings (CI): 80 GPDM iterations, one regression restart");
-  cmd->add_flag("-q,--quiet", args->quiet, "no progress bar");
+  cmd->add_flag("-q,--quiet", args->quiet, "no progress bar (as --log-level warning)");
   cmd->callback([run, args] { *run = [args] { return RunEvalRegression(*args); }; });
 }
 

@@ -173,7 +173,7 @@ void RegisterEvalTrackingCommand(CLI::App& eval, CommandRunner* run) {
   cmd->add_flag("--quick", args->quick, "small settings (CI): coarse grid, few trials and frames");
   // The view prior is each scenario's own.
   args->flags = std::make_shared<SettingsFlags>(cmd, AppSettings{}, std::vector<std::string>{"tracker"});
-  cmd->add_flag("-q,--quiet", args->quiet, "no progress bar");
+  cmd->add_flag("-q,--quiet", args->quiet, "no progress bar (as --log-level warning)");
   cmd->callback([run, args] {
     args->tracker = ResolveSettings(AppSettings{}, "", args->flags->Explicit()).tracker;
     args->threads = args->tracker.max_threads;

@@ -180,7 +180,7 @@ void RegisterRenderCommands(CLI::App& app, CommandRunner* run) {
   cmd->add_option("--frame", a->png_frame, "frame (counted from --first) to save with --png");
   cmd->add_option("--png", a->png, "PNG snapshot of --frame");
   cmd->add_flag("--overlay", a->overlay, "draw the true 2-D points on the video and PNG (not for detector input)");
-  cmd->add_flag("-q,--quiet", a->quiet, "no progress bar");
+  cmd->add_flag("-q,--quiet", a->quiet, "no progress bar (as --log-level warning)");
   cmd->callback([run, a] { *run = [a] { return RunRenderMocap(*a); }; });
 }
 

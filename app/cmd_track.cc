@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/log.h"
 #include "app/option_cli.h"
 #include "app/progress_bar.h"
 #include "core/common/error.h"
@@ -75,8 +76,8 @@ void PrintStageStats(const VideoTrackResult& r) {
 // faster or slower than the person moves.
 void WarnOnFpsMismatch(const std::string& input, double fps, double model_fps) {
   if (std::abs(fps - model_fps) > 0.01 * model_fps)
-    std::fprintf(stderr, "hgptrack: warning: %s is at %.3f fps but the models were trained at %.3f fps\n",
-                 input.c_str(), fps, model_fps);
+    Warn(input + " is at " + FormatNumber(fps) + " fps but the models were trained at " + FormatNumber(model_fps) +
+         " fps");
 }
 
 int RunTrack(const TrackArgs& a) {
@@ -151,8 +152,8 @@ int RunTrack(const TrackArgs& a) {
   if (!r.overlay_codec.empty()) std::printf("overlay video: %s (%s)\n", vo.overlay_mp4.c_str(), r.overlay_codec.c_str());
   if (a.stats) PrintStageStats(r);
   if (r.decode_failures > 0)
-    std::fprintf(stderr, "hgptrack: warning: %s: %lld frames could not be decoded (tracked as frames with no point seen)\n",
-                 input.c_str(), static_cast<long long>(r.decode_failures));
+    Warn(input + ": " + std::to_string(r.decode_failures) +
+         " frames could not be decoded (tracked as frames with no point seen)");
   // A truncated file decodes up to where it was cut and then looks like its
   // end: the outputs are valid for the frames read, but the run failed. The
   // stated count of some containers (MKV, WebM, variable frame rate) is
@@ -166,7 +167,7 @@ int RunTrack(const TrackArgs& a) {
     if (r.frames_short_of_count > tolerance)
       throw InputError(input, "frame " + std::to_string(read) + ": " + what +
                                   " (truncated or damaged file); the outputs hold the frames read");
-    std::fprintf(stderr, "hgptrack: warning: %s: %s (an estimated count?)\n", input.c_str(), what.c_str());
+    Warn(input + ": " + what + " (an estimated count?)");
   }
   // Nobody in any frame: the outputs are the waiting placeholder only.
   if (!r.any_started && !g_stop.load()) {
@@ -229,7 +230,7 @@ void RegisterTrackCommand(CLI::App& app, CommandRunner* run) {
                   "settings JSON (hgptrack gui's Save): tracker, view prior and detector options; explicit options win")
       ->check(CLI::ExistingFile);
   args->cmd = cmd;
-  cmd->add_flag("-q,--quiet", args->quiet, "no progress bar");
+  cmd->add_flag("-q,--quiet", args->quiet, "no progress bar (as --log-level warning)");
   cmd->callback([run, args] { *run = [args] { return RunTrack(*args); }; });
 }
 

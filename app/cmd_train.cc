@@ -138,7 +138,7 @@ void RegisterTrainCommand(CLI::App& app, CommandRunner* run) {
   cmd->add_option("--seed", args->seed, "seed of every random choice")->capture_default_str();
   cmd->add_flag("--resume", args->resume,
                 "continue an interrupted training: keep the views already in --output (same trials and settings)");
-  cmd->add_flag("-q,--quiet", args->quiet, "no progress bar");
+  cmd->add_flag("-q,--quiet", args->quiet, "no progress bar (as --log-level warning)");
   cmd->callback([run, args] { *run = [args] { return RunTrain(*args); }; });
 }
 

@@ -3,10 +3,12 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <string>
 #include <exception>
 #include <new>
 
 #include "app/commands.h"
+#include "app/log.h"
 #include "core/common/error.h"
 
 namespace hgpt::app {
@@ -19,6 +21,14 @@ int main(int argc, char** argv) {
       "with hierarchical Gaussian process dynamical models (Matsumoto, Wu, Matsuura)."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "hgptrack " + hgpt::app::BuildVersionString());
+
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level,
+                 "what goes to stderr besides errors: info (progress and notes), warning, error")
+      ->check(CLI::IsMember({"error", "warning", "info"}))
+      ->capture_default_str();
+  // The option may follow the subcommand too: `hgptrack track ... --log-level warning`.
+  app.fallthrough();
 
   hgpt::app::CommandRunner run;
   hgpt::app::RegisterMocapCommands(app, &run);
@@ -40,6 +50,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  hgpt::app::SetLogLevel(hgpt::app::ParseLogLevel(log_level));
   try {
     return run ? run() : 2;
   } catch (const hgpt::InputError& e) {

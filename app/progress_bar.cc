@@ -1,5 +1,7 @@
 #include "app/progress_bar.h"
 
+#include "app/log.h"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -8,7 +10,7 @@
 namespace hgpt::app {
 
 ProgressBar::ProgressBar(bool quiet)
-    : quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0), start_(std::chrono::steady_clock::now()) {}
+    : quiet_(quiet || CurrentLogLevel() < LogLevel::kInfo), tty_(isatty(STDERR_FILENO) != 0), start_(std::chrono::steady_clock::now()) {}
 
 ProgressBar::~ProgressBar() { Finish(); }
 

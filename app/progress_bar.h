@@ -13,6 +13,7 @@ namespace hgpt::app {
 
 class ProgressBar {
  public:
+  // Silent when `quiet` or below --log-level info (app/log.h).
   explicit ProgressBar(bool quiet = false);
   ~ProgressBar();
   // The callback to hand to core functions. Thread-safe.

@@ -105,4 +105,31 @@ foreach(cmd "eval regression" "train")
     message(FATAL_ERROR "${cmd} --help: exit ${rc}\n${out}")
   endif()
 endforeach()
+# --log-level: progress goes to stderr at info (the default), not at
+# warning; an unknown level is refused.
+foreach(level info warning)
+  execute_process(COMMAND "${HGPTRACK}" eval regression --quick --data "${DATA_DIR}" --json "${WORK_DIR}/e1l.json"
+                          --log-level ${level}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "--log-level ${level}: exit ${rc}\n${err}")
+  endif()
+  if(level STREQUAL "info" AND err STREQUAL "")
+    message(FATAL_ERROR "--log-level info printed no progress")
+  elseif(level STREQUAL "warning" AND NOT err STREQUAL "")
+    message(FATAL_ERROR "--log-level warning still printed:\n${err}")
+  endif()
+endforeach()
+execute_process(COMMAND "${HGPTRACK}" --log-level loud mocap info "${cmu}/35.asf" "${cmu}/35_01.amc"
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "log-level")
+  message(FATAL_ERROR "--log-level loud: exit ${rc}\n${err}")
+endif()
+# recover: a prefix with no JSON Lines is one line naming the file.
+expect_failure(recover_nothing "^hgptrack: error: [^\n]*/nothing\.jsonl: no JSON Lines to recover from"
+               recover "${WORK_DIR}/nothing")
+execute_process(COMMAND "${HGPTRACK}" --version RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "^hgptrack [^\n]+\n$")
+  message(FATAL_ERROR "--version: exit ${rc}: ${out}")
+endif()
 message(STATUS "app/cli: all checks passed")
