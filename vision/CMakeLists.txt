@@ -6,6 +6,10 @@ target_sources(hgpt_vision PRIVATE
   detector.cc
   detector_fields.cc
   points_detector.cc
+  io/keypoint_mapping.cc
+  io/mediapipe_io.cc
+  io/openpose_io.cc
+  io/points_formats.cc
   io/points_io.cc
   labelling.cc
   overlay.cc

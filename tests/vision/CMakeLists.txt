@@ -1,6 +1,8 @@
 target_sources(vision_test PRIVATE
   bounded_queue_test.cc
   detector_test.cc
+  io/mediapipe_io_test.cc
+  io/openpose_io_test.cc
   io/points_io_test.cc
   labelling_test.cc
   options_check_test.cc
