@@ -19,3 +19,9 @@ target_link_libraries(vision_bench PRIVATE hgpt::vision benchmark::benchmark)
 # Off-screen rendering (render/): frames per second with read-back.
 add_executable(render_bench render_bench.cc)
 target_link_libraries(render_bench PRIVATE hgpt::render benchmark::benchmark)
+
+# Other tools' keypoints against our points on rendered bodies: fits the
+# correction of vision/io/keypoint_mapping.h, writes and scores the
+# track --points MPJPE comparison (docs/formats.md: Mapping to our six points).
+add_executable(keypoint_offsets keypoint_offsets.cc)
+target_link_libraries(keypoint_offsets PRIVATE hgpt::pipeline nlohmann_json::nlohmann_json)
