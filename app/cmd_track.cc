@@ -15,10 +15,11 @@
 #include "core/common/error.h"
 #include "core/tracking/model_set_io.h"
 #include "pipeline/output_files.h"
+#include "pipeline/points_sink.h"
 #include "pipeline/settings_io.h"
 #include "pipeline/video_pipeline.h"
 #include "render/osmesa_context.h"
-#include "vision/io/points_io.h"
+#include "vision/io/points_formats.h"
 #include "vision/points_detector.h"
 #include "vision/silhouette_detector.h"
 
@@ -38,6 +39,10 @@ extern "C" void OnInterrupt(int) {
 struct TrackArgs {
   std::string video;
   std::string points;
+  std::string points_format = "auto";    // docs/formats.md: Choosing the points format
+  std::vector<int> points_image_size;    // W H for MediaPipe's normalised landmarks (a VIDEO gives it)
+  std::string points_correction = "measured";  // other tools' keypoints: measured or none
+  std::string save_points;               // the detections in our points schema
   bool no_overlay = false;
   std::string png;
   int64_t png_frame = 0;
@@ -95,15 +100,29 @@ int RunTrack(const TrackArgs& a) {
   const std::string input = a.video.empty() ? a.points : a.video;
   std::unique_ptr<vision::FrameSource> source;
   std::unique_ptr<vision::Detector> detector;
+  if (!a.video.empty()) source = vision::OpenFrameSource(a.video);
   if (!a.points.empty()) {
-    ObservationSequence seq = vision::ReadPoints(a.points);
+    // Other tools' files hold neither a rate nor (OpenPose) an image size:
+    // the video's, else the models' rate and --points-image-size.
+    vision::ForeignPointsOptions foreign;
+    foreign.fps = source && source->Info().fps > 0 ? source->Info().fps : models.fps;
+    if (!a.points_image_size.empty()) {
+      foreign.image_width = a.points_image_size[0];
+      foreign.image_height = a.points_image_size[1];
+    } else if (source) {
+      foreign.image_width = source->Info().frame_size.width;
+      foreign.image_height = source->Info().frame_size.height;
+    }
+    foreign.correct = a.points_correction == "measured";
+    ThrowIfInvalid(foreign);
+    ObservationSequence seq =
+        vision::ReadPointsAs(a.points, vision::ParsePointsFormat(a.points_format), foreign);
     if (seq.frames.empty()) throw InputError(a.points, "no frames to track");
-    if (a.video.empty()) source = std::make_unique<vision::PointsFrameSource>(seq, a.points);
-    detector = std::make_unique<vision::PointsDetector>(std::move(seq));
+    if (!source) source = std::make_unique<vision::PointsFrameSource>(seq, a.points);
+    detector = std::make_unique<vision::PointsDetector>(std::move(seq), a.points);
   } else {
     detector = std::make_unique<vision::SilhouetteDetector>(settings.detector);
   }
-  if (!source) source = vision::OpenFrameSource(a.video);
 
   VideoTrackOptions vo;
   vo.kind = a.tracker == "baseline" ? TrackerKind::kBaseline : TrackerKind::kHierarchical;
@@ -119,13 +138,20 @@ int RunTrack(const TrackArgs& a) {
   WarnOnFpsMismatch(input, fps, models.fps);
   const std::string name = TrackerKindName(vo.kind);
   TrackFileSink files(TrackFilePaths::WithPrefix(a.output), models, fps, name);
+  std::vector<FrameSink*> sinks{&files};
+  std::unique_ptr<PointsFileSink> saved_points;
+  if (!a.save_points.empty()) {
+    const cv::Size size = source->Info().frame_size;
+    saved_points = std::make_unique<PointsFileSink>(a.save_points, fps, size.width, size.height);
+    sinks.push_back(saved_points.get());
+  }
 
   ConfigureMallocForSoftwareRendering();
   std::signal(SIGINT, OnInterrupt);
   ProgressBar bar(a.quiet);
   VideoTrackResult r;
   try {
-    RunVideoTrackingInto(*source, detector.get(), models, vo, {&files}, &r, &g_stop, bar.Callback());
+    RunVideoTrackingInto(*source, detector.get(), models, vo, sinks, &r, &g_stop, bar.Callback());
   } catch (...) {
     // A stage failed (a read error, a file that cannot be written): the sinks
     // were closed with the frames tracked before the error; report the error.
@@ -181,9 +207,27 @@ void RegisterTrackCommand(CLI::App& app, CommandRunner* run) {
       "track", "Estimate full-body 3-D pose from a video (detector + tracker) or from 2-D extremity observations");
   cmd->add_option("video", args->video, "video file, folder of images, or camera:N");
   cmd->add_option("--points", args->points,
-                  "JSON/CSV file of per-frame 2-D points (hgptrack-points schema); with a VIDEO, they replace the "
-                  "detector and are drawn on it")
-      ->check(CLI::ExistingFile);
+                  "per-frame 2-D points: our JSON/CSV (hgptrack-points schema), an OpenPose --write_json folder or "
+                  "MediaPipe Pose landmarks (--points-format); with a VIDEO, they replace the detector and are "
+                  "drawn on it")
+      ->check(CLI::ExistingPath);
+  cmd->add_option("--points-format", args->points_format,
+                  "format of --points: auto (a folder is OpenPose, MediaPipe is told by its content, else ours), "
+                  "hgpt, openpose or mediapipe")
+      ->check(CLI::IsMember({"auto", "hgpt", "openpose", "mediapipe"}))
+      ->capture_default_str();
+  cmd->add_option("--points-image-size", args->points_image_size,
+                  "image WIDTH HEIGHT in pixels of --points from another tool (MediaPipe needs it to denormalise; "
+                  "default: the VIDEO's)")
+      ->expected(2)
+      ->check(CLI::Range(1, 1000000));
+  cmd->add_option("--points-correction", args->points_correction,
+                  "other tools' keypoints to our points: measured (move nose, wrists and mid-hip to our head top, "
+                  "hand tips and pelvis; docs/formats.md) or none (use them as they are)")
+      ->check(CLI::IsMember({"measured", "none"}))
+      ->capture_default_str();
+  cmd->add_option("--save-points", args->save_points,
+                  "write every frame's detections to FILE (.json or .csv, hgptrack-points schema) for --points");
   cmd->add_option("--model", args->model, "model set file from `hgptrack train`")->required()->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->output, "output prefix: writes PREFIX.bvh, PREFIX.json, PREFIX.csv")
       ->capture_default_str();

@@ -9,6 +9,7 @@ target_sources(hgpt_pipeline PRIVATE
   latent_plot.cc
   mocap_summary.cc
   output_files.cc
+  points_sink.cc
   regression_report.cc
   render_trial.cc
   reprojection.cc

@@ -21,6 +21,7 @@ target_sources(pipeline_test PRIVATE
   pipeline/detector_render_test.cc
   pipeline/gui_worker_test.cc
   pipeline/output_files_test.cc
+  pipeline/points_sink_test.cc
   pipeline/render_trial_test.cc
   pipeline/settings_io_test.cc
   pipeline/video_pipeline_test.cc
