@@ -4,7 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
-#include <limits>
+#include <charconv>
 #include <sstream>
 
 #include "core/common/error.h"
@@ -13,6 +13,13 @@
 
 namespace hgpt::pipeline {
 namespace {
+
+// The shortest text that reads back as the same double.
+std::string Shortest(double v) {
+  char buf[64];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, ec == std::errc() ? end : buf);
+}
 
 bool HasExtension(const std::string& path, const std::string& ext) {
   if (path.size() < ext.size()) return false;
@@ -44,8 +51,7 @@ PointsFileSink::PointsFileSink(std::string path, double fps, int image_width, in
         std::to_string(image_height) + ",\n \"point_names\": " + names.dump() + ",\n \"frames\": [");
   } else {
     std::ostringstream out;
-    out.precision(std::numeric_limits<double>::max_digits10);
-    out << "# fps=" << fps << " image_width=" << image_width << " image_height=" << image_height << "\nframe,time_ns";
+    out << "# fps=" << Shortest(fps) << " image_width=" << image_width << " image_height=" << image_height << "\nframe,time_ns";
     for (const char* n : kExtremityNames) out << "," << n << "_u," << n << "_v," << n << "_visible," << n << "_confidence";
     out << "\n";
     Put(out.str());
@@ -72,11 +78,10 @@ void PointsFileSink::Write(const TrackedFrame& frame) {
     Put(std::string(first_frame_ ? "\n  " : ",\n  ") + jf.dump());
   } else {
     std::ostringstream out;
-    out.precision(std::numeric_limits<double>::max_digits10);
     out << o.frame_index << "," << o.time_ns;
     for (int j = 0; j < kNumTrackedPoints; ++j)
-      out << "," << o.points_px[j].x() << "," << o.points_px[j].y() << "," << (o.visible[j] ? 1 : 0) << ","
-          << o.confidence[j];
+      out << "," << Shortest(o.points_px[j].x()) << "," << Shortest(o.points_px[j].y()) << ","
+          << (o.visible[j] ? 1 : 0) << "," << Shortest(o.confidence[j]);
     out << "\n";
     Put(out.str());
   }

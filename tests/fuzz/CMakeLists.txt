@@ -9,11 +9,14 @@ foreach(name asf amc bvh model)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
 endforeach()
 
-# The 2-D points reader (JSON and CSV; the first byte picks the format).
-add_executable(fuzz_points fuzz_points.cc)
-target_link_libraries(fuzz_points PRIVATE hgpt::vision)
-target_compile_options(fuzz_points PRIVATE -fsanitize=fuzzer,address,undefined)
-target_link_options(fuzz_points PRIVATE -fsanitize=fuzzer,address,undefined)
+# The 2-D points readers: ours (JSON and CSV; the first byte picks the
+# format), OpenPose BODY_25 frame files and MediaPipe Pose landmarks.
+foreach(name points openpose mediapipe)
+  add_executable(fuzz_${name} fuzz_${name}.cc)
+  target_link_libraries(fuzz_${name} PRIVATE hgpt::vision)
+  target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+endforeach()
 
 # The settings reader (track --settings, the GUI's Load).
 add_executable(fuzz_settings fuzz_settings.cc)

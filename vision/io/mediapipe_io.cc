@@ -27,6 +27,13 @@ double Unit(double v, const std::string& path, int64_t line, const std::string& 
   return v;
 }
 
+// Normalised coordinates beyond a thousand image sizes are no landmark's;
+// they would overflow the denormalisation and the correction.
+double Coordinate(double v, const std::string& path, int64_t line, const std::string& where) {
+  if (std::abs(v) > 1.0e3) throw InputError(path, line, where + " out of range (|x| > 1000 image sizes)");
+  return v;
+}
+
 double JsonNumber(const json& v, const std::string& path, const std::string& where) {
   if (!v.is_number()) throw InputError(path, where + ": expected a number");
   const double d = v.get<double>();
@@ -62,8 +69,8 @@ std::vector<MediaPipeFrame> ParseJsonDocument(const json& doc, const std::string
         const json& l = jl[i];
         if (!l.is_object()) throw InputError(path, at + ": expected an object {x, y, z, visibility}");
         if (!l.contains("x") || !l.contains("y")) throw InputError(path, at + ": needs x and y");
-        lm[i].x = JsonNumber(l["x"], path, at + ".x");
-        lm[i].y = JsonNumber(l["y"], path, at + ".y");
+        lm[i].x = Coordinate(JsonNumber(l["x"], path, at + ".x"), path, -1, at + ".x");
+        lm[i].y = Coordinate(JsonNumber(l["y"], path, at + ".y"), path, -1, at + ".y");
         if (l.contains("z")) lm[i].z = JsonNumber(l["z"], path, at + ".z");
         if (l.contains("visibility"))
           lm[i].visibility = Unit(JsonNumber(l["visibility"], path, at + ".visibility"), path, -1, at + ".visibility");
@@ -176,8 +183,8 @@ std::vector<MediaPipeFrame> ParseLong(const std::vector<CsvLine>& lines, bool pr
     if (lm.given)
       throw InputError(path, line, "landmark " + std::to_string(static_cast<int>(index)) + " given twice in frame " +
                                        std::to_string(frame));
-    lm.x = CsvNumber(cells[2], path, line, "x");
-    lm.y = CsvNumber(cells[3], path, line, "y");
+    lm.x = Coordinate(CsvNumber(cells[2], path, line, "x"), path, line, "x");
+    lm.y = Coordinate(CsvNumber(cells[3], path, line, "y"), path, line, "y");
     lm.z = CsvNumber(cells[4], path, line, "z");
     lm.visibility = Unit(CsvNumber(cells[5], path, line, "visibility"), path, line, "visibility");
     if (presence) lm.presence = Unit(CsvNumber(cells[6], path, line, "presence"), path, line, "presence");
@@ -210,8 +217,8 @@ std::vector<MediaPipeFrame> ParseWide(const std::vector<CsvLine>& lines, const s
       if (empty != 0)
         throw InputError(path, line, "columns " + header[c] + ".." + header[c + 3] +
                                          ": give all four values of a landmark or none");
-      lm[i].x = CsvNumber(cells[c], path, line, header[c]);
-      lm[i].y = CsvNumber(cells[c + 1], path, line, header[c + 1]);
+      lm[i].x = Coordinate(CsvNumber(cells[c], path, line, header[c]), path, line, header[c]);
+      lm[i].y = Coordinate(CsvNumber(cells[c + 1], path, line, header[c + 1]), path, line, header[c + 1]);
       lm[i].z = CsvNumber(cells[c + 2], path, line, header[c + 2]);
       lm[i].visibility = Unit(CsvNumber(cells[c + 3], path, line, header[c + 3]), path, line, header[c + 3]);
       lm[i].given = true;

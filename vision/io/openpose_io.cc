@@ -67,6 +67,12 @@ std::vector<OpenPosePerson> ParseDocument(const json& doc, const std::string& pa
         v[c] = x.get<double>();
         if (!std::isfinite(v[c])) throw InputError(path, at + ": not a finite number");
       }
+      // Pixels beyond a million are no image's; they would overflow the correction.
+      for (int c = 0; c < 2; ++c) {
+        if (std::abs(v[c]) > 1.0e6)
+          throw InputError(path, where + ".pose_keypoints_2d[" + std::to_string(3 * i + c) +
+                                     "]: pixel coordinate out of range (|x| > 1e6)");
+      }
       if (v[2] < 0.0)
         throw InputError(path, where + ".pose_keypoints_2d[" + std::to_string(3 * i + 2) +
                                    "]: confidence must be >= 0");
