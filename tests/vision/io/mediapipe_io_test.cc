@@ -180,6 +180,8 @@ TEST(MediaPipeIo, ErrorsNameTheFileAndThePlace) {
             std::string::npos);
   EXPECT_NE(ErrorOf([&] { ParseMediaPipeCsv(head + "0,33,0.5,0.5,0,1\n", "m.csv"); }).find("m.csv:2: landmark must be"),
             std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ParseMediaPipeCsv(head + "0,1,0.5,-2e3,0,1\n", "m.csv"); }).find("m.csv:2: y out of range"),
+            std::string::npos);
   EXPECT_NE(ErrorOf([&] { ParseMediaPipeCsv(head + "0,1,abc,0.5,0,1\n", "m.csv"); }).find("m.csv:2: column x: not a number"),
             std::string::npos);
   EXPECT_NE(ErrorOf([&] { ParseMediaPipeCsv(head + "1,1,0.5,0.5,0,1\n0,1,0.5,0.5,0,1\n", "m.csv"); })

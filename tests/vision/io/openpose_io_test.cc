@@ -160,6 +160,11 @@ TEST(OpenPoseIo, ErrorsNameTheFileAndThePlace) {
   for (int i = 3; i < 75; ++i) negative += ",0";
   EXPECT_NE(ErrorOf([&] { ParseOpenPoseFrame(negative + "]}]}", "a.json"); }).find("confidence must be >= 0"),
             std::string::npos);
+  std::string huge = "{\"version\":1.3,\"people\":[{\"pose_keypoints_2d\":[1,1e300,0.5";
+  for (int i = 3; i < 75; ++i) huge += ",0";
+  EXPECT_NE(ErrorOf([&] { ParseOpenPoseFrame(huge + "]}]}", "a.json"); })
+                .find("people[0].pose_keypoints_2d[1]: pixel coordinate out of range"),
+            std::string::npos);
   EXPECT_NE(ErrorOf([] { ParseOpenPoseFrame("{\"version\":2.0,\"people\":[]}", "a.json"); }).find("unsupported OpenPose JSON version"),
             std::string::npos);
 
