@@ -25,3 +25,9 @@ target_link_libraries(render_bench PRIVATE hgpt::render benchmark::benchmark)
 add_executable(soak_pipeline soak_pipeline.cc)
 target_link_libraries(soak_pipeline PRIVATE hgpt::pipeline)
 target_compile_definitions(soak_pipeline PRIVATE HGPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Other tools' keypoints against our points on rendered bodies: fits the
+# correction of vision/io/keypoint_mapping.h, writes and scores the
+# track --points MPJPE comparison (docs/formats.md: Mapping to our six points).
+add_executable(keypoint_offsets keypoint_offsets.cc)
+target_link_libraries(keypoint_offsets PRIVATE hgpt::pipeline nlohmann_json::nlohmann_json)
