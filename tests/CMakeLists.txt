@@ -6,9 +6,18 @@ add_subdirectory(vision)
 hgpt_add_test(render)
 add_subdirectory(render)
 
+# The CMake-script tests read the CMU files from the development set where
+# it exists, else from assets/, which holds every file they read.
+if(EXISTS "${HGPT_DATA_DIR}/mocap/cmu/35_01.amc")
+  set(HGPT_SCRIPT_DATA_DIR "${HGPT_DATA_DIR}")
+else()
+  set(HGPT_SCRIPT_DATA_DIR "${PROJECT_SOURCE_DIR}/assets")
+  message(STATUS "tests: ${HGPT_DATA_DIR} not found; app/cli and app/gui read assets/, the data tests that need more skip")
+endif()
+
 # The command line: exit codes and one-line errors naming file and line.
 add_test(NAME app/cli
-         COMMAND ${CMAKE_COMMAND} -DHGPTRACK=$<TARGET_FILE:hgptrack> -DDATA_DIR=${HGPT_DATA_DIR}
+         COMMAND ${CMAKE_COMMAND} -DHGPTRACK=$<TARGET_FILE:hgptrack> -DDATA_DIR=${HGPT_SCRIPT_DATA_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/app_cli -P ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_test.cmake)
 set_tests_properties(app/cli PROPERTIES TIMEOUT 120)
 
@@ -51,7 +60,7 @@ if(HGPT_WITH_GUI)
   target_link_libraries(png_info PRIVATE opencv_imgcodecs)
   add_test(NAME app/gui
            COMMAND ${CMAKE_COMMAND} -DHGPTRACK=$<TARGET_FILE:hgptrack> -DPNG_INFO=$<TARGET_FILE:png_info>
-                   -DXVFB_RUN=${HGPT_XVFB_RUN} -DDATA_DIR=${HGPT_DATA_DIR}
+                   -DXVFB_RUN=${HGPT_XVFB_RUN} -DDATA_DIR=${HGPT_SCRIPT_DATA_DIR}
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/app_gui -P ${CMAKE_CURRENT_SOURCE_DIR}/app/gui_test.cmake)
   set_tests_properties(app/gui PROPERTIES TIMEOUT 600)
 endif()

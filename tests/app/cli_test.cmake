@@ -1,7 +1,7 @@
 # CTest `app/cli`: runs the built hgptrack on bad input and checks the exit
 # code and that the one-line error names the file (and line); checks that
 # `mocap info` reports 35_01's 358 frames.
-# cmake -DHGPTRACK=<exe> -DDATA_DIR=<shared data> -DWORK_DIR=<scratch> -P cli_test.cmake
+# cmake -DHGPTRACK=<exe> -DDATA_DIR=<../shared/data or assets> -DWORK_DIR=<scratch> -P cli_test.cmake
 cmake_minimum_required(VERSION 3.25)
 foreach(var HGPTRACK DATA_DIR WORK_DIR)
   if(NOT DEFINED ${var})

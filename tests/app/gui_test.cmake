@@ -3,7 +3,7 @@
 # an explicit option, and checks the exit code, that the screenshot PNG has
 # the window size and is not a single colour, and that the explicit option
 # beat the file while the file beat the defaults.
-# cmake -DHGPTRACK=<exe> -DPNG_INFO=<exe> -DXVFB_RUN=<xvfb-run> -DDATA_DIR=<shared data> -DWORK_DIR=<scratch> -P gui_test.cmake
+# cmake -DHGPTRACK=<exe> -DPNG_INFO=<exe> -DXVFB_RUN=<xvfb-run> -DDATA_DIR=<../shared/data or assets> -DWORK_DIR=<scratch> -P gui_test.cmake
 cmake_minimum_required(VERSION 3.25)
 foreach(var HGPTRACK PNG_INFO XVFB_RUN DATA_DIR WORK_DIR)
   if(NOT DEFINED ${var})

@@ -19,6 +19,7 @@ namespace hgpt::vision {
 namespace {
 
 TEST(DetectorOnRealVideo, FindsThePeopleOfTheIntelClip) {
+  HGPT_REQUIRE_DATA("video/intel_one_by_one_person_detection.mp4");
   VideoFileSource source(testing::DataPath("video/intel_one_by_one_person_detection.mp4"));
   DetectorOptions options;
   options.warmup_frames = 0;  // learned explicitly below

@@ -37,6 +37,7 @@ void ExpectInputError(F&& open, const std::string& path, const std::string& word
 }
 
 TEST(VideoFileSource, ReadsTheRealVideoToTheEnd) {
+  HGPT_REQUIRE_DATA(kIntelVideo);
   const std::string path = testing::DataPath(kIntelVideo);
   VideoFileSource source(path);
   const FrameSourceInfo info = source.Info();
@@ -67,6 +68,7 @@ TEST(VideoFileSource, ReadsTheRealVideoToTheEnd) {
 }
 
 TEST(VideoFileSource, BadFilesAreInputErrorsNamingThePath) {
+  HGPT_REQUIRE_DATA(kIntelVideo);
   const auto dir = testing::TempDir("bad_videos");
   const std::string missing = (dir / "missing.mp4").string();
   ExpectInputError([&] { VideoFileSource s(missing); }, missing, "no such");
@@ -191,6 +193,7 @@ TEST(ImageFolderSource, MissingOrEmptyFolderIsAnInputError) {
 }
 
 TEST(OpenFrameSource, ChoosesTheKindFromTheSpec) {
+  HGPT_REQUIRE_DATA(kIntelVideo);
   const auto dir = testing::TempDir("open");
   cv::imwrite((dir / "0.png").string(), cv::Mat(4, 4, CV_8UC3, cv::Scalar::all(1)));
   EXPECT_NE(dynamic_cast<ImageFolderSource*>(OpenFrameSource(dir.string()).get()), nullptr);

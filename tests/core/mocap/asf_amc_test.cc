@@ -75,6 +75,7 @@ TEST(Amc, ReadsEveryCmuTrialWithTheReadmeFrameCounts) {
       {"35_07", 360}, {"35_08", 455}, {"35_09", 384}, {"35_10", 432}, {"35_11", 385}, {"35_12", 397},
       {"35_13", 454}, {"35_17", 167}, {"35_18", 175}, {"35_20", 163}, {"35_21", 161}, {"35_22", 167},
       {"35_23", 162}};
+  for (const auto& trial : trials) HGPT_REQUIRE_DATA("mocap/cmu/" + trial.first + ".amc");
   for (const auto& [name, frames] : trials) {
     const Skeleton& s = name[1] == '7' ? s07 : s35;
     const Motion m = ReadAmc(DataPath("mocap/cmu/" + name + ".amc"), s);
@@ -129,6 +130,7 @@ TEST(Amc, ForwardKinematicsMatchesTheCgspeedConversion) {
   const Motion bvh = ParseBvh(chain, "cgspeed-35_07-left-leg", options);
   const SkeletonPose bvh_pose = bvh.skeleton.ForwardKinematics(bvh.frames.row(0).transpose());
 
+  HGPT_REQUIRE_DATA("mocap/cmu/35_07.amc");
   const Skeleton asf = ReadAsf(DataPath("mocap/cmu/35.asf"));
   const Motion amc = ReadAmc(DataPath("mocap/cmu/35_07.amc"), asf);
   const SkeletonPose pose = asf.ForwardKinematics(amc.frames.row(0).transpose());

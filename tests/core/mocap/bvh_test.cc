@@ -84,6 +84,7 @@ TEST(Bvh, WriterBakesAxisFramesLikeTheCgspeedConversion) {
   // cgspeed's 35_07.bvh frame 2 (= AMC frame 1) has LeftUpLeg Z Y X =
   // -12.1935 -6.5854 -24.9590 (see asf_amc_test.cc): our world-aligned rest
   // frames and ZYX decomposition give the same channel values.
+  HGPT_REQUIRE_DATA("mocap/cmu/35_07.amc");
   const Skeleton asf = ReadAsf(DataPath("mocap/cmu/35.asf"));
   Motion amc = ReadAmc(DataPath("mocap/cmu/35_07.amc"), asf);
   amc.frames.conservativeResize(1, Eigen::NoChange);
