@@ -22,11 +22,16 @@ TEST(GpOptimizerTest, ConvergesAndReportsEveryIteration) {
   MinimizeOptions options;
   options.max_iterations = 500;
   int calls = 0, last = 0;
+  double last_value = std::numeric_limits<double>::infinity();
+  // Each reported objective is an accepted step's, so it satisfies the
+  // sufficient-decrease condition: strictly below the one before.
   const MinimizeResult r = Minimize(Rosenbrock, VecX::Constant(2, -1.2), options,
-                                    [&](int it, double) {
+                                    [&](int it, double value) {
                                       ++calls;
                                       EXPECT_EQ(it, last + 1);
+                                      EXPECT_LT(value, last_value) << "iteration " << it;
                                       last = it;
+                                      last_value = value;
                                     });
   EXPECT_EQ(r.reason, StopReason::kGradientTolerance) << StopReasonName(r.reason);
   EXPECT_NEAR(r.x[0], 1.0, 1e-5);
