@@ -8,13 +8,15 @@
 
 #include "app/commands.h"
 #include "core/common/error.h"
+#include "core/common/version.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
       "HGPTrack: full-body 3-D motion from the head, hand tips, foot tips and pelvis,\n"
       "with hierarchical Gaussian process dynamical models (Matsumoto, Wu, Matsuura)."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "hgptrack 0.1.0");
+  // The version of this build (git describe at build time; core/common/version.h).
+  app.set_version_flag("--version", "hgptrack " + hgpt::BuildVersion());
 
   hgpt::app::CommandRunner run;
   hgpt::app::RegisterMocapCommands(app, &run);

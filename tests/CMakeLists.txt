@@ -1,5 +1,6 @@
 # One GoogleTest executable per module, registered as <module>/test.
 hgpt_add_test(core)
+target_link_libraries(core_test PRIVATE TBB::tbb)  # gpdm_test runs TBB itself
 add_subdirectory(core)
 hgpt_add_test(vision)
 add_subdirectory(vision)

@@ -1,6 +1,7 @@
 target_sources(core_test PRIVATE
   layout_test.cc
   common/check_option_test.cc
+  common/version_test.cc
   geometry/pinhole_test.cc
   geometry/view_sphere_test.cc
   mocap/asf_amc_test.cc
