@@ -1,7 +1,10 @@
 cmake_minimum_required(VERSION 3.25)
 project(hgptrack VERSION 0.1.0 LANGUAGES C CXX)
 
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# Build type, language level and the developer targets are the top-level
+# project's business: inside another project (add_subdirectory,
+# FetchContent) only the libraries and hgptrack are built.
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
@@ -10,11 +13,18 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-option(HGPT_BUILD_TESTS "Build the GoogleTest suites" ON)
-option(HGPT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(HGPT_BUILD_TESTS "Build the GoogleTest suites (top level only)" ${PROJECT_IS_TOP_LEVEL})
+option(HGPT_BUILD_BENCHMARKS "Build the Google Benchmark programs (top level only)" ${PROJECT_IS_TOP_LEVEL})
+option(HGPT_INSTALL "Generate the install rules and the HGPTrack CMake package" ${PROJECT_IS_TOP_LEVEL})
 option(HGPT_WITH_GUI "Build the GLFW + Dear ImGui window (hgptrack gui)" ON)
 option(HGPT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HGPT_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+# Tests, benchmarks and fuzzers only at the top level, whatever the cache says.
+if(NOT PROJECT_IS_TOP_LEVEL)
+  set(HGPT_BUILD_TESTS OFF)
+  set(HGPT_BUILD_BENCHMARKS OFF)
+  set(HGPT_FUZZ OFF)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(HgptDependencies)
@@ -39,4 +49,7 @@ if(HGPT_BUILD_BENCHMARKS)
 endif()
 if(HGPT_FUZZ)
   add_subdirectory(tests/fuzz)
+endif()
+if(HGPT_INSTALL)
+  include(HgptInstall)
 endif()

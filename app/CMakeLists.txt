@@ -13,8 +13,8 @@ add_executable(hgptrack
 )
 # The command line of the settings fields: a library so its test runs it.
 add_library(hgpt_app_cli STATIC option_cli.cc)
-target_link_libraries(hgpt_app_cli PUBLIC hgpt::pipeline CLI11::CLI11)
-target_link_libraries(hgptrack PRIVATE hgpt_app_cli hgpt::pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(hgpt_app_cli PUBLIC hgpt::pipeline CLI11::CLI11 PRIVATE hgpt_flags)
+target_link_libraries(hgptrack PRIVATE hgpt_app_cli hgpt::pipeline hgpt_flags CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # gui: the window (render/gui) wired to the pipeline's GUI worker.
 if(HGPT_WITH_GUI)

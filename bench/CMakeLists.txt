@@ -1,21 +1,21 @@
 # Google Benchmark programs, one per module.
 add_executable(mocap_bench mocap_bench.cc)
-target_link_libraries(mocap_bench PRIVATE hgpt::core benchmark::benchmark)
+target_link_libraries(mocap_bench PRIVATE hgpt::core hgpt_flags benchmark::benchmark)
 target_compile_definitions(mocap_bench PRIVATE HGPT_DATA_DIR="${HGPT_DATA_DIR}")
 
 # GP core (core/gp): GPDM training, mu_X / mu_Y prediction, GP regression.
 add_executable(gp_bench gp_bench.cc)
-target_link_libraries(gp_bench PRIVATE hgpt::core benchmark::benchmark)
+target_link_libraries(gp_bench PRIVATE hgpt::core hgpt_flags benchmark::benchmark)
 
 # Tracker (core/tracking): filter step time for N = 100, 1000, 10000.
 add_executable(tracking_bench tracking_bench.cc)
-target_link_libraries(tracking_bench PRIVATE hgpt::core benchmark::benchmark)
+target_link_libraries(tracking_bench PRIVATE hgpt::core hgpt_flags benchmark::benchmark)
 target_compile_definitions(tracking_bench PRIVATE HGPT_DATA_DIR="${HGPT_DATA_DIR}")
 
 # vision: detector per frame and queue hand-off throughput.
 add_executable(vision_bench vision_bench.cc)
-target_link_libraries(vision_bench PRIVATE hgpt::vision benchmark::benchmark)
+target_link_libraries(vision_bench PRIVATE hgpt::vision hgpt_flags benchmark::benchmark)
 
 # Off-screen rendering (render/): frames per second with read-back.
 add_executable(render_bench render_bench.cc)
-target_link_libraries(render_bench PRIVATE hgpt::render benchmark::benchmark)
+target_link_libraries(render_bench PRIVATE hgpt::render hgpt_flags benchmark::benchmark)

@@ -8,6 +8,8 @@ add_library(hgpt_imgui_backends STATIC
   ${HGPT_IMGUI_BACKEND_DIR}/imgui_impl_glfw.cpp
   ${HGPT_IMGUI_BACKEND_DIR}/imgui_impl_opengl3.cpp)
 target_include_directories(hgpt_imgui_backends SYSTEM PUBLIC /usr/include/imgui/backends)
+# Installed with hgpt_gui, which links it (HGPTrack::imgui_backends).
+set_target_properties(hgpt_imgui_backends PROPERTIES EXPORT_NAME imgui_backends)
 # GL comes through the backend's own loader (dlopen of libGL.so.1), so
 # nothing links libGL's gl* symbols, which libOSMesa exports as well.
 target_link_libraries(hgpt_imgui_backends PUBLIC PkgConfig::IMGUI glfw ${CMAKE_DL_LIBS})

@@ -4,19 +4,19 @@
 # Our libraries carry the coverage instrumentation (cmake/HgptHelpers.cmake).
 foreach(name asf amc bvh model)
   add_executable(fuzz_${name} fuzz_${name}.cc)
-  target_link_libraries(fuzz_${name} PRIVATE hgpt::core)
+  target_link_libraries(fuzz_${name} PRIVATE hgpt::core hgpt_flags)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
 endforeach()
 
 # The 2-D points reader (JSON and CSV; the first byte picks the format).
 add_executable(fuzz_points fuzz_points.cc)
-target_link_libraries(fuzz_points PRIVATE hgpt::vision)
+target_link_libraries(fuzz_points PRIVATE hgpt::vision hgpt_flags)
 target_compile_options(fuzz_points PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_options(fuzz_points PRIVATE -fsanitize=fuzzer,address,undefined)
 
 # The settings reader (track --settings, the GUI's Load).
 add_executable(fuzz_settings fuzz_settings.cc)
-target_link_libraries(fuzz_settings PRIVATE hgpt::pipeline)
+target_link_libraries(fuzz_settings PRIVATE hgpt::pipeline hgpt_flags)
 target_compile_options(fuzz_settings PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_options(fuzz_settings PRIVATE -fsanitize=fuzzer,address,undefined)
