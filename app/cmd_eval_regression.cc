@@ -18,6 +18,7 @@
 #include "pipeline/regression_report.h"
 #include "app/progress_bar.h"
 #include "pipeline/trials.h"
+#include "core/common/version.h"
 #include "core/common/error.h"
 #include "core/eval/regression_eval.h"
 #include "core/mocap/asf_amc.h"
@@ -117,6 +118,7 @@ int RunEvalRegression(EvalRegressionArgs a) {
   nlohmann::json doc;
   doc["format"] = "hgptrack-eval-regression";
   doc["version"] = 1;
+  doc["hgptrack_version"] = hgpt::BuildVersion();
   doc["fps"] = a.fps;
   doc["iterations"] = o.full_gpdm.minimize.max_iterations;
   doc["balanced"] = a.balanced;

@@ -15,6 +15,7 @@
 #include "app/progress_bar.h"
 #include "pipeline/trials.h"
 #include "core/common/error.h"
+#include "core/common/version.h"
 #include "core/eval/tracking_eval.h"
 #include "core/mocap/asf_amc.h"
 #include "core/tracking/model_set_io.h"
@@ -141,6 +142,9 @@ int RunEvalTracking(EvalTrackingArgs a) {
   nlohmann::json doc;
   doc["format"] = "hgptrack-eval-tracking";
   doc["version"] = 1;
+  doc["hgptrack_version"] = hgpt::BuildVersion();
+  // The build that trained the model set: this one, or the one that wrote --model.
+  doc["model_hgptrack_version"] = a.model.empty() ? hgpt::BuildVersion() : models.hgptrack_version;
   doc["train"] = a.train;
   doc["fps"] = models.fps;
   doc["grid_step_deg"] = models.grid_options.theta_step_deg;

@@ -11,6 +11,7 @@
 #include "pipeline/output_files.h"
 #include "app/progress_bar.h"
 #include "pipeline/trials.h"
+#include "core/common/version.h"
 #include "core/tracking/model_set.h"
 #include "core/tracking/model_set_io.h"
 
@@ -60,8 +61,9 @@ int RunTrain(const TrainArgs& a) {
   if (a.resume && std::filesystem::exists(a.output)) {
     previous = LoadModelSet(a.output);
     resume = &previous;
-    std::fprintf(stderr, "resuming %s: %d of %d views already trained\n", a.output.c_str(),
-                 previous.NumTrainedViews(), previous.grid().Size());
+    std::fprintf(stderr, "resuming %s: %d of %d views already trained (written by hgptrack %s)\n",
+                 a.output.c_str(), previous.NumTrainedViews(), previous.grid().Size(),
+                 previous.hgptrack_version.empty() ? "of unknown version" : previous.hgptrack_version.c_str());
   }
   // Each chunk of views is saved, so an interrupted run can resume.
   const HierarchicalModelSet set = TrainModelSet(trials, o, bar.Callback(),
@@ -101,8 +103,8 @@ int RunTrain(const TrainArgs& a) {
                 partial.gpdm.LatentSmoothness(), kPartialAnglesRecordName);
   }
   std::printf("total time           %.1f s\n", seconds);
-  std::printf("model set            %s (%.2f MB)\n", a.output.c_str(),
-              std::filesystem::file_size(a.output) / 1048576.0);
+  std::printf("model set            %s (%.2f MB, hgptrack %s)\n", a.output.c_str(),
+              std::filesystem::file_size(a.output) / 1048576.0, BuildVersion().c_str());
   return 0;
 }
 

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "core/common/error.h"
+#include "core/common/version.h"
 #include "core/tracking/tracker_fields.h"
 #include "pipeline/output_files.h"
 #include "vision/detector_fields.h"
@@ -89,6 +90,10 @@ AppSettings ParseSettingsDocument(const ordered_json& j, const std::string& sour
   AppSettings s = defaults;
   for (const auto& [name, section] : j.items()) {
     if (name == "schema" || name == "version") continue;
+    if (name == "hgptrack_version") {  // the writer's build, informational (version 2)
+      if (!section.is_string()) throw InputError(source, "\"hgptrack_version\" must be a string");
+      continue;
+    }
     const auto known = sections.find(name);
     if (known == sections.end()) {
       std::string expected;
@@ -143,6 +148,7 @@ std::string FormatSettingsJson(const AppSettings& s) {
   ordered_json j;
   j["schema"] = "hgptrack-settings";
   j["version"] = kSettingsVersion;
+  j["hgptrack_version"] = BuildVersion();
   for (const Field& f : SettingsFields().fields) j[f.section][f.key] = ToJson(f.get(s));
   return j.dump(2) + "\n";
 }

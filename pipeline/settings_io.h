@@ -6,7 +6,7 @@
 // are all generated from the field tables (core/tracking/tracker_fields.h,
 // vision/detector_fields.h) through SettingsFields().
 //
-//   { "schema": "hgptrack-settings", "version": 1,
+//   { "schema": "hgptrack-settings", "version": 2, "hgptrack_version": "0.1.0 (git ...)",
 //     "tracker":    { "num_particles": 100, "seed": 1, "latent_noise": 0.5, ... },
 //     "view_prior": { "theta_deg": 0, "phi_deg": 0, "spread_deg": 10 },
 //     "detector":   { "background_method": "mog2", "history": 500, ... } }
@@ -25,7 +25,9 @@
 
 namespace hgpt::pipeline {
 
-inline constexpr int kSettingsVersion = 1;
+// 2 added "hgptrack_version" (the writer's build), which version-1 readers
+// reject as an unknown section; version-1 files still load.
+inline constexpr int kSettingsVersion = 2;
 
 struct AppSettings {
   // Particle filter settings; initial_view and initial_view_spread_deg are

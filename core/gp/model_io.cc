@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/common/error.h"
+#include "core/common/version.h"
 
 namespace hgpt {
 namespace {
@@ -203,6 +204,7 @@ const ModelRecord& SelectRecord(const ModelArchive& a, const std::string& path,
 void SaveGpdm(const GpdmModel& model, const std::string& path) {
   ModelArchive a;
   a.settings().emplace_back("writer", "hgptrack");
+  a.settings().emplace_back("hgptrack_version", BuildVersion());
   a.Add(GpdmToRecord(model, kGpdmRecordType));
   a.Save(path);
 }
@@ -215,6 +217,7 @@ GpdmModel LoadGpdm(const std::string& path, const std::string& name) {
 void SaveGpRegression(const GpRegression& model, const std::string& path) {
   ModelArchive a;
   a.settings().emplace_back("writer", "hgptrack");
+  a.settings().emplace_back("hgptrack_version", BuildVersion());
   a.Add(GpRegressionToRecord(model, kGpRegressionRecordType));
   a.Save(path);
 }

@@ -72,6 +72,10 @@ class HierarchicalModelSet {
   MatX extremities;                  // N x 15, heading frame, relative to the pelvis
   std::vector<RootMotion> root;      // N training root motions
   double fps = 30.0;
+  // The hgptrack version that wrote the file it was loaded from (archive
+  // header key hgptrack_version); empty for older files and for a set that
+  // was trained in this process.
+  std::string hgptrack_version;
 
   GpdmModel full;                    // full-body GPDM
   double full_mean_step = 0.0;       // mean latent step of the full model

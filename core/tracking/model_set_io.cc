@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/common/error.h"
+#include "core/common/version.h"
 
 namespace hgpt {
 namespace {
@@ -105,6 +106,8 @@ ModelArchive ModelSetToArchive(const HierarchicalModelSet& set) {
   ModelArchive archive;
   archive.settings().push_back({"content", "hgptrack model set"});
   archive.settings().push_back({"model_set_version", std::to_string(kModelSetVersion)});
+  // The build that writes the file (docs/formats.md: Model set file).
+  archive.settings().push_back({"hgptrack_version", BuildVersion()});
 
   ModelRecord s;
   s.name = "set";
@@ -150,6 +153,9 @@ HierarchicalModelSet ModelSetFromArchive(const ModelArchive& archive, const std:
     throw InputError(source, "not a model set file (no 'set' record; is it a single GPDM or regression file?)");
   const RecordReader in(*s, source);
   HierarchicalModelSet set;
+  for (const auto& [key, value] : archive.settings()) {
+    if (key == "hgptrack_version") set.hgptrack_version = value;
+  }
   set.fps = in.SettingDouble("fps");
   set.trial_names = Split(in.Setting("trials"));
   set.layout.names = Split(in.Setting("columns"));

@@ -14,6 +14,7 @@
 
 #include "app/option_cli.h"
 #include "core/common/error.h"
+#include "core/common/version.h"
 
 namespace hgpt::pipeline {
 namespace {
@@ -65,6 +66,17 @@ TEST(SettingsIo, RoundTripThroughFile) {
   EXPECT_EQ(r.detector.background_method, vision::BackgroundMethod::kKnn);
   EXPECT_DOUBLE_EQ(r.detector.min_blob_area_px, 1234.0);
   EXPECT_EQ(r.detector.warmup_frames, 12);
+}
+
+TEST(SettingsIo, RecordsTheWritersBuildAndReadsVersion1Files) {
+  const nlohmann::json j = nlohmann::json::parse(FormatSettingsJson(AppSettings()));
+  EXPECT_EQ(j.at("version"), kSettingsVersion);
+  EXPECT_EQ(j.at("hgptrack_version"), BuildVersion());
+  EXPECT_EQ(ParseSettingsJson(R"({"version": 1, "tracker": {"num_particles": 7}})", "v1.json").tracker.num_particles, 7);
+  EXPECT_EQ(ParseSettingsJson(R"j({"hgptrack_version": "0.0.9 (no git)"})j", "s.json").tracker.num_particles,
+            AppSettings().tracker.num_particles);
+  EXPECT_NE(ErrorOf(R"({"hgptrack_version": 3})").find("s.json: \"hgptrack_version\" must be a string"),
+            std::string::npos);
 }
 
 TEST(SettingsIo, MissingKeysKeepTheGivenDefaults) {

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/common/error.h"
+#include "core/common/version.h"
 #include "core/mocap/asf_amc.h"
 #include "core/tracking/model_set.h"
 #include "core/tracking/model_set_io.h"
@@ -59,6 +60,9 @@ TEST(PartialAngles, TrainedOnTheSetsExtremityColumnsAndSequences) {
       ModelArchive::Parse(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), "with.hgpm");
   const HierarchicalModelSet loaded = ModelSetFromArchive(back, "with.hgpm");
   EXPECT_EQ(loaded.NumFrames(), set.NumFrames());
+  // The writer's build is recorded and read back (docs/formats.md: Model set file).
+  EXPECT_TRUE(set.hgptrack_version.empty());
+  EXPECT_EQ(loaded.hgptrack_version, BuildVersion());
   ASSERT_TRUE(FindPartialAnglesModel(back, "with.hgpm", &found));
   EXPECT_EQ(found.y_all_columns, m.y_all_columns);
   EXPECT_EQ(found.gpdm.latent(), m.gpdm.latent());
