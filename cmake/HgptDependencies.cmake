@@ -6,6 +6,8 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio video)
 find_package(PkgConfig REQUIRED)
+# For the build version (core/CMakeLists.txt); without git it reads "(no git)".
+find_package(Git QUIET)
 pkg_check_modules(OSMesa REQUIRED IMPORTED_TARGET osmesa)
 
 # LBFGS++ is header-only and ships no CMake package on Debian.

@@ -23,11 +23,15 @@ install(TARGETS ${hgpt_install_targets}
 
 # The headers of every library module, by their paths from the repository
 # root; app/ is the command line and installs no headers.
-set(hgpt_header_dirs core vision render pipeline)
-foreach(dir ${hgpt_header_dirs})
+# render/gui only when hgpt_gui is built.
+set(hgpt_header_excludes)
+if(NOT HGPT_WITH_GUI)
+  set(hgpt_header_excludes PATTERN gui EXCLUDE)
+endif()
+foreach(dir core vision render pipeline)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}
           DESTINATION ${HGPT_INSTALL_INCLUDEDIR}
-          FILES_MATCHING PATTERN "*.h")
+          FILES_MATCHING PATTERN "*.h" ${hgpt_header_excludes})
 endforeach()
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hgptrack/assets)

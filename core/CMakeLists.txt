@@ -15,7 +15,6 @@ target_sources(hgpt_core PRIVATE common/version.cc)
 # recompiles version.cc alone. Run once here too, so the header exists for
 # tools that read compile_commands.json before the first build.
 set(HGPT_GENERATED_DIR ${PROJECT_BINARY_DIR}/generated)
-find_package(Git QUIET)
 set(HGPT_VERSION_ARGS
   -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
   -DOUTPUT=${HGPT_GENERATED_DIR}/core/common/build_version.h
