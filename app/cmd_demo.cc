@@ -28,6 +28,7 @@
 #include "pipeline/video_pipeline.h"
 #include "pipeline/video_writer.h"
 #include "core/common/error.h"
+#include "core/common/version.h"
 #include "core/eval/metrics.h"
 #include "core/mocap/asf_amc.h"
 #include "core/mocap/features.h"
@@ -163,6 +164,7 @@ int RunDemo(DemoArgs a) {
   const auto first = static_cast<uint64_t>(a.warmup_frames);
   TrackFileOptions file_options;
   file_options.bvh_unit_m = a.bvh_unit_m;
+  file_options.hgptrack_version = BuildVersion();
   file_options.focal_px = settings.tracker.focal_px;
   file_options.image_width = source->Info().frame_size.width;
   file_options.image_height = source->Info().frame_size.height;
@@ -203,7 +205,7 @@ int RunDemo(DemoArgs a) {
     nlohmann::json doc;
     doc["format"] = "hgptrack-demo";
     doc["version"] = 1;
-    doc["hgptrack_version"] = BuildVersionString();
+    doc["hgptrack_version"] = BuildVersion();
     doc["train"] = a.train;
     doc["test"] = a.test;
     doc["quick"] = a.quick;

@@ -14,6 +14,7 @@
 #include "app/option_cli.h"
 #include "app/progress_bar.h"
 #include "core/common/error.h"
+#include "core/common/version.h"
 #include "core/tracking/model_set_io.h"
 #include "pipeline/output_files.h"
 #include "pipeline/points_sink.h"
@@ -143,6 +144,7 @@ int RunTrack(const TrackArgs& a) {
   const std::string name = TrackerKindName(vo.kind);
   TrackFileOptions file_options;
   file_options.bvh_unit_m = a.bvh_unit_m;
+  file_options.hgptrack_version = BuildVersion();
   file_options.focal_px = settings.tracker.focal_px;
   file_options.image_width = source->Info().frame_size.width;
   file_options.image_height = source->Info().frame_size.height;

@@ -10,17 +10,15 @@
 #include "app/commands.h"
 #include "app/log.h"
 #include "core/common/error.h"
-
-namespace hgpt::app {
-std::string BuildVersionString() { return "0.1.0"; }
-}  // namespace hgpt::app
+#include "core/common/version.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
       "HGPTrack: full-body 3-D motion from the head, hand tips, foot tips and pelvis,\n"
       "with hierarchical Gaussian process dynamical models (Matsumoto, Wu, Matsuura)."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "hgptrack " + hgpt::app::BuildVersionString());
+  // The version of this build (git describe at build time; core/common/version.h).
+  app.set_version_flag("--version", "hgptrack " + hgpt::BuildVersion());
 
   std::string log_level = "info";
   app.add_option("--log-level", log_level,
