@@ -2,6 +2,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -35,7 +36,7 @@ double NowS() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-std::string ErrnoText(int err) { return err != 0 ? std::strerror(err) : "write failed"; }
+std::string ErrnoText(int err) { return err != 0 ? std::strerror(err) : "no system error"; }
 
 }  // namespace
 
@@ -68,6 +69,13 @@ class TrackFileSink::Stream {
     if (std::fflush(file_) != 0) Fail("cannot write");
     written_ += static_cast<int64_t>(buffer_.size());
     buffer_.clear();
+    // Writes to a file whose folder was deleted still succeed, into a file
+    // nobody can open: stop instead of losing every later frame silently.
+    struct stat st {};
+    if (fstat(fileno(file_), &st) == 0 && st.st_nlink == 0) {
+      errno = 0;
+      Fail("the file was deleted while being written (or its folder was)");
+    }
   }
   // Overwrites bytes already written (the BVH frame count).
   void Overwrite(int64_t offset, const std::string& text) {
@@ -93,7 +101,7 @@ class TrackFileSink::Stream {
     const int err = errno;
     failed_ = true;
     buffer_.clear();
-    throw InputError(path_, std::string(what) + ": " + ErrnoText(err));
+    throw InputError(path_, err != 0 ? std::string(what) + ": " + std::strerror(err) : std::string(what));
   }
 
   std::string path_;

@@ -16,7 +16,7 @@ namespace hgpt::testing {
 // clone ships, byte for byte the same ones: assets/mocap/cmu/SHA256SUMS and
 // the assets/sha256 test). Empty when neither holds it.
 inline std::string FindDataFile(const std::string& relative) {
-  for (const std::filesystem::path dir :
+  for (const std::filesystem::path& dir :
        {std::filesystem::path(HGPT_DATA_DIR), std::filesystem::path(HGPT_SOURCE_DIR) / "assets"}) {
     const std::filesystem::path p = dir / relative;
     if (std::filesystem::exists(p)) return p.string();

@@ -119,6 +119,10 @@ std::string WithoutTimes(const std::string& csv) {
   std::istringstream in(csv);
   std::string line, out;
   while (std::getline(in, line)) {
+    if (line.rfind('#', 0) == 0) {  // the "# hgptrack VERSION" line
+      out += line + "\n";
+      continue;
+    }
     size_t start = 0;
     for (int c = 0; c < 7; ++c) start = line.find(',', start) + 1;
     out += line.substr(0, start) + line.substr(line.find(',', start)) + "\n";

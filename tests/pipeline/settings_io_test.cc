@@ -233,14 +233,14 @@ TEST(SettingsFields, FuzzSeedsParse) {
     std::ifstream in(entry.path(), std::ios::binary);
     std::stringstream text;
     text << in.rdbuf();
-    if (name == "full.json") {
+    if (name == "full.json" || name == "version2.json") {
       EXPECT_NO_THROW(ParseSettingsJson(text.str(), name)) << name;
       ++good;
     } else {
       EXPECT_THROW(ParseSettingsJson(text.str(), name), InputError) << name;
     }
   }
-  EXPECT_EQ(good, 1);
+  EXPECT_EQ(good, 2);
 }
 
 }  // namespace

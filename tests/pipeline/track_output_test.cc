@@ -59,8 +59,10 @@ struct RootErrors {
 
 RootErrors Track(const HierarchicalModelSet& models, const SyntheticClip& clip, double focal_px, double gain,
                  bool image_size, const fs::path& dir) {
-  const std::string prefix =
-      (dir / ("g" + std::to_string(gain) + "_f" + std::to_string(focal_px) + (image_size ? "_i" : ""))).string();
+  // Appended, not "literal" + string: GCC 12 warns falsely (-Wrestrict, PR 105329) on that form.
+  std::string name = "g";
+  name.append(std::to_string(gain)).append("_f").append(std::to_string(focal_px)).append(image_size ? "_i" : "");
+  const std::string prefix = (dir / name).string();
   VideoTrackOptions vo;
   vo.tracker.num_particles = 300;
   vo.tracker.seed = 3;

@@ -563,7 +563,9 @@ TEST(TrackCommand, SigintLeavesValidClosedOutputs) {
   for (int i = 0; i < n; ++i) EXPECT_EQ(json["frames"][i]["frame"].get<int>(), i);
   EXPECT_EQ(ReadBvh(prefix + ".bvh").frames.rows(), n);
   const std::string csv = ReadText(prefix + ".csv");
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), n + 1);
+  // The "# hgptrack VERSION" line, the header row, a row per frame.
+  EXPECT_EQ(csv.rfind("# hgptrack ", 0), 0u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), n + 2);
   EXPECT_EQ(CountFrames(prefix + ".mp4"), n);
 }
 
@@ -706,7 +708,9 @@ TEST(TrackFiles, RecoveryOfFilesCutAnywhere) {
     const RecoverReport rep = RecoverTrackFiles(TrackFilePaths::WithPrefix(prefix));
     EXPECT_EQ(rep.frames, std::min({rep.jsonl_frames, rep.csv_frames, rep.bvh_frames}));
     ASSERT_GT(rep.frames, 0);
-    if (c[0] == 1.0) EXPECT_EQ(rep.frames, kFrames);
+    if (c[0] == 1.0) {
+      EXPECT_EQ(rep.frames, kFrames);
+    }
     std::ifstream in(prefix + ".json");
     const nlohmann::json doc = nlohmann::json::parse(in);
     ASSERT_EQ(static_cast<int64_t>(doc["frames"].size()), rep.frames);
@@ -751,18 +755,23 @@ TEST(TrackCommand, SigkillLosesAtMostTheLastSecond) {
   const fs::path settings = dir / "settings.json";
   std::ofstream(settings) << R"({"detector": {"warmup_frames": )" << kWarmup << "}}";
   constexpr int kTotal = kWarmup + 4 * kWalkFrames;
-  const std::vector<int> kill_after = {1, kWarmup + 2 * kWalkFrames, kTotal - 12};
+  const std::vector<int> kill_after = {1, kWarmup + 2 * kWalkFrames, kTotal - 30};
+  // The kill comes this long after the count is reached, so it does not
+  // coincide with a flush.
+  const std::vector<double> delay_s = {0.35, 0.8, 0.6};
+  ASSERT_EQ(delay_s.size(), kill_after.size());
   for (size_t k = 0; k < kill_after.size(); ++k) {
     SCOPED_TRACE("kill after " + std::to_string(kill_after[k]) + " frames");
     const std::string prefix = (dir / ("k" + std::to_string(k))).string();
     // Slow walk frames (many particles, one thread), as in the SIGINT test.
     const pid_t pid = Spawn({"track", scene.long_mp4, "--model", scene.model_path, "-o", prefix, "--view", "90",
-                             "10", "--particles", "6000", "--threads", "1", "--settings", settings.string(), "-q"},
+                             "10", "--particles", "20000", "--threads", "1", "--settings", settings.string(), "-q"},
                             dir / "stdout.txt", dir / "stderr.txt");
     using Clock = std::chrono::steady_clock;
     const auto deadline = Clock::now() + std::chrono::minutes(8);
     int64_t seen = 0;
     auto last_growth = Clock::now();
+    Clock::time_point reached{};
     bool exited = false;
     while (Clock::now() < deadline) {
       int status = 0;
@@ -775,7 +784,8 @@ TEST(TrackCommand, SigkillLosesAtMostTheLastSecond) {
         seen = now_seen;
         last_growth = Clock::now();
       }
-      if (seen >= kill_after[k]) break;
+      if (seen >= kill_after[k] && reached == Clock::time_point{}) reached = Clock::now();
+      if (reached != Clock::time_point{} && Clock::now() - reached >= std::chrono::duration<double>(delay_s[k])) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     ASSERT_FALSE(exited) << "hgptrack ended before the kill; stderr: " << ReadText(dir / "stderr.txt");
@@ -795,7 +805,7 @@ TEST(TrackCommand, SigkillLosesAtMostTheLastSecond) {
       for (int64_t i = 0; i <= jsonl_frames && std::getline(in, line); ++i)
         EXPECT_TRUE(nlohmann::json::accept(line)) << "line " << i + 1;
     }
-    EXPECT_GE(CompleteFrameLines(prefix + ".csv", 1), jsonl_frames);  // flushed before the JSON Lines
+    EXPECT_GE(CompleteFrameLines(prefix + ".csv", 2), jsonl_frames);  // flushed before the JSON Lines
     EXPECT_FALSE(fs::exists(prefix + ".json"));                       // made only at the end
 
     const pid_t rec = Spawn({"recover", prefix}, dir / "rec_out.txt", dir / "rec_err.txt");
@@ -805,7 +815,7 @@ TEST(TrackCommand, SigkillLosesAtMostTheLastSecond) {
     ASSERT_EQ(static_cast<int64_t>(json["frames"].size()), jsonl_frames);
     for (int64_t i = 0; i < jsonl_frames; ++i) EXPECT_EQ(json["frames"][i]["frame"].get<int64_t>(), i);
     EXPECT_EQ(ReadBvh(prefix + ".bvh").frames.rows(), jsonl_frames);
-    EXPECT_EQ(CompleteFrameLines(prefix + ".csv", 1), jsonl_frames);
+    EXPECT_EQ(CompleteFrameLines(prefix + ".csv", 2), jsonl_frames);
 
     // The overlay: every fragment closed before the kill plays (a fragment
     // per second of video, 30 frames).
@@ -813,6 +823,11 @@ TEST(TrackCommand, SigkillLosesAtMostTheLastSecond) {
     int played = 0;
     for (cv::Mat m; cap.isOpened() && cap.read(m);) ++played;
     EXPECT_GE(played, jsonl_frames - 30 - 4) << "overlay frames that play";
+    std::printf("SIGKILL after %lld frames seen: the files last grew %.2f s before the kill; kept %lld frames "
+                "(jsonl), %lld (csv); the overlay plays %d frames\n",
+                static_cast<long long>(seen), std::chrono::duration<double>(killed_at - last_growth).count(),
+                static_cast<long long>(jsonl_frames), static_cast<long long>(CompleteFrameLines(prefix + ".csv", 2)),
+                played);
   }
 }
 
@@ -842,13 +857,43 @@ TEST(TrackCommand, AFullDiskFailsNamingTheFileAndTheOtherOutputsStayValid) {
         EXPECT_EQ(static_cast<int64_t>(nlohmann::json::parse(json_in)["frames"].size()), n);
       }
     }
-    if (ext != "bvh") EXPECT_GT(ReadBvh(prefix + ".bvh").frames.rows(), 0);
-    if (ext != "csv") EXPECT_GT(CompleteFrameLines(prefix + ".csv", 1), 0);
+    if (ext != "bvh") {
+      EXPECT_GT(ReadBvh(prefix + ".bvh").frames.rows(), 0);
+    }
+    if (ext != "csv") {
+      EXPECT_GT(CompleteFrameLines(prefix + ".csv", 2), 0);
+    }
     if (ext != "mp4") {
       cv::VideoCapture cap(prefix + ".mp4", cv::CAP_FFMPEG);
       EXPECT_TRUE(cap.isOpened());
     }
   }
+}
+
+
+// The output folder deleted mid-run: the run stops with an error naming a
+// file instead of writing on into files nobody can open.
+TEST(TrackCommand, AnOutputFolderThatDisappearsStopsTheRun) {
+  const Scene& scene = TheScene();
+  const fs::path dir = testing::TempDir("gone");
+  const fs::path out = dir / "out";
+  const std::string prefix = (out / "t").string();
+  const fs::path settings = dir / "settings.json";
+  std::ofstream(settings) << R"({"detector": {"warmup_frames": )" << kWarmup << "}}";
+  const pid_t pid = Spawn({"track", scene.long_mp4, "--model", scene.model_path, "-o", prefix, "--view", "90", "10",
+                           "--particles", "6000", "--threads", "1", "--settings", settings.string(), "-q"},
+                          dir / "stdout.txt", dir / "stderr.txt");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+  // Mid-run: every file open and frames written.
+  while ((!fs::exists(prefix + ".mp4") || CompleteFrameLines(prefix + ".jsonl", 1) < kWarmup + 5) &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(fs::exists(prefix + ".mp4")) << ReadText(dir / "stderr.txt");
+  fs::remove_all(out);
+  EXPECT_EQ(ExitCode(pid, dir / "stderr.txt"), 1);
+  const std::string err = ReadText(dir / "stderr.txt");
+  EXPECT_NE(err.find("hgptrack: error: " + prefix + "."), std::string::npos) << err;
+  EXPECT_NE(err.find("deleted while being written"), std::string::npos) << err;
 }
 
 }  // namespace
