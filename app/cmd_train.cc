@@ -1,6 +1,8 @@
 // hgptrack train: mocap trials -> a hierarchical model set (full-body GPDM,
 // per-view partial GPDMs and lifts on the view sphere; optionally the
 // extremity-angle partial GPDM of paper 4.1).
+#include <nlohmann/json.hpp>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -36,6 +38,7 @@ struct TrainArgs {
   uint64_t seed = 1;
   bool quiet = false;
   bool resume = false;
+  std::string json;  // summary file; empty: none
 };
 
 int RunTrain(const TrainArgs& a) {
@@ -103,6 +106,44 @@ int RunTrain(const TrainArgs& a) {
                 partial.gpdm.LatentSmoothness(), kPartialAnglesRecordName);
   }
   std::printf("total time           %.1f s\n", seconds);
+  if (!a.json.empty()) {
+    // docs/formats.md: Training summary.
+    const auto gpdm_json = [](const GpdmModel& m) {
+      const GpdmTrainingSummary& t = m.training();
+      return nlohmann::json{{"data_dim", m.DataDim()},
+                            {"initial_objective", t.initial_objective},
+                            {"objective", t.objective},
+                            {"iterations", t.iterations},
+                            {"evaluations", t.evaluations},
+                            {"stop", StopReasonName(t.reason)},
+                            {"time_s", t.time_s},
+                            {"smoothness", m.LatentSmoothness()}};
+    };
+    nlohmann::json doc;
+    doc["format"] = "hgptrack-train";
+    doc["version"] = 1;
+    doc["hgptrack_version"] = BuildVersion();
+    nlohmann::json jt = nlohmann::json::array();
+    for (size_t i = 0; i < trials.size(); ++i)
+      jt.push_back({{"name", set.trial_names.size() > i ? set.trial_names[i] : trials[i].name},
+                    {"frames", i < set.sequence_lengths.size() ? set.sequence_lengths[i] : 0}});
+    doc["trials"] = jt;
+    doc["fps"] = set.fps;
+    doc["frames"] = set.NumFrames();
+    doc["grid"] = {{"step_deg", a.grid_step}, {"phi_min_deg", a.phi_min}, {"phi_max_deg", a.phi_max}};
+    doc["full_gpdm"] = gpdm_json(set.full);
+    int stopped_at_limit = 0;
+    for (const ViewModel& v : set.views) stopped_at_limit += v.gpdm.training().reason == StopReason::kMaxIterations;
+    doc["views"] = {{"count", set.views.size()},
+                    {"mean_objective", view_obj / nv},
+                    {"mean_iterations", view_it / nv},
+                    {"mean_smoothness", view_smooth / nv},
+                    {"stopped_at_iteration_limit", stopped_at_limit}};
+    if (!partial.empty()) doc["partial_angles_gpdm"] = gpdm_json(partial.gpdm);
+    doc["time_s"] = seconds;
+    doc["model_set"] = {{"path", a.output}, {"bytes", std::filesystem::file_size(a.output)}};
+    WriteTextFile(a.json, doc.dump(1) + "\n");
+  }
   std::printf("model set            %s (%.2f MB, hgptrack %s)\n", a.output.c_str(),
               std::filesystem::file_size(a.output) / 1048576.0, BuildVersion().c_str());
   return 0;
@@ -140,6 +181,7 @@ void RegisterTrainCommand(CLI::App& app, CommandRunner* run) {
   cmd->add_option("--seed", args->seed, "seed of every random choice")->capture_default_str();
   cmd->add_flag("--resume", args->resume,
                 "continue an interrupted training: keep the views already in --output (same trials and settings)");
+  cmd->add_option("--json", args->json, "also write the summary as JSON (docs/formats.md: Training summary)");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress bar (as --log-level warning)");
   cmd->callback([run, args] { *run = [args] { return RunTrain(*args); }; });
 }

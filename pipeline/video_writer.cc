@@ -17,6 +17,7 @@ extern "C" {
 #include <utility>
 
 #include "core/common/error.h"
+#include "core/common/version.h"
 
 namespace hgpt::pipeline {
 namespace {
@@ -172,6 +173,7 @@ void Mp4Writer::Open(const cv::Size& size) {
   if (rc < 0) Fail("cannot set the stream's parameters", rc);
   rc = avio_open(&e.format->pb, path_.c_str(), AVIO_FLAG_WRITE);
   if (rc < 0) Fail("cannot open the video for writing", rc);
+  av_dict_set(&e.format->metadata, "comment", ("hgptrack " + BuildVersion()).c_str(), 0);
   AVDictionary* options = nullptr;
   // Fragments that each start on a key frame; an empty index up front.
   av_dict_set(&options, "movflags", "frag_keyframe+empty_moov+default_base_moof", 0);

@@ -132,4 +132,22 @@ execute_process(COMMAND "${HGPTRACK}" --version RESULT_VARIABLE rc OUTPUT_VARIAB
 if(NOT rc EQUAL 0 OR NOT out MATCHES "^hgptrack [^\n]+\n$")
   message(FATAL_ERROR "--version: exit ${rc}: ${out}")
 endif()
+# train --json: the summary (docs/formats.md: Training summary).
+execute_process(COMMAND "${HGPTRACK}" train --asf "${cmu}/35.asf" --amc "${cmu}/35_01.amc" --grid-step 90
+                        --phi-min 0 --phi-max 0 --full-iterations 20 --view-iterations 10 -q
+                        -o "${WORK_DIR}/t.hgpm" --json "${WORK_DIR}/train.json"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT EXISTS "${WORK_DIR}/train.json")
+  message(FATAL_ERROR "train --json: exit ${rc}\n${out}${err}")
+endif()
+file(READ "${WORK_DIR}/train.json" tj)
+string(JSON tformat GET "${tj}" format)
+string(JSON tviews GET "${tj}" views count)
+string(JSON tstop GET "${tj}" full_gpdm stop)
+string(JSON titer GET "${tj}" full_gpdm iterations)
+string(JSON ttrial GET "${tj}" trials 0 name)
+if(NOT tformat STREQUAL "hgptrack-train" OR NOT tviews EQUAL 4 OR tstop STREQUAL "" OR titer GREATER 20
+   OR NOT ttrial STREQUAL "35_01")
+  message(FATAL_ERROR "train.json: format ${tformat}, ${tviews} views, stop ${tstop}, ${titer} iterations, trial ${ttrial}")
+endif()
 message(STATUS "app/cli: all checks passed")
