@@ -119,7 +119,8 @@ int RunDemo(DemoArgs a) {
   BodyRenderer renderer(ro.renderer);
   MakeParentDirectories(a.output);
   const std::string input_video = a.output + "_input.mp4";
-  Mp4Writer input(input_video, models.fps, ParseVideoCodec(a.video_codec));
+  // The detector's input: near-lossless, as a camera's own recording would be.
+  Mp4Writer input(input_video, models.fps, ParseVideoCodec(a.video_codec), Mp4Writer::kInputCrf);
   cv::Size size;
   int rendered = 0;
   const TrialTruth truth = RenderMocapTrial(

@@ -97,7 +97,8 @@ int RunRenderMocap(const RenderArgs& a) {
   std::unique_ptr<Mp4Writer> writer;
   if (!a.output.empty()) {
     MakeParentDirectories(a.output);
-    writer = std::make_unique<Mp4Writer>(a.output, motion.fps);
+    // A tracking input (demo, tests): near-lossless.
+    writer = std::make_unique<Mp4Writer>(a.output, motion.fps, VideoCodec::kAuto, Mp4Writer::kInputCrf);
   }
   bool png_written = false;
   const RenderedFrameSink sink = [&](const cv::Mat& image, const FrameTruth& t) {

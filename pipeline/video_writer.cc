@@ -104,9 +104,10 @@ struct Mp4Writer::Encoder {
   }
 };
 
-Mp4Writer::Mp4Writer(std::string path, double fps, VideoCodec codec)
-    : path_(std::move(path)), fps_(fps), codec_(codec) {
+Mp4Writer::Mp4Writer(std::string path, double fps, VideoCodec codec, int crf)
+    : path_(std::move(path)), fps_(fps), codec_(codec), crf_(crf) {
   if (!(fps_ > 0.0) || !std::isfinite(fps_)) throw InputError(path_, "an MP4 needs a finite frame rate > 0");
+  if (crf_ < 0 || crf_ > 51) throw InputError(path_, "the quality (CRF) must be in [0, 51], got " + std::to_string(crf_));
   if (FindEncoder(codec_) == nullptr)
     throw InputError(path_, std::string("this FFmpeg build has no ") + VideoCodecName(codec_) + " encoder");
 }
@@ -158,9 +159,12 @@ void Mp4Writer::Open(const cv::Size& size) {
     // the fragment being written.
     av_opt_set(e.codec->priv_data, "preset", "veryfast", 0);
     av_opt_set(e.codec->priv_data, "tune", "zerolatency", 0);
-    av_opt_set(e.codec->priv_data, "crf", "23", 0);
+    av_opt_set(e.codec->priv_data, "crf", std::to_string(crf_).c_str(), 0);
   } else {
-    e.codec->bit_rate = std::max<int64_t>(2'000'000, int64_t{4} * e.coded_size.area() * std::lround(fps_) / 10);
+    // 0.4 bits per pixel at CRF 23, doubling every 6 steps down (as x264's
+    // rate does).
+    const double bits = 0.4 * e.coded_size.area() * fps_ * std::pow(2.0, (kViewCrf - crf_) / 6.0);
+    e.codec->bit_rate = std::max<int64_t>(2'000'000, static_cast<int64_t>(bits));
   }
   if ((e.format->oformat->flags & AVFMT_GLOBALHEADER) != 0) e.codec->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   rc = avcodec_open2(e.codec, codec, nullptr);

@@ -33,8 +33,13 @@ VideoCodec AutoVideoCodec();
 
 class Mp4Writer {
  public:
-  // Nothing is opened until the first Write(); fps > 0.
-  Mp4Writer(std::string path, double fps, VideoCodec codec = VideoCodec::kAuto);
+  // Nothing is opened until the first Write(); fps > 0. `crf` is x264's
+  // constant rate factor in [0, 51]: 23 (its default) for videos to watch,
+  // lower for videos that are inputs to the detector (the demo's rendered
+  // input uses kInputCrf); MPEG-4 scales its bit rate alike.
+  Mp4Writer(std::string path, double fps, VideoCodec codec = VideoCodec::kAuto, int crf = kViewCrf);
+  static constexpr int kViewCrf = 23;
+  static constexpr int kInputCrf = 12;
   ~Mp4Writer();
   Mp4Writer(const Mp4Writer&) = delete;
   Mp4Writer& operator=(const Mp4Writer&) = delete;
@@ -61,6 +66,7 @@ class Mp4Writer {
   std::string path_;
   double fps_;
   VideoCodec codec_;
+  int crf_;
   std::unique_ptr<Encoder> enc_;
   cv::Size size_;
   int64_t frames_ = 0;

@@ -3,8 +3,8 @@
 # the video and scores it. Fails unless it exits 0, writes every output, and its
 # JSON summary (--json, read with string(JSON)) has every documented field and
 # reports errors under generous bounds: joint-angle RMS under 18 degrees
-# (measured 8.1 with --quick), 2-D detection under 25 px (measured 9.0), view
-# under 30 degrees (measured 17.8). The bounds leave room for another
+# (measured 9.7 with --quick), 2-D detection under 25 px (measured 6.9), view
+# under 30 degrees (measured 15.2). The bounds leave room for another
 # machine's float rounding but not for a broken tracker, whose joint error
 # on a walk is 20+ degrees.
 # cmake -DHGPTRACK=<exe> -DDATA_DIR=<the assets folder> -DWORK_DIR=<scratch> -P demo_test.cmake
@@ -62,7 +62,7 @@ endif()
 if(detection_error_px GREATER 25)
   message(FATAL_ERROR "demo 2-D detection error ${detection_error_px} px exceeds the bound of 25 px")
 endif()
-# Measured 17.8 deg with --quick (10.8 with the full settings); it was 30 deg
+# Measured 15.2 deg with --quick (11.1 with the full settings); it was 30 deg
 # and more while the filter diffused through the empty warm-up frames.
 if(view_error_deg GREATER 30)
   message(FATAL_ERROR "demo view error ${view_error_deg} deg exceeds the bound of 30 deg")
