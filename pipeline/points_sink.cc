@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/common/error.h"
+#include "core/common/version.h"
 #include "core/mocap/extremities.h"
 #include "pipeline/output_files.h"
 
@@ -46,7 +47,8 @@ PointsFileSink::PointsFileSink(std::string path, double fps, int image_width, in
   if (json_) {
     nlohmann::json names = nlohmann::json::array();
     for (const char* n : kExtremityNames) names.push_back(n);
-    Put("{\n \"format\": \"hgptrack-points\",\n \"version\": 1,\n \"fps\": " + nlohmann::json(fps).dump() +
+    Put("{\n \"format\": \"hgptrack-points\",\n \"version\": 1,\n \"hgptrack_version\": " +
+        nlohmann::json(BuildVersion()).dump() + ",\n \"fps\": " + nlohmann::json(fps).dump() +
         ",\n \"image_width\": " + std::to_string(image_width) + ",\n \"image_height\": " +
         std::to_string(image_height) + ",\n \"point_names\": " + names.dump() + ",\n \"frames\": [");
   } else {

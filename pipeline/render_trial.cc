@@ -1,5 +1,7 @@
 #include "pipeline/render_trial.h"
 
+#include "core/common/version.h"
+
 #include "render/overlay.h"
 #include "core/common/check_option.h"
 #include "pipeline/output_files.h"
@@ -121,6 +123,7 @@ std::string FormatTruthJson(const TrialTruth& truth) {
   const RenderTrialOptions& o = truth.options;
   doc["truth"] = {{"schema", "hgptrack-render-truth"},
                   {"version", 1},
+                  {"hgptrack_version", BuildVersion()},
                   {"pixel_convention", "pixel_centre"},
                   {"asf", truth.asf},
                   {"amc", truth.amc},
