@@ -6,18 +6,26 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <fcntl.h>
 #include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "core/common/error.h"
 #include "tests/test_data.h"
 
+extern char** environ;
+
 namespace hgpt::pipeline {
 namespace {
+
+namespace fs = std::filesystem;
 
 // A smooth moving pattern (compresses well, so the decoded frame is close).
 cv::Mat Pattern(const cv::Size& size, int n) {
@@ -101,6 +109,18 @@ TEST(Mp4Writer, OddSizesArePaddedByOnePixel) {
   EXPECT_LT(r.max_mean_abs_diff, 14.0);
 }
 
+// The child of the test below, started as a new process (posix_spawn of
+// this test binary: nothing runs between fork and exec, which a threaded,
+// sanitized parent needs): writes 100 frames at 30 fps and kills itself.
+TEST(Mp4Writer, DISABLED_ChildWritesThenKillsItself) {
+  const char* path = std::getenv("HGPT_MP4_KILL_PATH");
+  const char* codec = std::getenv("HGPT_MP4_KILL_CODEC");
+  ASSERT_TRUE(path != nullptr && codec != nullptr) << "run by AFileCutOffBySigkillPlaysUpToItsLastFragment";
+  Mp4Writer w(path, 30.0, ParseVideoCodec(codec));
+  for (int n = 0; n < 100; ++n) w.Write(Pattern(cv::Size(160, 120), n));
+  raise(SIGKILL);
+}
+
 // A process killed while writing (no destructor, no trailer): the file plays
 // up to the last fragment that was closed, one per second of video.
 TEST(Mp4Writer, AFileCutOffBySigkillPlaysUpToItsLastFragment) {
@@ -109,18 +129,23 @@ TEST(Mp4Writer, AFileCutOffBySigkillPlaysUpToItsLastFragment) {
   for (const VideoCodec codec : {VideoCodec::kAuto, VideoCodec::kMpeg4}) {
     const std::string path = (dir / (std::string(VideoCodecName(codec)) + ".mp4")).string();
     const int written = 100;  // 3.3 s at 30 fps: fragments close at frames 30, 60 and 90
-    const pid_t pid = fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      try {
-        Mp4Writer w(path, 30.0, codec);
-        for (int n = 0; n < written; ++n) w.Write(Pattern(size, n));
-      } catch (...) {
-        _exit(3);
-      }
-      raise(SIGKILL);
-      _exit(4);
-    }
+    std::string self = fs::read_symlink("/proc/self/exe").string();
+    std::string filter = "--gtest_filter=Mp4Writer.DISABLED_ChildWritesThenKillsItself";
+    std::string also = "--gtest_also_run_disabled_tests";
+    std::vector<char*> argv{self.data(), filter.data(), also.data(), nullptr};
+    std::vector<std::string> env_text;
+    for (char** e = environ; *e != nullptr; ++e) env_text.emplace_back(*e);
+    env_text.push_back("HGPT_MP4_KILL_PATH=" + path);
+    env_text.push_back(std::string("HGPT_MP4_KILL_CODEC=") + VideoCodecName(codec));
+    std::vector<char*> envp;
+    for (std::string& e : env_text) envp.push_back(e.data());
+    envp.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+    pid_t pid = -1;
+    ASSERT_EQ(posix_spawn(&pid, self.c_str(), &actions, nullptr, argv.data(), envp.data()), 0);
+    posix_spawn_file_actions_destroy(&actions);
     int status = 0;
     ASSERT_EQ(waitpid(pid, &status, 0), pid);
     ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "child status " << status;
