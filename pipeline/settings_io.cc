@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "core/common/atomic_file.h"
 #include "core/common/error.h"
 #include "core/tracking/tracker_fields.h"
 #include "pipeline/output_files.h"
@@ -162,7 +163,10 @@ AppSettings ParseSettingsJson(const std::string& text, const std::string& source
 }
 
 void SaveSettings(const AppSettings& settings, const std::string& path) {
-  WriteTextFile(path, FormatSettingsJson(settings));
+  // Atomically (core/common/atomic_file.h): the GUI's Save never leaves half
+  // a settings file where a good one was.
+  MakeParentDirectories(path);
+  WriteFileAtomically(path, FormatSettingsJson(settings));
 }
 
 AppSettings LoadSettings(const std::string& path, const AppSettings& defaults) {

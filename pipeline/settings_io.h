@@ -56,7 +56,9 @@ std::string FormatSettingsJson(const AppSettings& settings);
 AppSettings ParseSettingsJson(const std::string& text, const std::string& source,
                               const AppSettings& defaults = {});
 
-// Writes / reads a settings file; InputError when it cannot be written or read.
+// Writes a settings file (atomically: a temporary beside it, then a rename;
+// core/common/atomic_file.h) / reads one; InputError when it cannot be
+// written or read.
 void SaveSettings(const AppSettings& settings, const std::string& path);
 AppSettings LoadSettings(const std::string& path, const AppSettings& defaults = {});
 

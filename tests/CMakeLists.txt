@@ -18,7 +18,9 @@ set_tests_properties(app/cli PROPERTIES TIMEOUT 120)
 # hgptrack, settings files and their field tables, the GUI's compute thread.
 hgpt_add_test(pipeline)
 target_sources(pipeline_test PRIVATE
+  pipeline/atomic_save_test.cc
   pipeline/detector_render_test.cc
+  pipeline/fault_test.cc
   pipeline/gui_worker_test.cc
   pipeline/output_files_test.cc
   pipeline/render_trial_test.cc

@@ -13,6 +13,7 @@
 #include <system_error>
 
 #include "core/common/error.h"
+#include "core/common/input_limits.h"
 #include "core/common/check_option.h"
 
 namespace hgpt::vision {
@@ -121,11 +122,13 @@ VideoFileSource::VideoFileSource(const std::string& path, const VideoFileSourceO
   info_.fps = std::isfinite(fps) && fps > 0.0 ? fps : 0.0;
   const double count = capture_->get(cv::CAP_PROP_FRAME_COUNT);
   info_.frame_count = std::isfinite(count) && count > 0.0 ? static_cast<int64_t>(std::llround(count)) : -1;
-  info_.frame_size = cv::Size(static_cast<int>(capture_->get(cv::CAP_PROP_FRAME_WIDTH)),
-                              static_cast<int>(capture_->get(cv::CAP_PROP_FRAME_HEIGHT)));
-  if (info_.frame_size.width <= 0 || info_.frame_size.height <= 0)
-    throw InputError(path, "no video stream (frame size " + std::to_string(info_.frame_size.width) + "x" +
-                               std::to_string(info_.frame_size.height) + ")");
+  const double width = capture_->get(cv::CAP_PROP_FRAME_WIDTH);
+  const double height = capture_->get(cv::CAP_PROP_FRAME_HEIGHT);
+  if (!(width >= 1.0) || !(height >= 1.0))
+    throw InputError(path, "no video stream (frame size " + FormatNumber(width) + "x" + FormatNumber(height) + ")");
+  // Before the first frame is decoded (and the stages allocate per frame).
+  CheckFrameSize(width, height, path, "the stream's stated frame size");
+  info_.frame_size = cv::Size(static_cast<int>(width), static_cast<int>(height));
 }
 
 VideoFileSource::~VideoFileSource() = default;
@@ -213,6 +216,8 @@ FrameStatus VideoFileSource::Read(VideoFrame* frame) {
     retrieved = false;
   }
   if (retrieved) {
+    // The decoder may disagree with the stated size (a size change mid-stream).
+    CheckFrameSize(image.cols, image.rows, path_, "frame " + std::to_string(current.frame_index));
     current.image = ToBgr8(image);
     current.status = FrameStatus::kOk;
   } else {
@@ -259,8 +264,11 @@ CameraSource::CameraSource(int index, const CameraSourceOptions& options) : inde
   if (options_.fps > 0.0) capture_->set(cv::CAP_PROP_FPS, options_.fps);
   const double fps = capture_->get(cv::CAP_PROP_FPS);
   info_.fps = std::isfinite(fps) && fps > 0.0 ? fps : 0.0;
-  info_.frame_size = cv::Size(static_cast<int>(capture_->get(cv::CAP_PROP_FRAME_WIDTH)),
-                              static_cast<int>(capture_->get(cv::CAP_PROP_FRAME_HEIGHT)));
+  const double width = capture_->get(cv::CAP_PROP_FRAME_WIDTH);
+  const double height = capture_->get(cv::CAP_PROP_FRAME_HEIGHT);
+  // A camera may not know its size before the first frame (0 x 0).
+  if (width > 0.0 || height > 0.0) CheckFrameSize(width, height, Description(), "the camera's frame size");
+  info_.frame_size = width > 0.0 && height > 0.0 ? cv::Size(static_cast<int>(width), static_cast<int>(height)) : cv::Size();
   info_.frame_count = -1;
 }
 
@@ -295,6 +303,7 @@ FrameStatus CameraSource::Read(VideoFrame* frame) {
     return Count(FrameStatus::kDecodeFailed);
   }
   consecutive_failures_ = 0;
+  CheckFrameSize(image.cols, image.rows, Description(), "frame " + std::to_string(frame->frame_index));
   frame->image = ToBgr8(image);
   frame->status = FrameStatus::kOk;
   return Count(FrameStatus::kOk);
@@ -326,7 +335,10 @@ ImageFolderSource::ImageFolderSource(const std::string& folder, const ImageFolde
   info_.fps = options_.fps;
   info_.frame_count = static_cast<int64_t>(files_.size());
   const cv::Mat first = cv::imread(files_.front(), cv::IMREAD_COLOR);
-  if (!first.empty()) info_.frame_size = first.size();
+  if (!first.empty()) {
+    CheckFrameSize(first.cols, first.rows, files_.front(), "the image size");
+    info_.frame_size = first.size();
+  }
 }
 
 FrameStatus ImageFolderSource::Read(VideoFrame* frame) {
@@ -348,12 +360,21 @@ FrameStatus ImageFolderSource::Read(VideoFrame* frame) {
     frame->image.release();
     return Count(FrameStatus::kDecodeFailed);
   }
+  CheckFrameSize(image.cols, image.rows, files_[next_ - 1], "the image size");
   frame->image = ToBgr8(image);
   frame->status = FrameStatus::kOk;
   return Count(FrameStatus::kOk);
 }
 
 // ---------------------------------------------------------------------------
+
+void CheckFrameSize(double width, double height, const std::string& source, const std::string& where) {
+  const std::string size = FormatNumber(width) + " x " + FormatNumber(height) + " px";
+  if (!(width <= static_cast<double>(kMaxFrameSidePx)) || !(height <= static_cast<double>(kMaxFrameSidePx)))
+    throw InputError(source, where + " is " + size + "; " + LimitText("each side of a frame", kMaxFrameSidePx, "px"));
+  if (width * height > static_cast<double>(kMaxFramePixels))
+    throw InputError(source, where + " is " + size + "; " + LimitText("a frame", kMaxFramePixels, "px in all"));
+}
 
 std::unique_ptr<FrameSource> OpenFrameSource(const std::string& spec) {
   static const std::string kCamera = "camera:";

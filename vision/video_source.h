@@ -201,6 +201,14 @@ class ImageFolderSource : public FrameSource {
   size_t next_ = 0;
 };
 
+// Throws InputError naming `source` and `where` ("frame 12", "the stream's
+// stated frame size") when a frame of width x height px exceeds
+// kMaxFrameSidePx on a side or kMaxFramePixels in all
+// (core/common/input_limits.h; NaN counts as too large). Every source calls
+// it before it hands a frame on, the video and camera sources also on the
+// size stated when they open.
+void CheckFrameSize(double width, double height, const std::string& source, const std::string& where);
+
 // Opens "camera:<index>" as a camera, a folder as an image folder, and
 // anything else as a video file.
 std::unique_ptr<FrameSource> OpenFrameSource(const std::string& spec);

@@ -6,7 +6,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <optional>
+#include <string_view>
+#include <vector>
 
+#include "core/common/atomic_file.h"
 #include "core/common/error.h"
 #include "pipeline/output_files.h"
 #include "pipeline/settings_io.h"
@@ -282,7 +285,11 @@ void RunGuiApp(const HierarchicalModelSet& models, GuiWorker* worker, const GuiA
           cv::Mat shot;
           window.EndFrame(&shot);
           MakeParentDirectories(options.screenshot_path);
-          if (!cv::imwrite(options.screenshot_path, shot)) throw InputError(options.screenshot_path, "cannot write PNG");
+          // Encoded in memory, then written atomically (core/common/atomic_file.h).
+          std::vector<uchar> png;
+          if (!cv::imencode(".png", shot, png)) throw InputError(options.screenshot_path, "cannot encode the PNG");
+          WriteFileAtomically(options.screenshot_path,
+                              std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
           break;
         }
         window.EndFrame();

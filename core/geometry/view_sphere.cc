@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/common/error.h"
+#include "core/common/input_limits.h"
 
 namespace hgpt {
 namespace {
@@ -80,6 +81,11 @@ bool ViewGridOptions::Check(std::string* error) const {
   if (std::abs(np - std::round(np)) > 1e-9)
     return fail("phi_step_deg must divide phi_max_deg - phi_min_deg (got " +
                 std::to_string(phi_step_deg) + ")");
+  // Counted in doubles: a tiny step must not overflow the int of ViewGrid.
+  const double views = std::round(nt) * (std::round(np) + 1.0);
+  if (views > static_cast<double>(kMaxViewGridViews))
+    return fail("the grid would have " + std::to_string(views) + " views; " +
+                LimitText("a view grid", kMaxViewGridViews, "views"));
   return true;
 }
 

@@ -1,6 +1,7 @@
 #include "core/gp/model_archive.h"
 
 #include <array>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -10,7 +11,9 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/common/input_limits.h"
 
 namespace hgpt {
 namespace {
@@ -250,12 +253,9 @@ std::string ModelArchive::Serialize() const {
 }
 
 void ModelArchive::Save(const std::string& path) const {
-  const std::string bytes = Serialize();
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError(path, "cannot open the model file for writing");
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  out.close();
-  if (!out) throw InputError(path, "cannot write the model file");
+  // Through a temporary and a rename (core/common/atomic_file.h): a save
+  // that is killed or fails leaves the old file, never half a model.
+  WriteFileAtomically(path, Serialize());
 }
 
 ModelArchive ModelArchive::Parse(const uint8_t* data, size_t size, const std::string& source,
@@ -325,6 +325,11 @@ ModelArchive ModelArchive::Parse(const uint8_t* data, size_t size, const std::st
       b.type = static_cast<ModelBlock::Type>(type);
       b.rows = in.U64(bctx + " rows");
       b.cols = in.U64(bctx + " cols");
+      if (b.rows > kMaxModelBlockDimension || b.cols > kMaxModelBlockDimension) {
+        in.Fail(in.pos() - 16, bctx + " is " + std::to_string(b.rows) + " x " + std::to_string(b.cols) +
+                                   " at byte offset " + std::to_string(in.pos() - 16) + "; " +
+                                   LimitText("a block's rows and columns", kMaxModelBlockDimension, "each"));
+      }
       const uint64_t max_elems = in.remaining() / 8;
       if ((b.rows != 0 && b.cols > max_elems / b.rows) || b.rows * b.cols > max_elems) {
         in.Fail(in.pos(), "truncated model file: " + bctx + " announces " +
@@ -366,8 +371,7 @@ ModelArchive ModelArchive::Parse(const uint8_t* data, size_t size, const std::st
 ModelArchive ModelArchive::Load(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "cannot open the model file");
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(path, "cannot read the model file");
+  const std::string bytes = ReadStreamWithLimit(in, path, kMaxModelFileBytes, "model file");
   return Parse(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), path);
 }
 
@@ -454,7 +458,31 @@ double RecordReader::ParseDouble(const std::string& key, const std::string& valu
   if (value.empty() || *end != '\0' || errno == ERANGE) {
     Fail(-1, "setting " + key + "='" + value + "' is not a number");
   }
+  if (!std::isfinite(d)) Fail(-1, "setting " + key + "='" + value + "' is not a finite number");
   return d;
+}
+
+int64_t RecordReader::SettingInt(const std::string& key, int64_t lo, int64_t hi) const {
+  return ParseInt(key, Setting(key), lo, hi);
+}
+
+int64_t RecordReader::SettingIntOr(const std::string& key, int64_t fallback, int64_t lo, int64_t hi) const {
+  const std::string* v = record_.FindSetting(key);
+  return v ? ParseInt(key, *v, lo, hi) : fallback;
+}
+
+int64_t RecordReader::ParseInt(const std::string& key, const std::string& value, int64_t lo, int64_t hi) const {
+  int64_t n = 0;
+  const char* first = value.data();
+  const char* last = value.data() + value.size();
+  const auto [ptr, ec] = std::from_chars(first, last, n);
+  if (value.empty() || ec != std::errc() || ptr != last) {
+    Fail(-1, "setting " + key + "='" + value.substr(0, 40) + "' is not an integer");
+  }
+  if (n < lo || n > hi) {
+    Fail(-1, "setting " + key + "=" + value + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  return n;
 }
 
 }  // namespace hgpt

@@ -19,8 +19,8 @@
 //         string name, uint8 element type (1 = float64, 2 = int64),
 //         uint64 rows, uint64 cols, rows * cols elements (column-major)
 //   where string = uint32 byte count + bytes.
-// Any damage (truncation, bad CRC, wrong magic or version, duplicate names)
-// raises InputError naming the file and the byte offset and record / block
+// Any damage (truncation, bad CRC, wrong magic or version, duplicate names,
+// sizes past core/common/input_limits.h) raises InputError naming the file and the byte offset and record / block
 // concerned; RecordReader does the same for a record's contents.
 
 #include <cstddef>
@@ -98,8 +98,9 @@ class ModelArchive {
 
   // The file bytes (header, payload, CRC).
   std::string Serialize() const;
-  // Writes Serialize() to path; throws InputError when the file cannot be
-  // written.
+  // Writes Serialize() to path atomically (core/common/atomic_file.h: a
+  // temporary beside it, then a rename); throws InputError naming the path
+  // when it cannot be written, and `path` is then as it was.
   void Save(const std::string& path) const;
 
   // Parses file bytes; `source` names the file in error messages. Throws
@@ -155,15 +156,21 @@ class RecordReader {
   const std::string& Setting(const std::string& key) const;
   // A setting, or `fallback` when it is absent.
   std::string SettingOr(const std::string& key, const std::string& fallback) const;
-  // A setting that must be present and be a number: strtod must read all of
-  // it without overflow (it also reads "inf" and "nan").
+  // A setting that must be present and be a finite number: strtod must read
+  // all of it without overflow, and "inf" and "nan" are refused.
   double SettingDouble(const std::string& key) const;
   // A numeric setting, or `fallback` when it is absent (fails when present
-  // but not a number).
+  // but not a finite number).
   double SettingDoubleOr(const std::string& key, double fallback) const;
+  // A setting that must be present and be a decimal integer in [lo, hi]
+  // (so a damaged file can never overflow the int it becomes).
+  int64_t SettingInt(const std::string& key, int64_t lo, int64_t hi) const;
+  // The same, or `fallback` when it is absent.
+  int64_t SettingIntOr(const std::string& key, int64_t fallback, int64_t lo, int64_t hi) const;
 
  private:
   double ParseDouble(const std::string& key, const std::string& value) const;
+  int64_t ParseInt(const std::string& key, const std::string& value, int64_t lo, int64_t hi) const;
 
   const ModelRecord& record_;
   std::string source_;

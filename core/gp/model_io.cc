@@ -1,6 +1,7 @@
 #include "core/gp/model_io.h"
 
 #include <initializer_list>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -123,8 +124,9 @@ GpdmModel GpdmFromRecord(const ModelRecord& r, const std::string& source) {
   t.balanced = in.SettingOr("balanced", "0") == "1";
   t.objective = in.SettingDoubleOr("objective", 0.0);
   t.initial_objective = in.SettingDoubleOr("initial_objective", 0.0);
-  t.iterations = static_cast<int>(in.SettingDoubleOr("iterations", 0.0));
-  t.evaluations = static_cast<int>(in.SettingDoubleOr("evaluations", 0.0));
+  // Integers in range, never a cast of whatever double a damaged file holds.
+  t.iterations = static_cast<int>(in.SettingIntOr("iterations", 0, 0, std::numeric_limits<int>::max()));
+  t.evaluations = static_cast<int>(in.SettingIntOr("evaluations", 0, 0, std::numeric_limits<int>::max()));
   t.time_s = in.SettingDoubleOr("time_s", 0.0);
   const std::string reason = in.SettingOr("stop_reason", "");
   for (StopReason s : {StopReason::kGradientTolerance, StopReason::kObjectiveStalled,

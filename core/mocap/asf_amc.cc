@@ -2,12 +2,14 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
 #include "core/common/error.h"
+#include "core/common/input_limits.h"
 #include "core/mocap/text_lines.h"
 
 namespace hgpt {
@@ -500,12 +502,22 @@ Motion ParseAmc(const std::string& text, const std::string& path, const Skeleton
     if (is_number) {
       if (line.tokens.size() != 1) throw InputError(path, line.number, "a frame number line holds one number");
       const int64_t number = mocap_internal::ParseCount(key, path, line.number, "frame number");
+      // The next frame's number is number + 1, which must not overflow.
+      if (number == std::numeric_limits<int64_t>::max())
+        throw InputError(path, line.number, "frame number " + std::to_string(number) + " is too large");
       finish_frame(line.number);
       if (frame_count > 0 && number != expected_number) {
         throw InputError(path, line.number, "frames out of order: expected frame " +
                                                 std::to_string(expected_number) + ", got " +
                                                 std::to_string(number));
       }
+      if (frame_count + 1 > kMaxMotionFrames)
+        throw InputError(path, line.number, "frame " + std::to_string(number) + ": too many frames; " +
+                                                LimitText("a motion", kMaxMotionFrames, "frames"));
+      if ((frame_count + 1) * num_channels > kMaxMotionValues)
+        throw InputError(path, line.number, "frame " + std::to_string(number) + ": too many values (" +
+                                                std::to_string(num_channels) + " channels per frame); " +
+                                                LimitText("a motion", kMaxMotionValues, "values"));
       ++frame_count;
       expected_number = number + 1;
       frame_line = line.number;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/common/error.h"
+#include "core/common/input_limits.h"
 #include "core/mocap/text_lines.h"
 
 namespace hgpt {
@@ -222,6 +223,9 @@ Motion ParseBvh(const std::string& text, const std::string& path, const BvhReadO
   const int64_t frames_line = in.last_line();
   const int64_t num_frames = mocap_internal::ParseCount(in.Next("the frame count"), path, frames_line, "Frames");
   if (num_frames < 1) throw InputError(path, frames_line, "Frames must be >= 1");
+  if (num_frames > kMaxMotionFrames)
+    throw InputError(path, frames_line, "Frames is " + std::to_string(num_frames) + "; " +
+                                            LimitText("a motion", kMaxMotionFrames, "frames"));
   in.Expect("Frame");
   t = in.Next("'Time:'");
   if (Lower(t) == "time") {
@@ -244,6 +248,9 @@ Motion ParseBvh(const std::string& text, const std::string& path, const BvhReadO
   Skeleton skeleton(std::move(joints));
   skeleton.set_file_length_unit_m(options.length_unit_m);
   const int num_channels = skeleton.NumChannels();
+  if (num_frames * num_channels > kMaxMotionValues)
+    throw InputError(path, frames_line, std::to_string(num_frames) + " frames of " + std::to_string(num_channels) +
+                                            " channels; " + LimitText("a motion", kMaxMotionValues, "values"));
 
   // Motion: one frame per line.
   const size_t first = in.LineIndex();

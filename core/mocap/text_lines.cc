@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/common/error.h"
+#include "core/common/input_limits.h"
 
 namespace hgpt::mocap_internal {
 
@@ -76,10 +77,7 @@ int64_t ParseCount(std::string_view token, const std::string& path, int64_t line
 std::string ReadTextFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw InputError(path, "read error");
-  return buffer.str();
+  return ReadStreamWithLimit(in, path, kMaxTextInputBytes, "mocap text file (ASF, AMC, BVH)");
 }
 
 std::string Lower(std::string_view s) {

@@ -30,7 +30,8 @@ int64_t ParseCount(std::string_view token, const std::string& path, int64_t line
                    std::string_view what);
 
 // Reads a whole file; throws InputError(path, "cannot open ...") when it
-// cannot be read.
+// cannot be read, and when it is larger than kMaxTextInputBytes
+// (core/common/input_limits.h).
 std::string ReadTextFile(const std::string& path);
 
 // Lower-case ASCII copy.

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/common/error.h"
+#include "core/common/input_limits.h"
 
 namespace hgpt {
 namespace {
@@ -24,6 +25,18 @@ std::vector<std::string> Split(const std::string& s) {
 }
 
 std::string ViewPrefix(int k) { return "view/" + std::to_string(k) + "/"; }
+
+// The archive header's model_set_version must be one this build reads
+// (docs/formats.md: Model set file).
+void CheckModelSetVersion(const ModelArchive& archive, const std::string& source) {
+  for (const auto& [key, value] : archive.settings()) {
+    if (key != "model_set_version") continue;
+    if (value == std::to_string(kModelSetVersion)) return;
+    throw InputError(source, "model set version '" + value.substr(0, 40) + "' in the archive header; this build reads version " +
+                                 std::to_string(kModelSetVersion) + " (a model set from another version of hgptrack?)");
+  }
+  throw InputError(source, "the archive header has no model_set_version (not a model set written by hgptrack train)");
+}
 
 }  // namespace
 
@@ -148,6 +161,7 @@ HierarchicalModelSet ModelSetFromArchive(const ModelArchive& archive, const std:
   const ModelRecord* s = archive.Find("set");
   if (s == nullptr || s->type != "model_set")
     throw InputError(source, "not a model set file (no 'set' record; is it a single GPDM or regression file?)");
+  CheckModelSetVersion(archive, source);
   const RecordReader in(*s, source);
   HierarchicalModelSet set;
   set.fps = in.SettingDouble("fps");
@@ -160,14 +174,20 @@ HierarchicalModelSet ModelSetFromArchive(const ModelArchive& archive, const std:
   set.grid_options.phi_max_deg = in.SettingDouble("grid_phi_max_deg");
   std::string grid_error;
   if (!set.grid_options.Check(&grid_error)) throw InputError(source, "bad view grid: " + grid_error);
-  const int num_views = static_cast<int>(in.SettingDouble("num_views"));
+  const int num_views = static_cast<int>(in.SettingInt("num_views", 0, kMaxViewGridViews));
   set.full_mean_step = in.SettingDouble("full_mean_step");
   set.sequence_lengths = in.Ints("sequence_lengths");
-  int total = 0;
+  int64_t total_frames = 0;  // int64: the sum of damaged lengths must not overflow
   for (int len : set.sequence_lengths) {
     if (len < 2) throw InputError(source, "record 'set' has a training sequence shorter than 2 frames");
-    total += len;
+    total_frames += len;
   }
+  // Each frame is a row of y_all below; a count no block could hold is
+  // refused here, before it is used as a size.
+  if (total_frames > static_cast<int64_t>(kMaxModelBlockDimension))
+    throw InputError(source, "record 'set' has " + std::to_string(total_frames) + " training frames; " +
+                                 LimitText("a block's rows", kMaxModelBlockDimension, "rows"));
+  const int total = static_cast<int>(total_frames);
   const int d = static_cast<int>(set.layout.names.size());
   set.layout.channel_of_column = in.Ints("channel_of_column", d);
   set.y_all = in.Matrix("y_all", total, d);
@@ -218,11 +238,9 @@ HierarchicalModelSet ModelSetFromArchive(const ModelArchive& archive, const std:
 }
 
 void SaveModelSet(const HierarchicalModelSet& set, const std::string& path) {
-  // Write beside the target and rename, so an interrupted save never leaves
-  // a damaged file where a good one was.
-  const std::string tmp = path + ".partial";
-  ModelSetToArchive(set).Save(tmp);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw InputError(path, "cannot replace the model set file");
+  // ModelArchive::Save writes beside the target and renames, so an
+  // interrupted save never leaves a damaged file where a good one was.
+  ModelSetToArchive(set).Save(path);
 }
 
 void AddPartialAnglesRecord(const PartialAnglesModel& model, ModelArchive* archive) {

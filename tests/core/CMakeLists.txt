@@ -1,5 +1,7 @@
 target_sources(core_test PRIVATE
   layout_test.cc
+  common/atomic_file_test.cc
+  common/input_limits_test.cc
   common/check_option_test.cc
   geometry/pinhole_test.cc
   geometry/view_sphere_test.cc

@@ -1,12 +1,14 @@
-// libFuzzer target for the GP model loader (core/gp/model_io): arbitrary
-// bytes must either load or raise InputError, never crash, hang or read out
-// of bounds; whatever loads must predict and survive a save/parse round trip.
+// libFuzzer target for the GP model loader (core/gp/model_io) and the model
+// set loader (core/tracking/model_set_io): arbitrary bytes must either load
+// or raise InputError, never crash, hang or read out of bounds; whatever
+// loads must predict and survive a save/parse round trip.
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
 #include "core/common/error.h"
 #include "core/gp/model_io.h"
+#include "core/tracking/model_set_io.h"
 
 namespace {
 
@@ -39,6 +41,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       const hgpt::ModelArchive again = hgpt::ModelArchive::Parse(
           reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), "<fuzz>");
       if (again.Serialize() != bytes) __builtin_trap();  // round trip must be exact
+      if (archive.Find("set") != nullptr) {
+        try {
+          const hgpt::HierarchicalModelSet set = hgpt::ModelSetFromArchive(archive, "<fuzz>");
+          if (set.NumFrames() < 2) __builtin_trap();  // the loader checks every sequence has >= 2
+        } catch (const hgpt::InputError&) {
+        }
+      }
       for (const hgpt::ModelRecord& record : archive.records()) {
         try {
           Exercise(record);

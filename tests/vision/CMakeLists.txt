@@ -1,6 +1,7 @@
 target_sources(vision_test PRIVATE
   bounded_queue_test.cc
   detector_test.cc
+  input_limits_test.cc
   io/points_io_test.cc
   labelling_test.cc
   options_check_test.cc

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/common/error.h"
+#include "core/common/input_limits.h"
 #include "core/mocap/extremities.h"
 
 namespace hgpt::vision {
@@ -23,10 +24,7 @@ using nlohmann::json;
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "cannot open points file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw InputError(path, "read error");
-  return ss.str();
+  return ReadStreamWithLimit(in, path, kMaxTextInputBytes, "points file");
 }
 
 bool EndsWith(const std::string& s, std::string_view suffix) {
@@ -113,6 +111,9 @@ ObservationSequence ParsePointsJsonDocument(const json& doc, const std::string& 
   if (!doc.contains("frames") || !doc["frames"].is_array())
     throw InputError(path, "missing \"frames\" array");
   const json& frames = doc["frames"];
+  if (static_cast<int64_t>(frames.size()) > kMaxPointsFrames)
+    throw InputError(path, "\"frames\" holds " + std::to_string(frames.size()) + " frames; " +
+                               LimitText("a points file", kMaxPointsFrames, "frames"));
   seq.frames.reserve(frames.size());
   for (size_t f = 0; f < frames.size(); ++f) {
     const std::string where = "frames[" + std::to_string(f) + "]";
@@ -261,6 +262,8 @@ ObservationSequence ParsePointsCsv(const std::string& text, const std::string& p
     obs.time_ns = static_cast<int64_t>(t);
     if (!seq.frames.empty() && obs.frame_index <= seq.frames.back().frame_index)
       throw InputError(path, line_no, "frame numbers must increase");
+    if (static_cast<int64_t>(seq.frames.size()) >= kMaxPointsFrames)
+      throw InputError(path, line_no, "too many frames; " + LimitText("a points file", kMaxPointsFrames, "frames"));
     for (int j = 0; j < kNumTrackedPoints; ++j) {
       const size_t c = 2 + 4 * j;
       const double vis = ParseDouble(cells[c + 2], path, line_no, header[c + 2]);
