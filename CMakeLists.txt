@@ -14,6 +14,7 @@ option(HGPT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HGPT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(HGPT_WITH_GUI "Build the GLFW + Dear ImGui window (hgptrack gui)" ON)
 option(HGPT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HGPT_TSAN "Build with ThreadSanitizer (not with HGPT_SANITIZE)" OFF)
 option(HGPT_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")

@@ -7,6 +7,16 @@ if(HGPT_SANITIZE)
   target_compile_options(hgpt_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(hgpt_flags INTERFACE -fsanitize=address,undefined)
 endif()
+if(HGPT_TSAN)
+  # ThreadSanitizer (preset tsan, docs/style.md: CMake). It cannot share a
+  # process with ASan; tests/tsan.supp lists what TBB's uninstrumented
+  # library needs.
+  if(HGPT_SANITIZE OR HGPT_FUZZ)
+    message(FATAL_ERROR "HGPT_TSAN cannot be combined with HGPT_SANITIZE or HGPT_FUZZ")
+  endif()
+  target_compile_options(hgpt_flags INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(hgpt_flags INTERFACE -fsanitize=thread)
+endif()
 if(HGPT_FUZZ)
   # Coverage instrumentation for libFuzzer in every library of ours; the fuzz
   # targets add -fsanitize=fuzzer themselves (tests/fuzz).

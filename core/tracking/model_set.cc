@@ -2,7 +2,6 @@
 #include "core/common/check_option.h"
 
 #include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -12,6 +11,7 @@
 #include <stdexcept>
 
 #include "core/common/error.h"
+#include "core/common/parallel_for.h"
 
 namespace hgpt {
 
@@ -196,7 +196,7 @@ HierarchicalModelSet TrainModelSet(const std::vector<TrainingTrial>& trials, con
   for (size_t begin = 0; begin < todo.size(); begin += options.checkpoint_views) {
     const size_t end = std::min(todo.size(), begin + static_cast<size_t>(options.checkpoint_views));
     arena.execute([&] {
-      tbb::parallel_for(begin, end, [&](size_t k) { train_view(todo[k]); });
+      ParallelFor(begin, end, [&](size_t k) { train_view(todo[k]); });
     });
     if (failure) std::rethrow_exception(failure);
     if (checkpoint) checkpoint(set);

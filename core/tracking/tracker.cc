@@ -2,7 +2,6 @@
 #include "core/common/check_option.h"
 
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <cmath>
@@ -10,6 +9,7 @@
 #include <stdexcept>
 
 #include "core/common/error.h"
+#include "core/common/parallel_for.h"
 #include "core/tracking/counter_rng.h"
 #include "core/tracking/latent_map.h"
 #include "core/tracking/resampling.h"
@@ -159,7 +159,7 @@ class ParticleTracker : public Tracker {
     if (move_view) step_motion = models_.NextStep(previous_nearest_);
 
     arena_.execute([&] {
-      tbb::parallel_for(0, n, [&](int i) {
+      ParallelFor(0, n, [&](int i) {
         if (!initialized_) {
           InitParticle(i, obs, pelvis_known);
         } else {
@@ -180,7 +180,7 @@ class ParticleTracker : public Tracker {
 
     // Eq. 16 in the view-independent full-body latent space: each particle
     // is lifted by its own view's r_V (eq. 24), never averaged across views.
-    arena_.execute([&] { tbb::parallel_for(0, n, [&](int i) { x_all_[i] = LiftToFull(i); }); });
+    arena_.execute([&] { ParallelFor(0, n, [&](int i) { x_all_[i] = LiftToFull(i); }); });
     LatentPoint mean_x = LatentPoint::Zero();
     Vec3 mean_dir = Vec3::Zero();
     double mean_log_s = 0.0;
