@@ -10,12 +10,16 @@
 #   scripts/fuzz-long.sh                 every fuzzer, 10^6 runs each
 #   scripts/fuzz-long.sh 200000 amc bvh  two of them, 2 x 10^5 runs
 # Needs the fuzz preset (clang, libFuzzer); builds the targets it runs with
-# -j2 (set JOBS to change). Each fuzzer runs on one core.
+# -j2 (set JOBS to change). Each fuzzer runs on one core. MAX_SECONDS=N
+# also stops each fuzzer after N seconds (the table then shows how far it
+# got).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs="${1:-1000000}"
 shift || true
 jobs="${JOBS:-2}"
+time_limit=()
+[[ -n ${MAX_SECONDS:-} ]] && time_limit=(-max_total_time="$MAX_SECONDS")
 
 cmake --preset fuzz >/dev/null
 build=build/fuzz/tests/fuzz
@@ -42,14 +46,14 @@ for name in "${names[@]}"; do
   log="$out/$name.log"
   start=$(date +%s.%N)
   set +e
-  "$exe" -runs="$runs" -rss_limit_mb=2048 -timeout=30 -print_final_stats=1 \
+  "$exe" -runs="$runs" "${time_limit[@]}" -rss_limit_mb=2048 -timeout=30 -print_final_stats=1 \
     -artifact_prefix="$out/crash-$name-" "$work" >"$log" 2>&1
   rc=$?
   set -e
   end=$(date +%s.%N)
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   seconds=$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.0f", b - a }')
-  rate=$(awk -v n="${execs:-0}" -v s="$seconds" 'BEGIN { printf "%.0f", s > 0 ? n / s : 0 }')
+  rate=$(awk -v n="${execs:-0}" -v s="$seconds" 'BEGIN { printf "%.0f", (s > 0) ? n / s : 0 }')
   if [[ $rc -eq 0 ]]; then
     result=ok
   else
