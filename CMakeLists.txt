@@ -18,6 +18,7 @@ option(HGPT_BUILD_BENCHMARKS "Build the Google Benchmark programs (top level onl
 option(HGPT_INSTALL "Generate the install rules and the HGPTrack CMake package" ${PROJECT_IS_TOP_LEVEL})
 option(HGPT_WITH_GUI "Build the GLFW + Dear ImGui window (hgptrack gui)" ON)
 option(HGPT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HGPT_TSAN "Build with ThreadSanitizer (not with HGPT_SANITIZE)" OFF)
 option(HGPT_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 # Tests, benchmarks and fuzzers only at the top level, whatever the cache says.
 if(NOT PROJECT_IS_TOP_LEVEL)

@@ -7,7 +7,7 @@
 hgpt_add_module(core)
 target_link_libraries(hgpt_core PUBLIC Eigen3::Eigen
                       PRIVATE TBB::tbb Threads::Threads $<BUILD_INTERFACE:lbfgspp>)
-target_sources(hgpt_core PRIVATE common/version.cc)
+target_sources(hgpt_core PRIVATE common/atomic_file.cc common/input_limits.cc common/version.cc)
 
 # The build's version (core/common/version.h): cmake/HgptBuildVersion.cmake
 # runs `git describe` before every build and rewrites the generated header
