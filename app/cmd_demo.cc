@@ -254,14 +254,7 @@ void RegisterDemoCommand(CLI::App& app, CommandRunner* run) {
   cmd->add_flag("--quick", args->quick, "small settings (CI): coarse view grid, fewer iterations and particles");
   args->flags = std::make_shared<SettingsFlags>(cmd, DemoDefaults(), std::vector<std::string>{"tracker", "view_prior"});
   cmd->add_option("--json", args->json, "also write the summary as JSON (docs/formats.md: Demo summary)");
-  cmd->add_option("--bvh-unit-m", args->bvh_unit_m,
-                  "metres per BVH unit: 0.01 writes centimetres, 1 metres (Blender imports 1 unit as 1 m)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  cmd->add_option("--video-codec", args->video_codec,
-                  "codec of the MP4s: auto (H.264 when this FFmpeg has it, else MPEG-4), h264, mpeg4")
-      ->check(CLI::IsMember({"auto", "h264", "mpeg4"}))
-      ->capture_default_str();
+  AddOutputFormatOptions(cmd, &args->bvh_unit_m, &args->video_codec);
   cmd->add_flag("-q,--quiet", args->quiet, "no progress bar (as --log-level warning)");
   cmd->callback([run, args] { *run = [args] { return RunDemo(*args); }; });
 }

@@ -245,14 +245,7 @@ void RegisterTrackCommand(CLI::App& app, CommandRunner* run) {
                   "output prefix: writes PREFIX.bvh, PREFIX.json, PREFIX.jsonl, PREFIX.csv (as it goes; "
                   "`hgptrack recover PREFIX` finishes the files of a run that was killed) and PREFIX.mp4")
       ->capture_default_str();
-  cmd->add_option("--bvh-unit-m", args->bvh_unit_m,
-                  "metres per BVH unit: 0.01 writes centimetres, 1 metres (Blender imports 1 unit as 1 m)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  cmd->add_option("--video-codec", args->video_codec,
-                  "overlay codec: auto (H.264 when this FFmpeg has it, else MPEG-4), h264, mpeg4")
-      ->check(CLI::IsMember({"auto", "h264", "mpeg4"}))
-      ->capture_default_str();
+  AddOutputFormatOptions(cmd, &args->bvh_unit_m, &args->video_codec);
   cmd->add_option("--tracker", args->tracker, "hierarchical (the paper's) or baseline (conventional GPDM)")
       ->check(CLI::IsMember({"hierarchical", "baseline"}))
       ->capture_default_str();

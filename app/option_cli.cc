@@ -65,4 +65,15 @@ CLI::Option* SettingsFlags::OptionOf(const std::string& path) const {
   return nullptr;
 }
 
+void AddOutputFormatOptions(CLI::App* cmd, double* bvh_unit_m, std::string* video_codec) {
+  cmd->add_option("--bvh-unit-m", *bvh_unit_m,
+                  "metres per BVH unit: 0.01 writes centimetres, 1 metres (Blender imports 1 unit as 1 m)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--video-codec", *video_codec,
+                  "codec of the MP4s: auto (H.264 when this FFmpeg has it, else MPEG-4), h264, mpeg4")
+      ->check(CLI::IsMember({"auto", "h264", "mpeg4"}))
+      ->capture_default_str();
+}
+
 }  // namespace hgpt::app

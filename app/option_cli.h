@@ -43,4 +43,8 @@ class SettingsFlags {
   std::vector<Bound> bound_;
 };
 
+// --bvh-unit-m and --video-codec, the output options that track and demo
+// share (docs/formats.md: Track output BVH, Overlay video (MP4)).
+void AddOutputFormatOptions(CLI::App* cmd, double* bvh_unit_m, std::string* video_codec);
+
 }  // namespace hgpt::app

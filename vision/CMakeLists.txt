@@ -11,6 +11,7 @@ target_sources(hgpt_vision PRIVATE
   io/openpose_io.cc
   io/points_formats.cc
   io/points_io.cc
+  io/text_fields.cc
   labelling.cc
   overlay.cc
   pipeline.cc

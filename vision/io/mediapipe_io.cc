@@ -11,16 +11,12 @@
 #include <string_view>
 
 #include "core/common/error.h"
+#include "vision/io/text_fields.h"
 
 namespace hgpt::vision {
 namespace {
 
 using nlohmann::json;
-
-int64_t LineOfOffset(const std::string& text, size_t offset) {
-  offset = std::min(offset, text.size());
-  return 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(offset), '\n');
-}
 
 double Unit(double v, const std::string& path, int64_t line, const std::string& where) {
   if (!(v >= 0.0 && v <= 1.0)) throw InputError(path, line, where + " must be in [0, 1]");
@@ -85,32 +81,8 @@ std::vector<MediaPipeFrame> ParseJsonDocument(const json& doc, const std::string
   return frames;
 }
 
-std::vector<std::string_view> SplitCsv(std::string_view line) {
-  std::vector<std::string_view> out;
-  size_t start = 0;
-  while (true) {
-    const size_t comma = line.find(',', start);
-    std::string_view cell = line.substr(start, comma == std::string_view::npos ? line.npos : comma - start);
-    while (!cell.empty() && (cell.front() == ' ' || cell.front() == '\t')) cell.remove_prefix(1);
-    while (!cell.empty() && (cell.back() == ' ' || cell.back() == '\t')) cell.remove_suffix(1);
-    out.push_back(cell);
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
-double CsvNumber(std::string_view cell, const std::string& path, int64_t line, const std::string& column) {
-  double v = 0.0;
-  const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
-  if (cell.empty() || ec != std::errc() || ptr != cell.data() + cell.size())
-    throw InputError(path, line, "column " + column + ": not a number: '" + std::string(cell) + "'");
-  if (!std::isfinite(v)) throw InputError(path, line, "column " + column + ": not a finite number");
-  return v;
-}
-
 uint64_t CsvFrame(std::string_view cell, const std::string& path, int64_t line) {
-  const double f = CsvNumber(cell, path, line, "frame");
+  const double f = ParseCsvNumber(cell, path, line, "frame");
   if (f < 0 || f != std::floor(f) || f > 9.0e15) throw InputError(path, line, "frame must be a non-negative integer");
   return static_cast<uint64_t>(f);
 }
@@ -176,18 +148,18 @@ std::vector<MediaPipeFrame> ParseLong(const std::vector<CsvLine>& lines, bool pr
       f.landmarks.emplace();
       frames.push_back(f);
     }
-    const double index = CsvNumber(cells[1], path, line, "landmark");
+    const double index = ParseCsvNumber(cells[1], path, line, "landmark");
     if (index < 0 || index >= kMediaPipePoseCount || index != std::floor(index))
       throw InputError(path, line, "landmark must be an integer in [0, 32]");
     MediaPipeLandmark& lm = (*frames.back().landmarks)[static_cast<int>(index)];
     if (lm.given)
       throw InputError(path, line, "landmark " + std::to_string(static_cast<int>(index)) + " given twice in frame " +
                                        std::to_string(frame));
-    lm.x = Coordinate(CsvNumber(cells[2], path, line, "x"), path, line, "x");
-    lm.y = Coordinate(CsvNumber(cells[3], path, line, "y"), path, line, "y");
-    lm.z = CsvNumber(cells[4], path, line, "z");
-    lm.visibility = Unit(CsvNumber(cells[5], path, line, "visibility"), path, line, "visibility");
-    if (presence) lm.presence = Unit(CsvNumber(cells[6], path, line, "presence"), path, line, "presence");
+    lm.x = Coordinate(ParseCsvNumber(cells[2], path, line, "x"), path, line, "x");
+    lm.y = Coordinate(ParseCsvNumber(cells[3], path, line, "y"), path, line, "y");
+    lm.z = ParseCsvNumber(cells[4], path, line, "z");
+    lm.visibility = Unit(ParseCsvNumber(cells[5], path, line, "visibility"), path, line, "visibility");
+    if (presence) lm.presence = Unit(ParseCsvNumber(cells[6], path, line, "presence"), path, line, "presence");
     lm.given = true;
   }
   return frames;
@@ -217,10 +189,10 @@ std::vector<MediaPipeFrame> ParseWide(const std::vector<CsvLine>& lines, const s
       if (empty != 0)
         throw InputError(path, line, "columns " + header[c] + ".." + header[c + 3] +
                                          ": give all four values of a landmark or none");
-      lm[i].x = Coordinate(CsvNumber(cells[c], path, line, header[c]), path, line, header[c]);
-      lm[i].y = Coordinate(CsvNumber(cells[c + 1], path, line, header[c + 1]), path, line, header[c + 1]);
-      lm[i].z = CsvNumber(cells[c + 2], path, line, header[c + 2]);
-      lm[i].visibility = Unit(CsvNumber(cells[c + 3], path, line, header[c + 3]), path, line, header[c + 3]);
+      lm[i].x = Coordinate(ParseCsvNumber(cells[c], path, line, header[c]), path, line, header[c]);
+      lm[i].y = Coordinate(ParseCsvNumber(cells[c + 1], path, line, header[c + 1]), path, line, header[c + 1]);
+      lm[i].z = ParseCsvNumber(cells[c + 2], path, line, header[c + 2]);
+      lm[i].visibility = Unit(ParseCsvNumber(cells[c + 3], path, line, header[c + 3]), path, line, header[c + 3]);
       lm[i].given = true;
       any = true;
     }
@@ -233,14 +205,7 @@ std::vector<MediaPipeFrame> ParseWide(const std::vector<CsvLine>& lines, const s
 }  // namespace
 
 std::vector<MediaPipeFrame> ParseMediaPipeJson(const std::string& text, const std::string& path) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError(path, LineOfOffset(text, e.byte > 0 ? e.byte - 1 : 0), std::string("malformed JSON: ") + e.what());
-  } catch (const json::exception& e) {
-    throw InputError(path, std::string("malformed JSON: ") + e.what());
-  }
+  const json doc = ParseJsonText(text, path);
   try {
     return ParseJsonDocument(doc, path);
   } catch (const json::exception& e) {

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "core/common/error.h"
+#include "vision/io/text_fields.h"
 
 namespace hgpt::vision {
 namespace {
@@ -26,11 +27,6 @@ std::string ReadText(const std::string& path) {
   ss << in.rdbuf();
   if (in.bad()) throw InputError(path, "read error");
   return ss.str();
-}
-
-int64_t LineOfOffset(const std::string& text, size_t offset) {
-  offset = std::min(offset, text.size());
-  return 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(offset), '\n');
 }
 
 std::vector<OpenPosePerson> ParseDocument(const json& doc, const std::string& path) {
@@ -92,14 +88,7 @@ std::vector<OpenPosePerson> ParseDocument(const json& doc, const std::string& pa
 }  // namespace
 
 std::vector<OpenPosePerson> ParseOpenPoseFrame(const std::string& text, const std::string& path) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError(path, LineOfOffset(text, e.byte > 0 ? e.byte - 1 : 0), std::string("malformed JSON: ") + e.what());
-  } catch (const json::exception& e) {
-    throw InputError(path, std::string("malformed JSON: ") + e.what());
-  }
+  const json doc = ParseJsonText(text, path);
   try {
     return ParseDocument(doc, path);
   } catch (const json::exception& e) {

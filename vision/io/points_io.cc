@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/common/error.h"
+#include "vision/io/text_fields.h"
 #include "core/common/input_limits.h"
 #include "core/mocap/extremities.h"
 
@@ -32,11 +33,6 @@ bool EndsWith(const std::string& s, std::string_view suffix) {
   std::string tail = s.substr(s.size() - suffix.size());
   std::transform(tail.begin(), tail.end(), tail.begin(), [](unsigned char c) { return std::tolower(c); });
   return tail == suffix;
-}
-
-int64_t LineOfOffset(const std::string& text, size_t offset) {
-  offset = std::min(offset, text.size());
-  return 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(offset), '\n');
 }
 
 double FiniteNumber(const json& v, const std::string& path, const std::string& where) {
@@ -60,15 +56,7 @@ ObservationSequence ParsePointsJsonDocument(const json& doc, const std::string& 
 }  // namespace
 
 ObservationSequence ParsePointsJson(const std::string& text, const std::string& path) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError(path, LineOfOffset(text, e.byte > 0 ? e.byte - 1 : 0),
-                     std::string("malformed JSON: ") + e.what());
-  } catch (const json::exception& e) {  // e.g. out_of_range: a number too large
-    throw InputError(path, std::string("malformed JSON: ") + e.what());
-  }
+  const json doc = ParseJsonText(text, path);
   try {
     return ParsePointsJsonDocument(doc, path);
   } catch (const json::exception& e) {
@@ -169,30 +157,6 @@ ObservationSequence ParsePointsJsonDocument(const json& doc, const std::string& 
 
 namespace {
 
-std::vector<std::string_view> SplitCsv(std::string_view line) {
-  std::vector<std::string_view> out;
-  size_t start = 0;
-  while (true) {
-    const size_t comma = line.find(',', start);
-    std::string_view cell = line.substr(start, comma == std::string_view::npos ? line.npos : comma - start);
-    while (!cell.empty() && (cell.front() == ' ' || cell.front() == '\t')) cell.remove_prefix(1);
-    while (!cell.empty() && (cell.back() == ' ' || cell.back() == '\t')) cell.remove_suffix(1);
-    out.push_back(cell);
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
-double ParseDouble(std::string_view cell, const std::string& path, int64_t line, const std::string& column) {
-  double v = 0.0;
-  const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
-  if (ec != std::errc() || ptr != cell.data() + cell.size() || cell.empty())
-    throw InputError(path, line, "column " + column + ": not a number: '" + std::string(cell) + "'");
-  if (!std::isfinite(v)) throw InputError(path, line, "column " + column + ": not a finite number");
-  return v;
-}
-
 std::vector<std::string> CsvHeader() {
   std::vector<std::string> h = {"frame", "time_ns"};
   for (const char* name : kExtremityNames) {
@@ -224,9 +188,9 @@ ObservationSequence ParsePointsCsv(const std::string& text, const std::string& p
         if (eq == std::string::npos) continue;
         const std::string key = item.substr(0, eq);
         const std::string value = item.substr(eq + 1);
-        if (key == "fps") seq.fps = ParseDouble(value, path, line_no, "fps");
+        if (key == "fps") seq.fps = ParseCsvNumber(value, path, line_no, "fps");
         if (key == "image_width" || key == "image_height") {
-          const double v = ParseDouble(value, path, line_no, key);
+          const double v = ParseCsvNumber(value, path, line_no, key);
           if (v < 0.0 || v > 1.0e6 || v != std::floor(v))
             throw InputError(path, line_no, key + " must be an integer in [0, 1000000] (got '" + value + "')");
           (key == "image_width" ? seq.image_width : seq.image_height) = static_cast<int>(v);
@@ -253,11 +217,11 @@ ObservationSequence ParsePointsCsv(const std::string& text, const std::string& p
       throw InputError(path, line_no, "expected " + std::to_string(header.size()) + " values, got " +
                                           std::to_string(cells.size()));
     FrameObservation obs;
-    const double frame = ParseDouble(cells[0], path, line_no, "frame");
+    const double frame = ParseCsvNumber(cells[0], path, line_no, "frame");
     if (frame < 0 || frame != std::floor(frame) || frame > 9.0e15)
       throw InputError(path, line_no, "frame must be a non-negative integer");
     obs.frame_index = static_cast<uint64_t>(frame);
-    const double t = ParseDouble(cells[1], path, line_no, "time_ns");
+    const double t = ParseCsvNumber(cells[1], path, line_no, "time_ns");
     if (t != std::floor(t) || std::abs(t) > 9.0e18) throw InputError(path, line_no, "time_ns must be an integer");
     obs.time_ns = static_cast<int64_t>(t);
     if (!seq.frames.empty() && obs.frame_index <= seq.frames.back().frame_index)
@@ -266,15 +230,15 @@ ObservationSequence ParsePointsCsv(const std::string& text, const std::string& p
       throw InputError(path, line_no, "too many frames; " + LimitText("a points file", kMaxPointsFrames, "frames"));
     for (int j = 0; j < kNumTrackedPoints; ++j) {
       const size_t c = 2 + 4 * j;
-      const double vis = ParseDouble(cells[c + 2], path, line_no, header[c + 2]);
+      const double vis = ParseCsvNumber(cells[c + 2], path, line_no, header[c + 2]);
       if (vis != 0.0 && vis != 1.0) throw InputError(path, line_no, header[c + 2] + " must be 0 or 1");
       obs.visible[j] = vis != 0.0;
-      obs.confidence[j] = ParseDouble(cells[c + 3], path, line_no, header[c + 3]);
+      obs.confidence[j] = ParseCsvNumber(cells[c + 3], path, line_no, header[c + 3]);
       if (obs.confidence[j] < 0.0 || obs.confidence[j] > 1.0)
         throw InputError(path, line_no, header[c + 3] + " must be in [0, 1]");
       if (obs.visible[j]) {
-        obs.points_px[j] = Vec2(ParseDouble(cells[c], path, line_no, header[c]),
-                                ParseDouble(cells[c + 1], path, line_no, header[c + 1]));
+        obs.points_px[j] = Vec2(ParseCsvNumber(cells[c], path, line_no, header[c]),
+                                ParseCsvNumber(cells[c + 1], path, line_no, header[c + 1]));
       }
     }
     seq.frames.push_back(obs);
