@@ -12,7 +12,9 @@
 #include "app/commands.h"
 #include "pipeline/output_files.h"
 #include "app/progress_bar.h"
+#include "pipeline/motion_manifest.h"
 #include "pipeline/trials.h"
+#include "core/common/error.h"
 #include "core/common/version.h"
 #include "core/tracking/model_set.h"
 #include "core/tracking/model_set_io.h"
@@ -22,7 +24,10 @@ namespace {
 
 struct TrainArgs {
   std::string asf;
-  std::vector<std::string> motions;
+  std::vector<std::string> amc;          // one unlabelled motion's trial files
+  std::string label = HierarchicalModelSet::kDefaultMotionLabel;  // its label
+  std::vector<std::string> motions;      // LABEL=TRIAL,TRIAL,...
+  std::string manifest;
   std::string output = "models/walk.hgpm";
   double fps = 30.0;
   double grid_step = 5.0;
@@ -55,7 +60,30 @@ int RunTrain(const TrainArgs& a) {
   o.view_init = a.view_init == "pca" ? ViewLatentInit::kPca : ViewLatentInit::kFullLatent;
   o.max_threads = a.threads;
 
-  const std::vector<TrainingTrial> trials = LoadTrials(a.asf, a.motions);
+  // One unlabelled list of trials, labelled groups, or a manifest.
+  const int forms = !a.amc.empty() + !a.motions.empty() + !a.manifest.empty();
+  if (forms != 1)
+    throw InputError("", "give the trials one way: --amc FILE... (one motion), --motion LABEL=TRIAL,... "
+                         "(repeatable) or --manifest FILE");
+  MotionManifest manifest;
+  std::string source = "the command line";
+  if (!a.manifest.empty()) {
+    manifest = ReadMotionManifest(a.manifest);
+    source = a.manifest;
+    if (!a.asf.empty()) manifest.asf = a.asf;
+  } else {
+    manifest.asf = a.asf;
+    if (!a.amc.empty()) manifest.motions.push_back({a.label, a.amc});
+    for (const std::string& m : a.motions) {
+      MotionSpec spec;
+      if (!ParseMotionSpec(m, "--motion", &spec))
+        throw InputError("--motion", "'" + m + "' is not LABEL=TRIAL,TRIAL,... (for unlabelled files use --amc)");
+      manifest.motions.push_back(std::move(spec));
+    }
+  }
+  const std::vector<MotionGroup> groups = LoadMotionGroups(manifest, source);
+  std::vector<TrainingTrial> trials;
+  for (const MotionGroup& g : groups) trials.insert(trials.end(), g.trials.begin(), g.trials.end());
   ProgressBar bar(a.quiet);
   const auto t0 = std::chrono::steady_clock::now();
   MakeParentDirectories(a.output);
@@ -69,9 +97,9 @@ int RunTrain(const TrainArgs& a) {
                  previous.hgptrack_version.empty() ? "of unknown version" : previous.hgptrack_version.c_str());
   }
   // Each chunk of views is saved, so an interrupted run can resume.
-  const HierarchicalModelSet set = TrainModelSet(trials, o, bar.Callback(),
-                                                 [&](const HierarchicalModelSet& partial) { SaveModelSet(partial, a.output); },
-                                                 resume);
+  const HierarchicalModelSet set = TrainMotionSet(groups, o, bar.Callback(),
+                                                  [&](const HierarchicalModelSet& partial) { SaveModelSet(partial, a.output); },
+                                                  resume);
   PartialAnglesModel partial;
   if (a.partial_angles) {
     GpdmOptions po = o.full_gpdm;
@@ -85,20 +113,54 @@ int RunTrain(const TrainArgs& a) {
   if (!partial.empty()) AddPartialAnglesRecord(partial, &archive);
   archive.Save(a.output);
 
-  const GpdmTrainingSummary& f = set.full.training();
-  std::printf("training frames      %d (%zu trial(s) at %.1f fps)\n", set.NumFrames(), trials.size(), set.fps);
-  std::printf("full-body GPDM       D=%d, objective %.6g -> %.6g, %d iterations, %.2f s, smoothness %.4f\n",
-              set.full.DataDim(), f.initial_objective, f.objective, f.iterations, f.time_s,
-              set.full.LatentSmoothness());
-  double view_obj = 0.0, view_it = 0.0, view_smooth = 0.0;
-  for (const ViewModel& v : set.views) {
-    view_obj += v.gpdm.training().objective;
-    view_it += v.gpdm.training().iterations;
-    view_smooth += v.gpdm.LatentSmoothness();
+  // One block per motion (docs/formats.md: Training summary).
+  const auto gpdm_json = [](const GpdmModel& m) {
+    const GpdmTrainingSummary& t = m.training();
+    return nlohmann::json{{"data_dim", m.DataDim()},
+                          {"initial_objective", t.initial_objective},
+                          {"objective", t.objective},
+                          {"iterations", t.iterations},
+                          {"evaluations", t.evaluations},
+                          {"stop", StopReasonName(t.reason)},
+                          {"time_s", t.time_s},
+                          {"smoothness", m.LatentSmoothness()}};
+  };
+  nlohmann::json motions = nlohmann::json::array();
+  for (int m = 0; m < set.NumMotions(); ++m) {
+    const HierarchicalModelSet& motion = set.MotionModels(m);
+    const GpdmTrainingSummary& f = motion.full.training();
+    if (set.NumMotions() > 1) std::printf("motion               %s\n", motion.motion_label.c_str());
+    std::printf("training frames      %d (%zu trial(s) at %.1f fps)\n", motion.NumFrames(), motion.trial_names.size(),
+                motion.fps);
+    std::printf("full-body GPDM       D=%d, objective %.6g -> %.6g, %d iterations (%s), %.2f s, smoothness %.4f\n",
+                motion.full.DataDim(), f.initial_objective, f.objective, f.iterations, StopReasonName(f.reason).c_str(),
+                f.time_s, motion.full.LatentSmoothness());
+    double view_obj = 0.0, view_it = 0.0, view_smooth = 0.0;
+    int stopped_at_limit = 0;
+    for (const ViewModel& v : motion.views) {
+      view_obj += v.gpdm.training().objective;
+      view_it += v.gpdm.training().iterations;
+      view_smooth += v.gpdm.LatentSmoothness();
+      stopped_at_limit += v.gpdm.training().reason == StopReason::kMaxIterations;
+    }
+    const double nv = std::max<double>(1.0, motion.views.size());
+    std::printf("view models          %zu, mean objective %.6g, mean %.1f iterations (%d at the limit), mean smoothness %.4f\n",
+                motion.views.size(), view_obj / nv, view_it / nv, stopped_at_limit, view_smooth / nv);
+    nlohmann::json jt = nlohmann::json::array();
+    for (size_t i = 0; i < motion.trial_names.size(); ++i)
+      jt.push_back({{"name", motion.trial_names[i]},
+                    {"frames", i < motion.sequence_lengths.size() ? motion.sequence_lengths[i] : 0}});
+    motions.push_back({{"label", motion.motion_label},
+                       {"trials", jt},
+                       {"frames", motion.NumFrames()},
+                       {"full_gpdm", gpdm_json(motion.full)},
+                       {"views",
+                        {{"count", motion.views.size()},
+                         {"mean_objective", view_obj / nv},
+                         {"mean_iterations", view_it / nv},
+                         {"mean_smoothness", view_smooth / nv},
+                         {"stopped_at_iteration_limit", stopped_at_limit}}}});
   }
-  const double nv = std::max<double>(1.0, set.views.size());
-  std::printf("view models          %zu, mean objective %.6g, mean %.1f iterations, mean smoothness %.4f\n",
-              set.views.size(), view_obj / nv, view_it / nv, view_smooth / nv);
   if (!partial.empty()) {
     const GpdmTrainingSummary& p = partial.gpdm.training();
     std::printf("extremity-angle GPDM D=%d, objective %.6g -> %.6g, %d iterations, %.2f s, smoothness %.4f (record %s)\n",
@@ -107,38 +169,20 @@ int RunTrain(const TrainArgs& a) {
   }
   std::printf("total time           %.1f s\n", seconds);
   if (!a.json.empty()) {
-    // docs/formats.md: Training summary.
-    const auto gpdm_json = [](const GpdmModel& m) {
-      const GpdmTrainingSummary& t = m.training();
-      return nlohmann::json{{"data_dim", m.DataDim()},
-                            {"initial_objective", t.initial_objective},
-                            {"objective", t.objective},
-                            {"iterations", t.iterations},
-                            {"evaluations", t.evaluations},
-                            {"stop", StopReasonName(t.reason)},
-                            {"time_s", t.time_s},
-                            {"smoothness", m.LatentSmoothness()}};
-    };
+    // docs/formats.md: Training summary. The top-level trials, frames,
+    // full_gpdm and views describe motion 0 (as in a one-motion file);
+    // "motions" has every motion.
     nlohmann::json doc;
     doc["format"] = "hgptrack-train";
-    doc["version"] = 1;
+    doc["version"] = 2;
     doc["hgptrack_version"] = BuildVersion();
-    nlohmann::json jt = nlohmann::json::array();
-    for (size_t i = 0; i < trials.size(); ++i)
-      jt.push_back({{"name", set.trial_names.size() > i ? set.trial_names[i] : trials[i].name},
-                    {"frames", i < set.sequence_lengths.size() ? set.sequence_lengths[i] : 0}});
-    doc["trials"] = jt;
+    doc["trials"] = motions[0]["trials"];
     doc["fps"] = set.fps;
     doc["frames"] = set.NumFrames();
     doc["grid"] = {{"step_deg", a.grid_step}, {"phi_min_deg", a.phi_min}, {"phi_max_deg", a.phi_max}};
-    doc["full_gpdm"] = gpdm_json(set.full);
-    int stopped_at_limit = 0;
-    for (const ViewModel& v : set.views) stopped_at_limit += v.gpdm.training().reason == StopReason::kMaxIterations;
-    doc["views"] = {{"count", set.views.size()},
-                    {"mean_objective", view_obj / nv},
-                    {"mean_iterations", view_it / nv},
-                    {"mean_smoothness", view_smooth / nv},
-                    {"stopped_at_iteration_limit", stopped_at_limit}};
+    doc["full_gpdm"] = motions[0]["full_gpdm"];
+    doc["views"] = motions[0]["views"];
+    doc["motions"] = motions;
     if (!partial.empty()) doc["partial_angles_gpdm"] = gpdm_json(partial.gpdm);
     doc["time_s"] = seconds;
     doc["model_set"] = {{"path", a.output}, {"bytes", std::filesystem::file_size(a.output)}};
@@ -156,8 +200,13 @@ void RegisterTrainCommand(CLI::App& app, CommandRunner* run) {
   CLI::App* cmd = app.add_subcommand(
       "train", "Learn a hierarchical model set (full-body GPDM, per-view partial GPDMs and GP lifts) from mocap");
   cmd->add_option("--asf", args->asf, "ASF skeleton of the AMC trials (omit for BVH input)")->check(CLI::ExistingFile);
-  cmd->add_option("--amc,--motion", args->motions, "AMC (with --asf) or BVH trials to learn from")
-      ->required()
+  cmd->add_option("--amc", args->amc, "AMC (with --asf) or BVH trials of one motion")->check(CLI::ExistingFile);
+  cmd->add_option("--label", args->label, "label of the --amc motion (e.g. walk)")->capture_default_str();
+  cmd->add_option("--motion", args->motions,
+                  "a labelled motion LABEL=TRIAL,TRIAL,... (repeat for several motions); a trial is a file or a "
+                  "name such as 35_01 looked for beside --asf as NAME.amc");
+  cmd->add_option("--manifest", args->manifest,
+                  "the motions and trials as JSON (docs/formats.md: Motion manifest)")
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->output, "model set file to write")->capture_default_str();
   cmd->add_option("--fps", args->fps, "training frame rate (CMU is 120 fps)")->capture_default_str();

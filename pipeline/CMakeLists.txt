@@ -19,6 +19,7 @@ target_sources(hgpt_pipeline PRIVATE
   sinks.cc
   track_output.cc
   trials.cc
+  motion_manifest.cc
   video_pipeline.cc
   video_writer.cc
 )

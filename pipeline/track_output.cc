@@ -111,6 +111,7 @@ nlohmann::json TrackJsonHeader(const HierarchicalModelSet& models, double fps, c
   doc["fps"] = fps;
   doc["tracker"] = tracker_name;
   doc["columns"] = models.layout.names;
+  doc["motions"] = models.MotionLabels();
   nlohmann::json joints = nlohmann::json::array();
   for (const Joint& j : models.skeleton.joints()) joints.push_back(j.name);
   doc["joints"] = joints;
@@ -126,6 +127,13 @@ nlohmann::json TrackJsonFrame(const HierarchicalModelSet& models, const TrackOut
   o["view"] = {{"theta_deg", e.view.theta_deg}, {"phi_deg", e.view.phi_deg}};
   o["scale_px_per_m"] = e.scale_px_per_m;
   o["ess"] = e.ess;
+  // The motion of the estimate and the posterior of each (docs/formats.md:
+  // Track output JSON Lines).
+  o["motion"] = models.MotionModels(e.motion).motion_label;
+  json posterior = json::object();
+  for (int m = 0; m < models.NumMotions(); ++m)
+    posterior[models.MotionModels(m).motion_label] = m < static_cast<int>(e.motion_posterior.size()) ? e.motion_posterior[m] : 0.0;
+  o["motion_posterior"] = posterior;
   o["resampled"] = e.resampled;
   o["started"] = e.started;
   if (!f.detection.empty()) o["detection"] = f.detection;
@@ -168,7 +176,8 @@ std::string TrackJsonDocument(const nlohmann::json& header, const std::vector<st
 std::string TrackCsvHeader(const HierarchicalModelSet& models, const TrackFileOptions& options) {
   std::string out;
   if (!options.hgptrack_version.empty()) out += "# hgptrack " + options.hgptrack_version + "\n";
-  out += "frame,time_ns,theta_deg,phi_deg,scale_px_per_m,ess,observed_points,step_ms";
+  out += "frame,time_ns,theta_deg,phi_deg,scale_px_per_m,ess,observed_points,step_ms,motion";
+  for (const std::string& label : models.MotionLabels()) out += ",p_" + label;
   for (const std::string& c : models.layout.names) out += "," + c;
   out += ",started,detection";
   for (const char* p : kExtremityNames) {
@@ -185,7 +194,10 @@ std::string TrackCsvRow(const HierarchicalModelSet& models, const TrackOutputFra
   out << std::setprecision(8);
   const PoseEstimate& e = f.estimate;
   out << e.frame_index << "," << e.time_ns << "," << e.view.theta_deg << "," << e.view.phi_deg << ","
-      << e.scale_px_per_m << "," << e.ess << "," << e.observed_points << "," << f.step_ms;
+      << e.scale_px_per_m << "," << e.ess << "," << e.observed_points << "," << f.step_ms << ","
+      << models.MotionModels(e.motion).motion_label;
+  for (int m = 0; m < models.NumMotions(); ++m)
+    out << "," << (m < static_cast<int>(e.motion_posterior.size()) ? e.motion_posterior[m] : 0.0);
   for (int c = 0; c < e.y_all.size(); ++c) out << "," << e.y_all(c);
   out << "," << (e.started ? 1 : 0) << "," << f.detection;
   const FrameObservation& o = f.observation;

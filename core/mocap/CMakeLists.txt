@@ -2,6 +2,7 @@
 target_sources(hgpt_core PRIVATE
   asf_amc.cc
   bvh.cc
+  concatenate.cc
   extremities.cc
   features.cc
   skeleton.cc

@@ -41,6 +41,67 @@ bool ModelSetOptions::Check(std::string* error) const {
   return true;
 }
 
+namespace {
+
+// Same joints, hierarchy, offsets and channels (a motion of another subject
+// or another ASF cannot share the set's reconstruction).
+bool SameSkeleton(const Skeleton& a, const Skeleton& b) {
+  if (a.NumJoints() != b.NumJoints() || a.NumChannels() != b.NumChannels()) return false;
+  for (int j = 0; j < a.NumJoints(); ++j) {
+    const Joint& x = a.joint(j);
+    const Joint& y = b.joint(j);
+    if (x.name != y.name || x.parent != y.parent || x.channels != y.channels ||
+        x.rotation_order != y.rotation_order || (x.offset_m - y.offset_m).norm() > 1e-9 ||
+        (x.tip_offset_m - y.tip_offset_m).norm() > 1e-9 || (x.pre_rotation - y.pre_rotation).norm() > 1e-9)
+      return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+const HierarchicalModelSet& HierarchicalModelSet::MotionModels(int m) const {
+  if (m == 0) return *this;
+  if (m < 0 || m > static_cast<int>(other_motions.size()))
+    throw std::out_of_range("MotionModels: motion " + std::to_string(m) + " of " + std::to_string(NumMotions()));
+  return other_motions[m - 1];
+}
+
+std::vector<std::string> HierarchicalModelSet::MotionLabels() const {
+  std::vector<std::string> labels{motion_label};
+  for (const HierarchicalModelSet& m : other_motions) labels.push_back(m.motion_label);
+  return labels;
+}
+
+int HierarchicalModelSet::FindMotion(const std::string& label) const {
+  for (int m = 0; m < NumMotions(); ++m)
+    if (MotionModels(m).motion_label == label) return m;
+  return -1;
+}
+
+void HierarchicalModelSet::AddMotion(HierarchicalModelSet motion, const std::string& source) {
+  if (motion.motion_label.empty()) throw InputError(source, "a motion needs a label");
+  if (FindMotion(motion.motion_label) >= 0)
+    throw InputError(source, "motion label '" + motion.motion_label + "' is used twice");
+  if (!motion.other_motions.empty()) throw InputError(source, "motion '" + motion.motion_label + "' holds motions itself");
+  if (!SameSkeleton(motion.skeleton, skeleton))
+    throw InputError(source, "motion '" + motion.motion_label + "' is on another skeleton than motion '" +
+                                 motion_label + "' (every motion of a set needs the same ASF or BVH skeleton)");
+  if (motion.layout.names != layout.names)
+    throw InputError(source, "motion '" + motion.motion_label + "' has other feature columns than motion '" +
+                                 motion_label + "'");
+  if (motion.fps != fps)
+    throw InputError(source, "motion '" + motion.motion_label + "' is at " + std::to_string(motion.fps) +
+                                 " fps, motion '" + motion_label + "' at " + std::to_string(fps));
+  const ViewGridOptions& g = motion.grid_options;
+  if (g.theta_step_deg != grid_options.theta_step_deg || g.theta_offset_deg != grid_options.theta_offset_deg ||
+      g.phi_step_deg != grid_options.phi_step_deg || g.phi_min_deg != grid_options.phi_min_deg ||
+      g.phi_max_deg != grid_options.phi_max_deg)
+    throw InputError(source, "motion '" + motion.motion_label + "' has another view grid than motion '" +
+                                 motion_label + "'");
+  other_motions.push_back(std::move(motion));
+}
+
 int HierarchicalModelSet::NumTrainedViews() const {
   int n = 0;
   for (const ViewModel& v : views) n += v.gpdm.empty() ? 0 : 1;
@@ -200,6 +261,54 @@ HierarchicalModelSet TrainModelSet(const std::vector<TrainingTrial>& trials, con
     });
     if (failure) std::rethrow_exception(failure);
     if (checkpoint) checkpoint(set);
+  }
+  return set;
+}
+
+HierarchicalModelSet TrainMotionSet(const std::vector<MotionGroup>& groups, const ModelSetOptions& options,
+                                    const ProgressCallback& progress, const ModelSetCheckpoint& checkpoint,
+                                    const HierarchicalModelSet* resume) {
+  if (groups.empty()) throw std::invalid_argument("TrainMotionSet: no motions");
+  for (size_t g = 0; g < groups.size(); ++g) {
+    const std::string where = "motion '" + groups[g].label + "'";
+    if (groups[g].label.empty()) throw InputError("motion " + std::to_string(g + 1), "has an empty label");
+    if (groups[g].trials.empty()) throw InputError(where, "has no trials");
+    for (size_t h = 0; h < g; ++h)
+      if (groups[h].label == groups[g].label) throw InputError(where, "is given twice");
+  }
+  HierarchicalModelSet set;
+  for (size_t g = 0; g < groups.size(); ++g) {
+    const HierarchicalModelSet* previous = nullptr;
+    if (resume != nullptr) {
+      const int m = resume->FindMotion(groups[g].label);
+      if (m >= 0) previous = &resume->MotionModels(m);
+    }
+    // Progress names the motion when there are several.
+    ProgressCallback named = progress;
+    if (progress && groups.size() > 1) {
+      named = [&progress, &groups, g](ProgressEvent e) {
+        e.stage = groups[g].label + ": " + e.stage;
+        progress(e);
+      };
+    }
+    // The set so far plus the motion in training, for checkpoints.
+    const auto with = [&](const HierarchicalModelSet& motion) {
+      if (g == 0) return motion;
+      HierarchicalModelSet partial = set;
+      partial.other_motions.push_back(motion);
+      return partial;
+    };
+    ModelSetCheckpoint save;
+    if (checkpoint) save = [&](const HierarchicalModelSet& partial) { checkpoint(with(partial)); };
+    // A complete earlier motion trains nothing more; a partial one resumes.
+    HierarchicalModelSet motion = TrainModelSet(groups[g].trials, options, named, save, previous);
+    motion.motion_label = groups[g].label;
+    motion.other_motions.clear();
+    if (g == 0) {
+      set = std::move(motion);
+    } else {
+      set.AddMotion(std::move(motion), "motion '" + groups[g].label + "'");
+    }
   }
   return set;
 }

@@ -82,6 +82,26 @@ class HierarchicalModelSet {
   ViewGridOptions grid_options;
   std::vector<ViewModel> views;      // one per grid view (may be empty)
 
+  // Several motions in one set (docs/method.md: Several motions): this
+  // object is motion 0, labelled motion_label; other_motions hold the
+  // others, each a complete set of its own trials on the same skeleton,
+  // feature layout, frame rate and view grid (their own other_motions are
+  // empty). A set trained on one motion has no other_motions.
+  std::string motion_label = kDefaultMotionLabel;
+  std::vector<HierarchicalModelSet> other_motions;
+  static constexpr const char* kDefaultMotionLabel = "default";
+  int NumMotions() const { return 1 + static_cast<int>(other_motions.size()); }
+  // Motion m: *this for m = 0, else other_motions[m - 1]. Throws
+  // std::out_of_range for another m.
+  const HierarchicalModelSet& MotionModels(int m) const;
+  std::vector<std::string> MotionLabels() const;
+  // Index of the motion labelled `label`, or -1.
+  int FindMotion(const std::string& label) const;
+  // Adds `motion` (a single-motion set) as the next motion. Throws
+  // InputError (naming `source`) when its label is empty or taken, or its
+  // skeleton, layout, frame rate or grid differ from motion 0's.
+  void AddMotion(HierarchicalModelSet motion, const std::string& source);
+
   ViewGrid grid() const { return ViewGrid(grid_options); }
   // Views whose models are learned (a checkpoint may hold fewer than the grid).
   int NumTrainedViews() const;
@@ -118,6 +138,22 @@ using ModelSetCheckpoint = std::function<void(const HierarchicalModelSet& partia
 HierarchicalModelSet TrainModelSet(const std::vector<TrainingTrial>& trials, const ModelSetOptions& options,
                                    const ProgressCallback& progress = {}, const ModelSetCheckpoint& checkpoint = {},
                                    const HierarchicalModelSet* resume = nullptr);
+
+// The trials of one motion of a set, e.g. {"jog", {35_17, 35_18, ...}}.
+struct MotionGroup {
+  std::string label;
+  std::vector<TrainingTrial> trials;
+};
+
+// TrainModelSet for every group, in order, as one set of several motions
+// (motion 0 = groups[0]). Labels must be distinct and not empty, every group
+// must have trials and all trials one skeleton (InputError otherwise).
+// `checkpoint` gets the finished motions plus the one in training; `resume`
+// (an earlier run's file) keeps every motion of the same label that is
+// complete and resumes a partial one (InputError when its trials differ).
+HierarchicalModelSet TrainMotionSet(const std::vector<MotionGroup>& groups, const ModelSetOptions& options,
+                                    const ProgressCallback& progress = {}, const ModelSetCheckpoint& checkpoint = {},
+                                    const HierarchicalModelSet* resume = nullptr);
 
 // The extremity-angle partial GPDM of paper 4.1 (issue 3): a GPDM on the
 // joint angles of the extremity bones (ExtremityAngleColumns) of the set's

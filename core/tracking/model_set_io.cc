@@ -1,6 +1,8 @@
 #include "core/tracking/model_set_io.h"
 
 #include <cstdio>
+#include <functional>
+#include <optional>
 #include <sstream>
 
 #include "core/common/error.h"
@@ -25,16 +27,20 @@ std::vector<std::string> Split(const std::string& s) {
   return out;
 }
 
-std::string ViewPrefix(int k) { return "view/" + std::to_string(k) + "/"; }
+// Records of motion 0 keep the names of a version-1 file; motion m > 0 has
+// them under "motion/m/" (docs/formats.md: Model set file).
+std::string MotionPrefix(int m) { return m == 0 ? "" : "motion/" + std::to_string(m) + "/"; }
 
 // The archive header's model_set_version must be one this build reads
 // (docs/formats.md: Model set file).
 void CheckModelSetVersion(const ModelArchive& archive, const std::string& source) {
   for (const auto& [key, value] : archive.settings()) {
     if (key != "model_set_version") continue;
-    if (value == std::to_string(kModelSetVersion)) return;
-    throw InputError(source, "model set version '" + value.substr(0, 40) + "' in the archive header; this build reads version " +
-                                 std::to_string(kModelSetVersion) + " (a model set from another version of hgptrack?)");
+    for (int v = kOldestModelSetVersion; v <= kModelSetVersion; ++v)
+      if (value == std::to_string(v)) return;
+    throw InputError(source, "model set version '" + value.substr(0, 40) + "' in the archive header; this build reads versions " +
+                                 std::to_string(kOldestModelSetVersion) + " to " + std::to_string(kModelSetVersion) +
+                                 " (a model set from a newer hgptrack?)");
   }
   throw InputError(source, "the archive header has no model_set_version (not a model set written by hgptrack train)");
 }
@@ -115,16 +121,16 @@ Skeleton SkeletonFromRecord(const ModelRecord& r, const std::string& source) {
   return Skeleton(std::move(joints), in.Setting("name"));
 }
 
-ModelArchive ModelSetToArchive(const HierarchicalModelSet& set) {
-  ModelArchive archive;
-  archive.settings().push_back({"content", "hgptrack model set"});
-  archive.settings().push_back({"model_set_version", std::to_string(kModelSetVersion)});
-  // The build that writes the file (docs/formats.md: Model set file).
-  archive.settings().push_back({"hgptrack_version", BuildVersion()});
+namespace {
 
+// The records of one motion (its "set" record, full model and view models)
+// under `prefix`.
+void AddMotionRecords(const HierarchicalModelSet& set, const std::string& prefix, ModelArchive* archive) {
+  const auto view_prefix = [&](size_t k) { return prefix + "view/" + std::to_string(k) + "/"; };
   ModelRecord s;
-  s.name = "set";
+  s.name = prefix + "set";
   s.type = "model_set";
+  s.SetSetting("motion", set.motion_label);
   s.SetSetting("fps", FormatSettingDouble(set.fps));
   s.SetSetting("trials", Join(set.trial_names));
   s.SetSetting("columns", Join(set.layout.names));
@@ -149,27 +155,30 @@ ModelArchive ModelSetToArchive(const HierarchicalModelSet& set) {
   MatX steps(set.views.size(), 1);
   for (size_t k = 0; k < set.views.size(); ++k) steps(k, 0) = set.views[k].mean_step;
   s.AddMatrix("view_mean_step", steps);
-  archive.Add(std::move(s));
-  archive.Add(SkeletonToRecord(set.skeleton, "skeleton"));
-  archive.Add(GpdmToRecord(set.full, "full/gpdm"));
+  archive->Add(std::move(s));
+  archive->Add(GpdmToRecord(set.full, prefix + "full/gpdm"));
   for (size_t k = 0; k < set.views.size(); ++k) {
     if (set.views[k].gpdm.empty()) continue;  // not trained yet (a checkpoint)
-    archive.Add(GpdmToRecord(set.views[k].gpdm, ViewPrefix(static_cast<int>(k)) + "gpdm"));
-    archive.Add(GpRegressionToRecord(set.views[k].lift, ViewPrefix(static_cast<int>(k)) + "lift"));
+    archive->Add(GpdmToRecord(set.views[k].gpdm, view_prefix(k) + "gpdm"));
+    archive->Add(GpRegressionToRecord(set.views[k].lift, view_prefix(k) + "lift"));
   }
-  return archive;
 }
 
-HierarchicalModelSet ModelSetFromArchive(const ModelArchive& archive, const std::string& source) {
-  const ModelRecord* s = archive.Find("set");
+// One motion from its records under `prefix` (the skeleton is shared).
+// `skeleton` reads the shared skeleton record when first needed, so that a
+// damaged "set" record is reported before a missing skeleton.
+HierarchicalModelSet ReadMotion(const ModelArchive& archive, const std::string& prefix,
+                                const std::function<const Skeleton&()>& skeleton, const std::string& source) {
+  const auto view_prefix = [&](int k) { return prefix + "view/" + std::to_string(k) + "/"; };
+  const ModelRecord* s = archive.Find(prefix + "set");
   if (s == nullptr || s->type != "model_set")
-    throw InputError(source, "not a model set file (no 'set' record; is it a single GPDM or regression file?)");
-  CheckModelSetVersion(archive, source);
+    throw InputError(source, "model set lacks the '" + prefix + "set' record");
   const RecordReader in(*s, source);
   HierarchicalModelSet set;
-  for (const auto& [key, value] : archive.settings()) {
-    if (key == "hgptrack_version") set.hgptrack_version = value;
-  }
+  // Version 1 files have no label.
+  for (const auto& [key, value] : s->settings)
+    if (key == "motion") set.motion_label = value;
+  if (set.motion_label.empty()) throw InputError(source, "record '" + s->name + "' has an empty motion label");
   set.fps = in.SettingDouble("fps");
   set.trial_names = Split(in.Setting("trials"));
   set.layout.names = Split(in.Setting("columns"));
@@ -208,19 +217,17 @@ HierarchicalModelSet ModelSetFromArchive(const ModelArchive& archive, const std:
     m.position_m = Vec3(root(i, 5), root(i, 6), root(i, 7));
     set.root.push_back(m);
   }
-  const ModelRecord* sk = archive.Find("skeleton");
-  if (sk == nullptr) throw InputError(source, "model set lacks the 'skeleton' record");
-  set.skeleton = SkeletonFromRecord(*sk, source);
+  set.skeleton = skeleton();
   for (int c : set.layout.channel_of_column) {
     if (c < 0 || c >= set.skeleton.NumChannels())
-      throw InputError(source, "record 'set' maps a column to channel " + std::to_string(c) + " of a skeleton with " +
+      throw InputError(source, "record '" + s->name + "' maps a column to channel " + std::to_string(c) + " of a skeleton with " +
                                    std::to_string(set.skeleton.NumChannels()));
   }
-  const ModelRecord* full = archive.Find("full/gpdm");
-  if (full == nullptr) throw InputError(source, "model set lacks the 'full/gpdm' record");
+  const ModelRecord* full = archive.Find(prefix + "full/gpdm");
+  if (full == nullptr) throw InputError(source, "model set lacks the '" + prefix + "full/gpdm' record");
   set.full = GpdmFromRecord(*full, source);
   if (set.full.NumFrames() != total || set.full.DataDim() != d)
-    throw InputError(source, "record 'full/gpdm' does not match the training data (" +
+    throw InputError(source, "record '" + prefix + "full/gpdm' does not match the training data (" +
                                  std::to_string(set.full.NumFrames()) + " x " + std::to_string(set.full.DataDim()) +
                                  " vs " + std::to_string(total) + " x " + std::to_string(d) + ")");
   const MatX steps = in.Matrix("view_mean_step", num_views, 1);
@@ -229,8 +236,8 @@ HierarchicalModelSet ModelSetFromArchive(const ModelArchive& archive, const std:
                                  std::to_string(ViewGrid(set.grid_options).Size()));
   set.views.resize(num_views);
   for (int k = 0; k < num_views; ++k) {
-    const ModelRecord* g = archive.Find(ViewPrefix(k) + "gpdm");
-    const ModelRecord* l = archive.Find(ViewPrefix(k) + "lift");
+    const ModelRecord* g = archive.Find(view_prefix(k) + "gpdm");
+    const ModelRecord* l = archive.Find(view_prefix(k) + "lift");
     if (g == nullptr && l == nullptr) continue;  // a checkpoint: view k not trained yet
     if (g == nullptr || l == nullptr) throw InputError(source, "model set lacks a record of view " + std::to_string(k));
     set.views[k].gpdm = GpdmFromRecord(*g, source);
@@ -240,6 +247,63 @@ HierarchicalModelSet ModelSetFromArchive(const ModelArchive& archive, const std:
         set.views[k].lift.NumTrain() != total || set.views[k].lift.InputDim() != 3 || set.views[k].lift.OutputDim() != 3)
       throw InputError(source, "the models of view " + std::to_string(k) + " do not match the training data");
   }
+  return set;
+}
+
+}  // namespace
+
+ModelArchive ModelSetToArchive(const HierarchicalModelSet& set) {
+  ModelArchive archive;
+  archive.settings().push_back({"content", "hgptrack model set"});
+  archive.settings().push_back({"model_set_version", std::to_string(kModelSetVersion)});
+  // The build that writes the file (docs/formats.md: Model set file).
+  archive.settings().push_back({"hgptrack_version", BuildVersion()});
+  archive.settings().push_back({"num_motions", std::to_string(set.NumMotions())});
+  archive.Add(SkeletonToRecord(set.skeleton, "skeleton"));
+  for (int m = 0; m < set.NumMotions(); ++m) AddMotionRecords(set.MotionModels(m), MotionPrefix(m), &archive);
+  return archive;
+}
+
+HierarchicalModelSet ModelSetFromArchive(const ModelArchive& archive, const std::string& source) {
+  const ModelRecord* s = archive.Find("set");
+  if (s == nullptr || s->type != "model_set")
+    throw InputError(source, "not a model set file (no 'set' record; is it a single GPDM or regression file?)");
+  CheckModelSetVersion(archive, source);
+  std::string version, hgptrack_version;
+  int num_motions = 1;  // version 1: one motion
+  bool has_num_motions = false;
+  for (const auto& [key, value] : archive.settings()) {
+    if (key == "hgptrack_version") hgptrack_version = value;
+    if (key == "model_set_version") version = value;
+    if (key == "num_motions") {
+      has_num_motions = true;
+      size_t used = 0;
+      try {
+        num_motions = std::stoi(value, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != value.size() || num_motions < 1 || num_motions > kMaxMotions)
+        throw InputError(source, "the archive header's num_motions '" + value.substr(0, 40) + "' is not in [1, " +
+                                     std::to_string(kMaxMotions) + "]");
+    }
+  }
+  if (version != "1" && !has_num_motions)
+    throw InputError(source, "the archive header has no num_motions (a version-" + version.substr(0, 40) +
+                                 " model set needs it)");
+  std::optional<Skeleton> shared;
+  const auto skeleton = [&]() -> const Skeleton& {
+    if (!shared) {
+      const ModelRecord* sk = archive.Find("skeleton");
+      if (sk == nullptr) throw InputError(source, "model set lacks the 'skeleton' record");
+      shared = SkeletonFromRecord(*sk, source);
+    }
+    return *shared;
+  };
+  HierarchicalModelSet set = ReadMotion(archive, MotionPrefix(0), skeleton, source);
+  for (int m = 1; m < num_motions; ++m) set.AddMotion(ReadMotion(archive, MotionPrefix(m), skeleton, source), source);
+  set.hgptrack_version = hgptrack_version;
+  for (HierarchicalModelSet& other : set.other_motions) other.hgptrack_version = hgptrack_version;
   return set;
 }
 

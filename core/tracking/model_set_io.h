@@ -10,7 +10,13 @@
 
 namespace hgpt {
 
-inline constexpr int kModelSetVersion = 1;
+// Version 2 holds several motions (header num_motions, records of motion
+// m > 0 under "motion/m/"); version 1 files still load, as one motion
+// labelled HierarchicalModelSet::kDefaultMotionLabel.
+inline constexpr int kModelSetVersion = 2;
+inline constexpr int kOldestModelSetVersion = 1;
+// Most motions a set file may hold (docs/formats.md: Size limits).
+inline constexpr int kMaxMotions = 64;
 
 // The archive of a model set.
 ModelArchive ModelSetToArchive(const HierarchicalModelSet& set);

@@ -4,6 +4,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -41,6 +42,8 @@ bool TrackerOptions::Check(std::string* error) const {
   if (!(default_scale_px_per_m > 0.0))
     return fail("default_scale_px_per_m must be > 0 (got " + std::to_string(default_scale_px_per_m) + ")");
   if (max_threads < 0) return fail("max_threads must be >= 0 (got " + std::to_string(max_threads) + ")");
+  if (!(motion_switch_probability >= 0.0 && motion_switch_probability <= 1.0))
+    return fail("motion_switch_probability must be in [0, 1] (got " + std::to_string(motion_switch_probability) + ")");
   std::string sub;
   if (!likelihood.Check(&sub)) return fail("likelihood." + sub);
   return true;
@@ -51,6 +54,12 @@ SkeletonPose ReconstructPose(const HierarchicalModelSet& models, const VecX& y_a
 }
 
 namespace {
+
+std::string JoinLabels(const std::vector<std::string>& labels) {
+  std::string s;
+  for (size_t i = 0; i < labels.size(); ++i) s += (i ? ", " : "") + labels[i];
+  return s;
+}
 
 Extremities3D RelativeExtremities(const SkeletonPose& pose, const ExtremityJoints& joints) {
   const Eigen::Matrix<double, 3, kNumTrackedPoints> p = ExtremityPositions(pose, joints);
@@ -102,12 +111,22 @@ class ParticleTracker : public Tracker {
         joints_(FindExtremityJoints(models.skeleton)),
         arena_(options.max_threads > 0 ? options.max_threads : tbb::task_arena::automatic) {
     ThrowIfInvalid(options_);
-    if (models_.full.empty()) throw std::invalid_argument("tracker: the model set has no full-body model");
-    if (kind_ == TrackerKind::kHierarchical && !models_.Complete())
-      throw std::invalid_argument("tracker: the model set has " + std::to_string(models_.NumTrainedViews()) +
-                                  " trained view models for a grid of " + std::to_string(grid_.Size()) +
-                                  " views (an interrupted training? resume it with `hgptrack train --resume`)");
-    starts_ = models_.SequenceStarts();
+    for (int m = 0; m < models.NumMotions(); ++m) {
+      const HierarchicalModelSet& motion = models.MotionModels(m);
+      if (!options_.fixed_motion.empty() && motion.motion_label != options_.fixed_motion) continue;
+      const std::string label = "tracker: motion '" + motion.motion_label + "' of the model set";
+      if (motion.full.empty()) throw std::invalid_argument(label + " has no full-body model");
+      if (kind_ == TrackerKind::kHierarchical && !motion.Complete())
+        throw std::invalid_argument(label + " has " + std::to_string(motion.NumTrainedViews()) +
+                                    " trained view models for a grid of " + std::to_string(grid_.Size()) +
+                                    " views (an interrupted training? resume it with `hgptrack train --resume`)");
+      motions_.push_back(&motion);
+      motion_index_.push_back(m);
+      starts_.push_back(motion.SequenceStarts());
+    }
+    if (motions_.empty())
+      throw std::invalid_argument("tracker: the model set has no motion '" + options_.fixed_motion + "' (it has " +
+                                  JoinLabels(models.MotionLabels()) + ")");
     const int n = options_.num_particles;
     view_.resize(n);
     view_index_.resize(n);
@@ -116,6 +135,9 @@ class ParticleTracker : public Tracker {
     x_.assign(n, LatentPoint::Zero());
     x_all_.assign(n, LatentPoint::Zero());
     log_scale_.assign(n, std::log(options_.default_scale_px_per_m));
+    // The particles split evenly over the motions at the start.
+    motion_.resize(n);
+    for (int i = 0; i < n; ++i) motion_[i] = i % NumMotions();
     for (int i = 0; i < n; ++i) view_[i] = options_.initial_view;
     log_w_.resize(n);
     w_.assign(n, 1.0 / n);
@@ -138,6 +160,7 @@ class ParticleTracker : public Tracker {
     s.x_all = x_all_;
     s.weight = w_;
     for (double ls : log_scale_) s.scale_px_per_m.push_back(std::exp(ls));
+    for (int m : motion_) s.motion.push_back(motion_index_[m]);
     return s;
   }
 
@@ -156,7 +179,7 @@ class ParticleTracker : public Tracker {
     // (paper 5.2): shared by every particle.
     RootMotion step_motion;
     const bool move_view = initialized_ && !options_.fixed_view && options_.view_dynamics && have_previous_;
-    if (move_view) step_motion = models_.NextStep(previous_nearest_);
+    if (move_view) step_motion = motions_[previous_motion_]->NextStep(previous_nearest_);
 
     arena_.execute([&] {
       ParallelFor(0, n, [&](int i) {
@@ -181,21 +204,30 @@ class ParticleTracker : public Tracker {
     // Eq. 16 in the view-independent full-body latent space: each particle
     // is lifted by its own view's r_V (eq. 24), never averaged across views.
     arena_.execute([&] { ParallelFor(0, n, [&](int i) { x_all_[i] = LiftToFull(i); }); });
+    // The motion posterior; the pose is the mean over the particles of the
+    // most probable motion (latent spaces of different motions do not mix).
+    std::vector<double> posterior(NumMotions(), 0.0);
+    for (int i = 0; i < n; ++i) posterior[motion_[i]] += w_[i];
+    const int best = static_cast<int>(std::max_element(posterior.begin(), posterior.end()) - posterior.begin());
     LatentPoint mean_x = LatentPoint::Zero();
     Vec3 mean_dir = Vec3::Zero();
     double mean_log_s = 0.0;
     for (int i = 0; i < n; ++i) {
-      mean_x += w_[i] * x_all_[i];
+      if (motion_[i] == best) mean_x += w_[i] * x_all_[i];
       mean_dir += w_[i] * ViewDirection(view_[i]);
       mean_log_s += w_[i] * log_scale_[i];
     }
-    est.x_all = mean_x;
-    est.y_all.resize(models_.full.DataDim());
-    models_.full.MeanObservation(mean_x, est.y_all);
+    const HierarchicalModelSet& motion = *motions_[best];
+    est.x_all = mean_x / posterior[best];
+    est.y_all.resize(motion.full.DataDim());
+    motion.full.MeanObservation(est.x_all, est.y_all);
     est.view = ViewFromDirection(mean_dir);
     est.scale_px_per_m = std::exp(mean_log_s);
-    est.nearest_training_frame = models_.NearestTrainingFrameY(est.y_all);
+    est.nearest_training_frame = motion.NearestTrainingFrameY(est.y_all);
+    est.motion = motion_index_[best];
+    est.motion_posterior = MotionPosteriorOfSet(posterior);
     previous_nearest_ = est.nearest_training_frame;
+    previous_motion_ = best;
     have_previous_ = true;
 
     if (est.ess < options_.resample_threshold * n) {
@@ -214,20 +246,35 @@ class ParticleTracker : public Tracker {
     PoseEstimate est;
     est.frame_index = obs.frame_index;
     est.time_ns = obs.time_ns;
-    est.x_all = models_.full.TrainingLatent(0);
-    est.y_all.resize(models_.full.DataDim());
-    models_.full.MeanObservation(est.x_all, est.y_all);
+    const HierarchicalModelSet& motion = *motions_.front();
+    est.x_all = motion.full.TrainingLatent(0);
+    est.y_all.resize(motion.full.DataDim());
+    motion.full.MeanObservation(est.x_all, est.y_all);
+    est.motion = motion_index_.front();
+    est.motion_posterior = MotionPosteriorOfSet(std::vector<double>(NumMotions(), 1.0 / NumMotions()));
     est.view = options_.initial_view;
     est.scale_px_per_m = options_.default_scale_px_per_m;
     est.ess = options_.num_particles;
     return est;
   }
 
-  const GpdmModel& TrackedModel(int view_index) const {
-    return kind_ == TrackerKind::kHierarchical ? models_.views[view_index].gpdm : models_.full;
+  int NumMotions() const { return static_cast<int>(motions_.size()); }
+
+  // The posterior over the tracker's motions as one over all the set's
+  // motions (a motion left out by fixed_motion has 0).
+  std::vector<double> MotionPosteriorOfSet(const std::vector<double>& posterior) const {
+    std::vector<double> out(models_.NumMotions(), 0.0);
+    for (int m = 0; m < NumMotions(); ++m) out[motion_index_[m]] = posterior[m];
+    return out;
   }
-  double MeanStep(int view_index) const {
-    return kind_ == TrackerKind::kHierarchical ? models_.views[view_index].mean_step : models_.full_mean_step;
+
+  // The model the particle state x lives in: the view model of motion m
+  // (hierarchical) or its full-body model (baseline).
+  const GpdmModel& TrackedModel(int m, int view_index) const {
+    return kind_ == TrackerKind::kHierarchical ? motions_[m]->views[view_index].gpdm : motions_[m]->full;
+  }
+  double MeanStep(int m, int view_index) const {
+    return kind_ == TrackerKind::kHierarchical ? motions_[m]->views[view_index].mean_step : motions_[m]->full_mean_step;
   }
 
   // Predicted extremities relative to the pelvis at S = 1 (metres).
@@ -235,13 +282,13 @@ class ParticleTracker : public Tracker {
     Extremities2D out;
     if (kind_ == TrackerKind::kHierarchical) {
       Eigen::Matrix<double, 2 * kNumExtremities, 1> y;
-      models_.views[view_index_[i]].gpdm.MeanObservation(x_[i], y);
+      motions_[motion_[i]]->views[view_index_[i]].gpdm.MeanObservation(x_[i], y);
       for (int j = 0; j < kNumExtremities; ++j) out.col(j) = y.segment<2>(2 * j);
       return out;
     }
     // Baseline: reconstruct the full body, then project its extremities.
-    VecX y(models_.full.DataDim());
-    models_.full.MeanObservation(x_[i], y);
+    VecX y(motions_[motion_[i]]->full.DataDim());
+    motions_[motion_[i]]->full.MeanObservation(x_[i], y);
     const Extremities3D rel = RelativeExtremities(ReconstructPose(models_, y), joints_);
     return ProjectionRows(view_[i]) * rel;
   }
@@ -256,9 +303,9 @@ class ParticleTracker : public Tracker {
                                options_.initial_view.phi_deg + s * rng.Normal());
     }
     view_index_[i] = kind_ == TrackerKind::kHierarchical ? grid_.Nearest(view_[i]) : 0;
-    const GpdmModel& model = TrackedModel(view_index_[i]);
+    const GpdmModel& model = TrackedModel(motion_[i], view_index_[i]);
     const int frame = std::min(model.NumFrames() - 1, static_cast<int>(rng.Uniform() * model.NumFrames()));
-    const double sx = options_.initial_latent_noise * MeanStep(view_index_[i]);
+    const double sx = options_.initial_latent_noise * MeanStep(motion_[i], view_index_[i]);
     x_[i] = model.TrainingLatent(frame) + sx * LatentPoint(rng.Normal(), rng.Normal(), rng.Normal());
     // S from the observed body extent against this particle's shape.
     Extremities2D observed_rel;
@@ -290,14 +337,16 @@ class ParticleTracker : public Tracker {
         if (new_index != view_index_[i]) {
           // A different view model: carry the latent point through the
           // shared training frames (docs/method.md 4).
-          x_[i] = MapLatentBetweenModels(x_[i], models_.views[view_index_[i]].gpdm.latent(),
-                                         models_.views[new_index].gpdm.latent(), starts_);
+          const HierarchicalModelSet& motion = *motions_[motion_[i]];
+          x_[i] = MapLatentBetweenModels(x_[i], motion.views[view_index_[i]].gpdm.latent(),
+                                         motion.views[new_index].gpdm.latent(), starts_[motion_[i]]);
           view_index_[i] = new_index;
         }
       }
     }
-    const GpdmModel& model = TrackedModel(view_index_[i]);
-    const double sx = options_.latent_noise * MeanStep(view_index_[i]);
+    if (NumMotions() > 1) SwitchMotion(i);
+    const GpdmModel& model = TrackedModel(motion_[i], view_index_[i]);
+    const double sx = options_.latent_noise * MeanStep(motion_[i], view_index_[i]);
     // Eq. 19 plus transition noise (eq. 17).
     x_[i] = model.MeanDynamics(x_[i]) + sx * LatentPoint(rx.Normal(), rx.Normal(), rx.Normal());
   }
@@ -310,7 +359,27 @@ class ParticleTracker : public Tracker {
   }
 
   LatentPoint LiftToFull(int i) const {
-    return kind_ == TrackerKind::kHierarchical ? models_.views[view_index_[i]].lift.PredictMean(x_[i]) : x_[i];
+    return kind_ == TrackerKind::kHierarchical ? motions_[motion_[i]]->views[view_index_[i]].lift.PredictMean(x_[i])
+                                               : x_[i];
+  }
+
+  // With probability motion_switch_probability the particle takes another
+  // motion (uniformly among the others): its full-body pose (from the last
+  // lift, x_all) picks the other motion's nearest training frame by y_all,
+  // and the particle continues from that frame's latent point in the same
+  // view (docs/method.md: Several motions).
+  void SwitchMotion(int i) {
+    CounterRng rng(options_.seed, step_, i, RandomStream::kMotion);
+    if (!(rng.Uniform() < options_.motion_switch_probability)) return;
+    const int from = motion_[i];
+    int to = static_cast<int>(rng.Uniform() * (NumMotions() - 1));
+    to = std::min(to, NumMotions() - 2);
+    if (to >= from) ++to;
+    VecX y(motions_[from]->full.DataDim());
+    motions_[from]->full.MeanObservation(x_all_[i], y);
+    const int frame = motions_[to]->NearestTrainingFrameY(y);
+    motion_[i] = to;
+    x_[i] = TrackedModel(to, view_index_[i]).TrainingLatent(frame);
   }
 
   void Gather() {
@@ -319,8 +388,10 @@ class ParticleTracker : public Tracker {
     std::vector<int> vi(n);
     std::vector<LatentPoint> x(n), xa(n);
     std::vector<double> ls(n);
+    std::vector<int> mo(n);
     for (int k = 0; k < n; ++k) {
       const int s = indices_[k];
+      mo[k] = motion_[s];
       v[k] = view_[s];
       vi[k] = view_index_[s];
       x[k] = x_[s];
@@ -332,6 +403,7 @@ class ParticleTracker : public Tracker {
     x_.swap(x);
     x_all_.swap(xa);
     log_scale_.swap(ls);
+    motion_.swap(mo);
   }
 
   TrackerKind kind_;
@@ -339,19 +411,25 @@ class ParticleTracker : public Tracker {
   TrackerOptions options_;
   ViewGrid grid_;
   ExtremityJoints joints_;
-  std::vector<int> starts_;
+  // The motions the particles may take (all, or options.fixed_motion), their
+  // index in the set and their sequence starts.
+  std::vector<const HierarchicalModelSet*> motions_;
+  std::vector<int> motion_index_;
+  std::vector<std::vector<int>> starts_;
   tbb::task_arena arena_;
 
   uint64_t step_ = 0;
   bool initialized_ = false;
   bool have_previous_ = false;
   int previous_nearest_ = 0;
+  int previous_motion_ = 0;
 
   std::vector<ViewAngles> view_;
   std::vector<int> view_index_;
   std::vector<LatentPoint> x_;
   std::vector<LatentPoint> x_all_;
   std::vector<double> log_scale_;
+  std::vector<int> motion_;  // index into motions_
   std::vector<double> log_w_;
   std::vector<double> w_;
   std::vector<int> indices_;

@@ -71,6 +71,14 @@ struct TrackerOptions {
   double default_scale_px_per_m = 200.0;
   // Threads of the particle loop (0: all cores). Results do not depend on it.
   int max_threads = 0;
+  // Several motions (docs/method.md: Several motions): each particle carries
+  // a motion label; at every frame it moves to another motion of the set
+  // with this probability, at the other motion's training frame nearest to
+  // its pose. In [0, 1]; ignored for a single-motion set.
+  double motion_switch_probability = 0.03;
+  // Label of the only motion the particles may take (e.g. "walk"); empty:
+  // every motion of the set, the particles split evenly at the start.
+  std::string fixed_motion;
   bool Check(std::string* error) const;
 };
 
@@ -87,6 +95,11 @@ struct PoseEstimate {
   double log_evidence = 0.0;    // log mean likelihood of the particles
   int observed_points = 0;      // extremities seen in this frame
   int nearest_training_frame = 0;  // by y_all (drives the next view change)
+  // The motion of the estimate (index into the model set's motions, see
+  // HierarchicalModelSet::MotionModels): the one with the largest posterior.
+  int motion = 0;
+  // Posterior of each motion: the summed weights of its particles (sums to 1).
+  std::vector<double> motion_posterior;
   // False until the first frame with min_points_to_start points seen: the
   // filter waits (no particle moves, no random draw is used), the view is
   // the initial view and the pose is the first training frame's.
@@ -101,6 +114,7 @@ struct ParticleSnapshot {
   std::vector<LatentPoint> x_all;  // lifted to the full-body latent
   std::vector<double> weight;      // normalised weights of the last frame
   std::vector<double> scale_px_per_m;
+  std::vector<int> motion;         // motion index of each particle
 };
 
 class Tracker {
@@ -117,9 +131,10 @@ class Tracker {
   virtual ParticleSnapshot Snapshot() const = 0;
 };
 
-// Builds a tracker on a model set (which must outlive it). Throws
-// OptionsError for bad options and std::invalid_argument when the model set
-// lacks what the tracker needs (no view models for the hierarchical one).
+// Builds a tracker on a model set (which must outlive it), over all its
+// motions. Throws OptionsError for bad options and std::invalid_argument when
+// the model set lacks what the tracker needs (no view models for the
+// hierarchical one, or no motion labelled options.fixed_motion).
 std::unique_ptr<Tracker> MakeTracker(TrackerKind kind, const HierarchicalModelSet& models,
                                      const TrackerOptions& options);
 

@@ -8,6 +8,7 @@ target_sources(core_test PRIVATE
   geometry/view_sphere_test.cc
   mocap/asf_amc_test.cc
   mocap/bvh_test.cc
+  mocap/concatenate_test.cc
   mocap/features_test.cc
   mocap/skeleton_test.cc
   gp/kernels_test.cc
@@ -20,6 +21,7 @@ target_sources(core_test PRIVATE
   tracking/counter_rng_test.cc
   tracking/latent_map_test.cc
   tracking/likelihood_test.cc
+  tracking/motion_switch_test.cc
   tracking/partial_angles_test.cc
   tracking/resampling_test.cc
   tracking/tracker_test.cc

@@ -217,8 +217,11 @@ ModelArchive SetArchive(const ModelRecord& set, const std::string& version) {
 }
 
 TEST(InputLimits, AModelSetOfAnotherVersionOrWithDamagedCountsIsRefused) {
+  ExpectRefused([&] { ModelSetFromArchive(SetArchive(SetRecord(), "3"), "v3.hgpm"); },
+                {"v3.hgpm: model set version '3' in the archive header; this build reads versions 1 to 2"});
+  // Version 2 needs its motion count.
   ExpectRefused([&] { ModelSetFromArchive(SetArchive(SetRecord(), "2"), "v2.hgpm"); },
-                {"v2.hgpm: model set version '2' in the archive header; this build reads version 1"});
+                {"v2.hgpm: the archive header has no num_motions"});
   ExpectRefused([&] { ModelSetFromArchive(SetArchive(SetRecord(), ""), "none.hgpm"); },
                 {"none.hgpm: the archive header has no model_set_version"});
   // Version 1 passes that check and the loader goes on (to the next thing
@@ -285,7 +288,7 @@ TEST(InputLimits, TheFuzzCorpusRegressionSeedsGiveTheirMessages) {
   model("regression_huge_block.hgm", "the limit for a block's rows and columns");
   model("regression_inf_setting.hgm", "setting objective='inf' is not a finite number");
   model("regression_huge_int_setting.hgm", "setting iterations='1e300' is not an integer");
-  model("regression_model_set_v2.hgm", "model set version '2'");
+  model("regression_model_set_v2.hgm", "no num_motions (a version-2 model set needs it)");
   model("regression_lengths_overflow.hgm", "4294967294 training frames");
   model("regression_num_views_huge.hgm", "setting num_views='1e300' is not an integer");
   model("regression_grid_too_large.hgm", "the limit for a view grid is 1048576 views");
