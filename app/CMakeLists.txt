@@ -5,6 +5,7 @@ add_executable(hgptrack
   cmd_eval_regression.cc
   cmd_eval_tracking.cc
   cmd_mocap.cc
+  cmd_model.cc
   cmd_recover.cc
   cmd_render.cc
   cmd_track.cc

@@ -3,6 +3,7 @@
 // both trackers, printed beside the paper's figures and written as JSON.
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <cstdio>
@@ -18,6 +19,7 @@
 #include "core/common/version.h"
 #include "core/eval/tracking_eval.h"
 #include "core/mocap/asf_amc.h"
+#include "core/mocap/concatenate.h"
 #include "core/tracking/model_set_io.h"
 
 namespace hgpt::app {
@@ -60,21 +62,46 @@ ModelSetOptions TrainOptions(const EvalTrackingArgs& a) {
   return o;
 }
 
+void PrintHeader() {
+  std::printf("\n%-40s %-12s %16s %16s %7s %7s %7s %6s %8s   %s\n", "scenario", "tracker", "angle RMS [deg]",
+              "view err [deg]", "MPJPE", "PA", "label%", "N", "fps", "paper");
+  std::printf("%-40s %-12s %16s %16s %7s %7s %7s\n", "", "", "", "", "[mm]", "[mm]", "settled");
+}
+
 void PrintRow(const TrackingRow& r) {
-  std::printf("%-34s %-12s %7.2f ± %-6.2f %7.2f ± %-6.2f %7.1f %6d %8.1f   %s\n", r.scenario.c_str(),
-              r.tracker.c_str(), r.angle_rms_deg.mean, r.angle_rms_deg.stddev, r.view_error_deg.mean,
-              r.view_error_deg.stddev, 1000.0 * r.position_error_m.mean, r.num_particles, r.filter_fps,
-              r.paper_reference.c_str());
+  char angle[64] = "             n/a";  // another subject's skeleton: angles do not compare
+  if (r.angles_comparable) std::snprintf(angle, sizeof angle, "%7.2f ± %-6.2f", r.angle_rms_deg.mean, r.angle_rms_deg.stddev);
+  char label[16] = "      -";
+  if (r.labels_scored) std::snprintf(label, sizeof label, "%7.1f", 100.0 * r.settled_label_accuracy.mean);
+  std::printf("%-40s %-12s %s %7.2f ± %-6.2f %7.1f %7.1f %s %6d %8.1f   %s\n", r.scenario.c_str(), r.tracker.c_str(),
+              angle, r.view_error_deg.mean, r.view_error_deg.stddev, 1000.0 * r.position_error_m.mean,
+              1000.0 * r.pa_position_error_m.mean, label, r.num_particles, r.filter_fps, r.paper_reference.c_str());
   std::fflush(stdout);
 }
 
+// docs/formats.md: Evaluation results.
 nlohmann::json RowJson(const TrackingRow& r) {
   auto ms = [](const MeanSpread& s) { return nlohmann::json{{"mean", s.mean}, {"std", s.stddev}, {"n", s.count}}; };
-  return {{"scenario", r.scenario},       {"tracker", r.tracker},
-          {"paper", r.paper_reference},   {"angle_rms_deg", ms(r.angle_rms_deg)},
-          {"view_error_deg", ms(r.view_error_deg)}, {"position_error_m", ms(r.position_error_m)},
-          {"particles", r.num_particles}, {"frames", r.num_frames},
-          {"filter_fps", r.filter_fps}};
+  auto mm = [](const MeanSpread& s) {
+    return nlohmann::json{{"mean", 1000.0 * s.mean}, {"std", 1000.0 * s.stddev}, {"n", s.count}};
+  };
+  nlohmann::json j = {{"scenario", r.scenario},
+                      {"tracker", r.tracker},
+                      {"paper", r.paper_reference},
+                      {"angle_rms_deg", r.angles_comparable ? ms(r.angle_rms_deg) : nlohmann::json()},
+                      {"view_error_deg", ms(r.view_error_deg)},
+                      {"position_error_m", ms(r.position_error_m)},
+                      {"mpjpe_mm", mm(r.position_error_m)},
+                      {"pa_mpjpe_mm", mm(r.pa_position_error_m)},
+                      {"particles", r.num_particles},
+                      {"frames", r.num_frames},
+                      {"filter_fps", r.filter_fps}};
+  if (r.labels_scored) {
+    j["label_accuracy"] = ms(r.label_accuracy);
+    j["settled_label_accuracy"] = ms(r.settled_label_accuracy);
+    j["frames_to_switch"] = ms(r.frames_to_switch);
+  }
+  return j;
 }
 
 int RunEvalTracking(EvalTrackingArgs a) {
@@ -113,8 +140,7 @@ int RunEvalTracking(EvalTrackingArgs a) {
   const int frames = std::min({a.frames, train_motion.NumFrames(), held_trial.NumFrames(), held_subject.NumFrames()});
 
   std::vector<TrackingRow> rows;
-  std::printf("\n%-34s %-12s %16s %16s %7s %6s %8s   %s\n", "scenario", "tracker", "angle RMS [deg]",
-              "view err [deg]", "pos[mm]", "N", "fps", "paper");
+  PrintHeader();
   auto run = [&](const HierarchicalModelSet& m, TrackingScenario s, std::vector<TrackerKind> kinds) {
     for (const TrackingRow& r : RunTrackingScenario(m, s, kinds, bar.Callback())) {
       bar.Finish();
@@ -157,6 +183,137 @@ int RunEvalTracking(EvalTrackingArgs a) {
   return 0;
 }
 
+struct EvalMotionsArgs {
+  std::string data;  // empty: DefaultDataDir()
+  std::string model;
+  std::string json = "out/eval_motions.json";
+  std::string walk_label = "walk";
+  std::string jog_label = "jog";
+  std::string walk;  // held-out walk trial; empty: the first subject-35 walk the set was not trained on
+  std::string jog;   // held-out jog trial; empty: likewise among the jogs
+  std::string subject = "07_01";
+  int frames = 60;
+  int trials = 5;
+  int blend = 6;
+  bool quick = false;
+  TrackerOptions tracker;
+  bool quiet = false;
+  std::shared_ptr<SettingsFlags> flags;
+};
+
+// The first of `candidates` (CMU trial names) that is in the data folder and
+// that no motion of the set was trained on.
+std::string HeldOut(const HierarchicalModelSet& models, const std::string& data, const std::vector<std::string>& candidates,
+                    const std::string& what) {
+  std::vector<std::string> used;
+  for (int m = 0; m < models.NumMotions(); ++m)
+    for (const std::string& t : models.MotionModels(m).trial_names) used.push_back(t);
+  for (const std::string& c : candidates) {
+    if (std::find(used.begin(), used.end(), c) != used.end()) continue;
+    try {
+      DataFile(data, "mocap/cmu/" + c + ".amc");
+      return c;
+    } catch (const InputError&) {
+    }
+  }
+  throw InputError(data.empty() ? DefaultDataDir() : data,
+                   "no " + what + " trial of subject 35 that the model set was not trained on (give --" + what + ")");
+}
+
+int RunEvalMotions(EvalMotionsArgs a) {
+  if (a.quick) {
+    a.trials = std::min(a.trials, 2);
+    a.frames = std::min(a.frames, 30);
+  }
+  const HierarchicalModelSet models = LoadModelSet(a.model);
+  const int walk_m = models.FindMotion(a.walk_label);
+  const int jog_m = models.FindMotion(a.jog_label);
+  std::string labels;
+  for (const std::string& l : models.MotionLabels()) labels += (labels.empty() ? "" : ", ") + l;
+  if (walk_m < 0 || jog_m < 0)
+    throw InputError(a.model, "eval motions needs motions labelled '" + a.walk_label + "' and '" + a.jog_label +
+                                  "' (the set has " + labels + "; see --walk-label, --jog-label)");
+  std::vector<std::string> walks, jogs;
+  for (int t = 1; t <= 16; ++t) walks.push_back((t < 10 ? "35_0" : "35_") + std::to_string(t));
+  for (int t = 17; t <= 26; ++t) jogs.push_back("35_" + std::to_string(t));
+  if (a.walk.empty()) a.walk = HeldOut(models, a.data, walks, "walk");
+  if (a.jog.empty()) a.jog = HeldOut(models, a.data, jogs, "jog");
+  const Skeleton sk35 = ReadAsf(DataFile(a.data, "mocap/cmu/35.asf"));
+  const Motion walk = Subsample(ReadAmc(DataFile(a.data, "mocap/cmu/" + a.walk + ".amc"), sk35), models.fps);
+  const Motion jog = Subsample(ReadAmc(DataFile(a.data, "mocap/cmu/" + a.jog + ".amc"), sk35), models.fps);
+  const std::string subject_id = a.subject.substr(0, a.subject.find('_'));
+  const Skeleton sk_subject = ReadAsf(DataFile(a.data, "mocap/cmu/" + subject_id + ".asf"));
+  const Motion subject = Subsample(ReadAmc(DataFile(a.data, "mocap/cmu/" + a.subject + ".amc"), sk_subject), models.fps);
+  // Walk -> jog -> walk: the held-out walk cut in two around the jog.
+  const int half = std::min(40, walk.NumFrames() / 2);
+  Motion walk_a = walk, walk_b = walk;
+  walk_a.frames = walk.frames.topRows(half).eval();
+  walk_b.frames = walk.frames.middleRows(half, std::min(half, walk.NumFrames() - half)).eval();
+  const ConcatenatedMotion mixed = ConcatenateMotions({walk_a, jog, walk_b}, a.blend);
+  std::vector<int> mixed_truth;
+  for (int p : mixed.part_of_frame) mixed_truth.push_back(p == 1 ? jog_m : walk_m);
+
+  ProgressBar bar(a.quiet);
+  std::vector<TrackingRow> rows;
+  PrintHeader();
+  TrackingScenario e3;
+  e3.paper_reference = "-";
+  e3.observations.view = {180.0, 0.0};
+  e3.tracker = a.tracker;
+  e3.tracker.initial_view = e3.observations.view;
+  e3.trials = a.trials;
+  TrackingScenario e4 = e3;
+  e4.observations.camera = SyntheticCameraKind::kStaticCamera;
+  e4.observations.view = {60.0, 10.0};
+  e4.observations.distance_m = 4.0;
+  e4.observations.focal_px = 800.0;
+  e4.observations.turn_rate_deg_per_s = 20.0;
+  e4.tracker.initial_view = e4.observations.view;
+  e4.tracker.focal_px = e4.observations.focal_px;
+  const auto add = [&](TrackingScenario s, const std::string& name, const Motion& motion, int label,
+                       const std::vector<int>& truth = {}) {
+    s.name = name;
+    s.test_motion = &motion;
+    s.num_frames = truth.empty() ? std::min(a.frames, motion.NumFrames()) : motion.NumFrames();
+    s.true_motion = truth.empty() ? std::vector<int>(motion.NumFrames(), label) : truth;
+    for (const TrackingRow& r :
+         RunTrackingScenario(models, s, {TrackerKind::kBaseline, TrackerKind::kHierarchical}, bar.Callback())) {
+      bar.Finish();
+      PrintRow(r);
+      rows.push_back(r);
+    }
+  };
+  add(e3, "E3 held-out walk " + a.walk, walk, walk_m);
+  add(e3, "E3 held-out jog " + a.jog, jog, jog_m);
+  add(e4, "E4 held-out jog " + a.jog, jog, jog_m);
+  add(e3, "E3 held-out subject " + a.subject, subject, walk_m);
+  TrackingScenario side = e3;
+  side.observations.view = {90.0, 10.0};
+  side.tracker.initial_view = side.observations.view;
+  add(side, "walk-jog-walk (" + a.walk + ", " + a.jog + ") theta=90", mixed.motion, -1, mixed_truth);
+  add(e4, "E4 walk-jog-walk (" + a.walk + ", " + a.jog + ")", mixed.motion, -1, mixed_truth);
+
+  nlohmann::json doc;
+  doc["format"] = "hgptrack-eval-motions";
+  doc["version"] = 1;
+  doc["hgptrack_version"] = hgpt::BuildVersion();
+  doc["model_hgptrack_version"] = models.hgptrack_version;
+  doc["model"] = a.model;
+  doc["motions"] = models.MotionLabels();
+  nlohmann::json trained = nlohmann::json::object();
+  for (int m = 0; m < models.NumMotions(); ++m) trained[models.MotionModels(m).motion_label] = models.MotionModels(m).trial_names;
+  doc["trained_on"] = trained;
+  doc["held_out"] = {{"walk", a.walk}, {"jog", a.jog}, {"subject", a.subject}};
+  doc["settle_frames"] = e3.settle_frames;
+  doc["blend_frames"] = a.blend;
+  doc["quick"] = a.quick;
+  doc["rows"] = nlohmann::json::array();
+  for (const TrackingRow& r : rows) doc["rows"].push_back(RowJson(r));
+  WriteTextFile(a.json, doc.dump(1) + "\n");
+  std::printf("\nwrote %s\n", a.json.c_str());
+  return 0;
+}
+
 }  // namespace
 
 void RegisterEvalTrackingCommand(CLI::App& eval, CommandRunner* run) {
@@ -182,6 +339,33 @@ void RegisterEvalTrackingCommand(CLI::App& eval, CommandRunner* run) {
     args->tracker = ResolveSettings(AppSettings{}, "", args->flags->Explicit()).tracker;
     args->threads = args->tracker.max_threads;
     *run = [args] { return RunEvalTracking(*args); };
+  });
+}
+
+void RegisterEvalMotionsCommand(CLI::App& eval, CommandRunner* run) {
+  auto args = std::make_shared<EvalMotionsArgs>();
+  CLI::App* cmd = eval.add_subcommand(
+      "motions", "Several motions: held-out walk and jog, another subject, walk-jog-walk with the motion label; "
+                 "both trackers, errors in mm");
+  cmd->add_option("--model", args->model, "model set with a walk and a jog motion (train --motion)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--data", args->data, "folder holding mocap/cmu/ (default: the repository's assets/)");
+  cmd->add_option("--json", args->json, "results file")->capture_default_str();
+  cmd->add_option("--walk-label", args->walk_label, "label of the walk motion in the set")->capture_default_str();
+  cmd->add_option("--jog-label", args->jog_label, "label of the jog motion in the set")->capture_default_str();
+  cmd->add_option("--walk", args->walk, "held-out walk trial (default: the first 35_xx walk the set did not train on)");
+  cmd->add_option("--jog", args->jog, "held-out jog trial (default: the first 35_xx jog the set did not train on)");
+  cmd->add_option("--subject", args->subject, "a walk of another subject (CMU SS_TT)")->capture_default_str();
+  cmd->add_option("--frames", args->frames, "frames per single-motion test clip")->capture_default_str();
+  cmd->add_option("--trials", args->trials, "trials per row")->capture_default_str();
+  cmd->add_option("--blend", args->blend, "frames of blend between the walk-jog-walk parts")->capture_default_str();
+  cmd->add_flag("--quick", args->quick, "small settings (CI): few trials and frames");
+  args->flags = std::make_shared<SettingsFlags>(cmd, AppSettings{}, std::vector<std::string>{"tracker"});
+  cmd->add_flag("-q,--quiet", args->quiet, "no progress bar (as --log-level warning)");
+  cmd->callback([run, args] {
+    args->tracker = ResolveSettings(AppSettings{}, "", args->flags->Explicit()).tracker;
+    *run = [args] { return RunEvalMotions(*args); };
   });
 }
 

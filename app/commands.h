@@ -23,6 +23,8 @@ using CommandRegistrar = void (*)(CLI::App& app, CommandRunner* run);
 void RegisterMocapCommands(CLI::App& app, CommandRunner* run);
 // `train` (app/cmd_train.cc).
 void RegisterTrainCommand(CLI::App& app, CommandRunner* run);
+// `model info` (app/cmd_model.cc).
+void RegisterModelCommands(CLI::App& app, CommandRunner* run);
 // `track` (app/cmd_track.cc).
 void RegisterTrackCommand(CLI::App& app, CommandRunner* run);
 // `eval tracking` under the `eval` command (app/cmd_eval_tracking.cc).
@@ -30,6 +32,8 @@ void RegisterEvalTrackingCommand(CLI::App& eval, CommandRunner* run);
 // `eval regression` under the `eval` command: experiment E1, paper 4.1
 // (app/cmd_eval_regression.cc).
 void RegisterEvalRegressionCommand(CLI::App& eval, CommandRunner* run);
+// `eval motions`: several motions of one set (app/cmd_eval_tracking.cc).
+void RegisterEvalMotionsCommand(CLI::App& eval, CommandRunner* run);
 // `demo` (app/cmd_demo.cc).
 void RegisterDemoCommand(CLI::App& app, CommandRunner* run);
 

@@ -31,11 +31,13 @@ int main(int argc, char** argv) {
   hgpt::app::CommandRunner run;
   hgpt::app::RegisterMocapCommands(app, &run);
   hgpt::app::RegisterTrainCommand(app, &run);
+  hgpt::app::RegisterModelCommands(app, &run);
   hgpt::app::RegisterTrackCommand(app, &run);
   CLI::App* eval = app.add_subcommand("eval", "The paper's experiments, printed beside its figures and written as JSON");
   eval->require_subcommand(1);
   hgpt::app::RegisterEvalTrackingCommand(*eval, &run);
   hgpt::app::RegisterEvalRegressionCommand(*eval, &run);
+  hgpt::app::RegisterEvalMotionsCommand(*eval, &run);
   hgpt::app::RegisterDemoCommand(app, &run);
   hgpt::app::RegisterRecoverCommand(app, &run);
   hgpt::app::RegisterRenderCommands(app, &run);

@@ -1,5 +1,7 @@
 #include "core/eval/metrics.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -49,6 +51,48 @@ double MeanPointErrorM(const Eigen::Matrix3Xd& estimate, const Eigen::Matrix3Xd&
   if (estimate.cols() != truth.cols() || estimate.cols() == 0)
     throw std::invalid_argument("point error: sets differ in size or are empty");
   return (estimate - truth).colwise().norm().mean();
+}
+
+double ProcrustesPointErrorM(const Eigen::Matrix3Xd& estimate, const Eigen::Matrix3Xd& truth) {
+  if (estimate.cols() != truth.cols() || estimate.cols() < 3)
+    throw std::invalid_argument("Procrustes point error: sets differ in size or have fewer than 3 points");
+  const Eigen::Matrix4d t = Eigen::umeyama(estimate, truth, /*with_scaling=*/true);
+  const Eigen::Matrix3Xd aligned = (t.topLeftCorner<3, 3>() * estimate).colwise() + t.topRightCorner<3, 1>();
+  return MeanPointErrorM(aligned, truth);
+}
+
+MotionLabelScore ScoreMotionLabels(const std::vector<int>& estimate, const std::vector<int>& truth, int settle_frames) {
+  if (estimate.size() != truth.size()) throw std::invalid_argument("ScoreMotionLabels: sequences differ in length");
+  if (settle_frames < 0) throw std::invalid_argument("ScoreMotionLabels: settle_frames < 0");
+  MotionLabelScore s;
+  int right = 0, settled_right = 0;
+  int since_change = 0;
+  double frames_to_switch = 0.0;
+  const int n = static_cast<int>(truth.size());
+  for (int i = 0; i < n; ++i) {
+    if (i > 0 && truth[i] != truth[i - 1] && truth[i] >= 0 && truth[i - 1] >= 0) {
+      ++s.switches;
+      since_change = 0;
+      // The segment of this label: [i, end).
+      int end = i;
+      while (end < n && truth[end] == truth[i]) ++end;
+      int k = end;  // first frame from which the label stays right to the end
+      while (k > i && estimate[k - 1] == truth[i]) --k;
+      frames_to_switch += k - i;
+    }
+    if (truth[i] < 0) continue;
+    ++s.scored;
+    right += estimate[i] == truth[i];
+    if (since_change >= settle_frames) {
+      ++s.settled;
+      settled_right += estimate[i] == truth[i];
+    }
+    ++since_change;
+  }
+  s.accuracy = s.scored > 0 ? static_cast<double>(right) / s.scored : 0.0;
+  s.settled_accuracy = s.settled > 0 ? static_cast<double>(settled_right) / s.settled : 0.0;
+  s.mean_frames_to_switch = s.switches > 0 ? frames_to_switch / s.switches : 0.0;
+  return s;
 }
 
 double MeanViewErrorDeg(const std::vector<ViewAngles>& estimate, const std::vector<ViewAngles>& truth) {

@@ -27,6 +27,28 @@ std::vector<int> MovingColumns(const MatX& data, double min_std = 1e-6);
 // sets hold one point per column.
 double MeanPointErrorM(const Eigen::Matrix3Xd& estimate, const Eigen::Matrix3Xd& truth);
 
+// PA-MPJPE: MeanPointErrorM after the similarity transform (rotation,
+// translation and scale; Umeyama 1991, Eigen::umeyama) that best maps the
+// estimate onto the truth. At least 3 points.
+double ProcrustesPointErrorM(const Eigen::Matrix3Xd& estimate, const Eigen::Matrix3Xd& truth);
+
+// How well a tracker's motion labels follow the truth (docs/method.md:
+// Several motions). Frames with a truth label < 0 are not scored.
+struct MotionLabelScore {
+  int scored = 0;             // frames with a truth label
+  double accuracy = 0.0;      // fraction of them labelled right
+  // Fraction labelled right among the frames at least settle_frames after
+  // the last change of the truth label (and after the clip's first frame).
+  double settled_accuracy = 0.0;
+  int settled = 0;            // frames counted in settled_accuracy
+  int switches = 0;           // changes of the truth label
+  // Mean over the switches of the frames from the change until the label
+  // is right and stays right for the rest of that segment; a switch never
+  // followed counts the segment's length.
+  double mean_frames_to_switch = 0.0;
+};
+MotionLabelScore ScoreMotionLabels(const std::vector<int>& estimate, const std::vector<int>& truth, int settle_frames);
+
 // Mean great-circle error between two view sequences, degrees.
 double MeanViewErrorDeg(const std::vector<ViewAngles>& estimate, const std::vector<ViewAngles>& truth);
 

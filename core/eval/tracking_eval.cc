@@ -17,6 +17,10 @@ bool TrackingScenario::Check(std::string* error) const {
     return fail("frames [" + std::to_string(first_frame) + ", " + std::to_string(first_frame + num_frames) +
                 ") exceed the test motion's " + std::to_string(test_motion->NumFrames()));
   if (trials <= 0) return fail("trials must be > 0 (got " + std::to_string(trials) + ")");
+  if (!true_motion.empty() && static_cast<int>(true_motion.size()) != test_motion->NumFrames())
+    return fail("true_motion has " + std::to_string(true_motion.size()) + " labels for a test motion of " +
+                std::to_string(test_motion->NumFrames()) + " frames");
+  if (settle_frames < 0) return fail("settle_frames must be >= 0 (got " + std::to_string(settle_frames) + ")");
   std::string sub;
   if (!observations.Check(&sub)) return fail("observations." + sub);
   if (!tracker.Check(&sub)) return fail("tracker." + sub);
@@ -31,6 +35,16 @@ Eigen::Matrix3Xd JointTips(const Skeleton& skeleton, const VecX& frame_in_headin
   Eigen::Matrix3Xd out(3, pose.tip_m.size());
   for (size_t j = 0; j < pose.tip_m.size(); ++j) out.col(j) = pose.tip_m[j] - pose.position_m[0];
   return out;
+}
+
+// Same joints and bone offsets: joint angles then mean the same pose.
+bool SameBones(const Skeleton& a, const Skeleton& b) {
+  if (a.NumJoints() != b.NumJoints()) return false;
+  for (int j = 0; j < a.NumJoints(); ++j)
+    if (a.joint(j).name != b.joint(j).name || (a.joint(j).offset_m - b.joint(j).offset_m).norm() > 1e-9 ||
+        (a.joint(j).pre_rotation - b.joint(j).pre_rotation).norm() > 1e-9)
+      return false;
+  return true;
 }
 
 }  // namespace
@@ -57,7 +71,8 @@ TrackingRun RunTracker(const HierarchicalModelSet& models, const SyntheticClip& 
   // Joint positions: the estimate on the model's skeleton, the truth on the
   // test motion's own (a different subject adds its bone-length difference).
   const FeatureSet truth_layout = ExtractFeatures(clip.motion);
-  double pos = 0.0;
+  double pos = 0.0, pa = 0.0;
+  run.angles_comparable = SameBones(models.skeleton, clip.motion.skeleton);
   for (int i = 0; i < n; ++i) {
     const Eigen::Matrix3Xd e = JointTips(models.skeleton, HeadingFrameFromFeatures(models.skeleton, models.layout,
                                                                                     est.row(i).transpose()));
@@ -66,8 +81,10 @@ TrackingRun RunTracker(const HierarchicalModelSet& models, const SyntheticClip& 
                                                                   clip.y_all_truth.row(i).transpose()));
     if (e.cols() != t.cols()) throw std::invalid_argument("RunTracker: skeletons differ in joint count");
     pos += MeanPointErrorM(e, t);
+    pa += ProcrustesPointErrorM(e, t);
   }
   run.position_error_m = pos / n;
+  run.pa_position_error_m = pa / n;
   return run;
 }
 
@@ -79,7 +96,8 @@ std::vector<TrackingRow> RunTrackingScenario(const HierarchicalModelSet& models,
   int done = 0;
   const int total = scenario.trials * static_cast<int>(kinds.size());
   for (TrackerKind kind : kinds) {
-    std::vector<double> angle, view, position;
+    std::vector<double> angle, view, position, pa_position, label_accuracy, settled_accuracy, frames_to_switch;
+    bool angles_comparable = true;
     double seconds = 0.0;
     for (int t = 0; t < scenario.trials; ++t) {
       SyntheticOptions so = scenario.observations;
@@ -91,6 +109,19 @@ std::vector<TrackingRow> RunTrackingScenario(const HierarchicalModelSet& models,
       angle.push_back(run.angle_rms_deg);
       view.push_back(run.view_error_deg);
       position.push_back(run.position_error_m);
+      pa_position.push_back(run.pa_position_error_m);
+      angles_comparable = angles_comparable && run.angles_comparable;
+      if (!scenario.true_motion.empty()) {
+        std::vector<int> estimate, truth;
+        for (int i = 0; i < scenario.num_frames; ++i) {
+          estimate.push_back(run.estimates[i].motion);
+          truth.push_back(scenario.true_motion[scenario.first_frame + i]);
+        }
+        const MotionLabelScore ls = ScoreMotionLabels(estimate, truth, scenario.settle_frames);
+        label_accuracy.push_back(ls.accuracy);
+        settled_accuracy.push_back(ls.settled_accuracy);
+        frames_to_switch.push_back(ls.mean_frames_to_switch);
+      }
       seconds += run.seconds;
       ++done;
       if (progress) progress({scenario.name + " " + TrackerKindName(kind), done, total, run.angle_rms_deg, "rms_deg"});
@@ -102,6 +133,14 @@ std::vector<TrackingRow> RunTrackingScenario(const HierarchicalModelSet& models,
     row.angle_rms_deg = Summarize(angle);
     row.view_error_deg = Summarize(view);
     row.position_error_m = Summarize(position);
+    row.pa_position_error_m = Summarize(pa_position);
+    row.angles_comparable = angles_comparable;
+    if (!scenario.true_motion.empty()) {
+      row.labels_scored = true;
+      row.label_accuracy = Summarize(label_accuracy);
+      row.settled_label_accuracy = Summarize(settled_accuracy);
+      row.frames_to_switch = Summarize(frames_to_switch);
+    }
     row.num_particles = scenario.tracker.num_particles;
     row.num_frames = scenario.num_frames;
     row.filter_fps = seconds > 0 ? scenario.trials * scenario.num_frames / seconds : 0.0;

@@ -23,6 +23,12 @@ struct TrackingScenario {
   SyntheticOptions observations;    // camera, noise, drops
   TrackerOptions tracker;           // particles, noise levels, view prior
   int trials = 5;                   // independent runs (seeds seed .. seed + trials - 1)
+  // The true motion of each test_motion frame (an index into the model set's
+  // motions; -1 unknown); empty: the labels are not scored.
+  std::vector<int> true_motion;
+  // Frames after a change of the true motion before its label is scored as
+  // settled (MotionLabelScore::settled_accuracy).
+  int settle_frames = 15;
   bool Check(std::string* error) const;
 };
 
@@ -32,7 +38,16 @@ struct TrackingRow {
   std::string tracker;               // "hierarchical" or "baseline"
   MeanSpread angle_rms_deg;          // RMS joint-angle error per trial (moving DOFs)
   MeanSpread view_error_deg;         // mean great-circle view error per trial
-  MeanSpread position_error_m;       // mean joint-position error per trial (heading frame)
+  MeanSpread position_error_m;       // MPJPE per trial: pelvis at the origin, heading frame, metres
+  MeanSpread pa_position_error_m;    // PA-MPJPE per trial (after Procrustes), metres
+  // False when the test motion is on another skeleton than the model set
+  // (another subject): angle_rms_deg is then not comparable and not given.
+  bool angles_comparable = true;
+  // With TrackingScenario::true_motion: the label scores per trial.
+  bool labels_scored = false;
+  MeanSpread label_accuracy;
+  MeanSpread settled_label_accuracy;
+  MeanSpread frames_to_switch;
   int num_particles = 0;
   int num_frames = 0;
   double filter_fps = 0.0;           // frames per second of the filter alone
@@ -78,7 +93,9 @@ struct TrackingRun {
   std::vector<PoseEstimate> estimates;
   double angle_rms_deg = 0.0;
   double view_error_deg = 0.0;
-  double position_error_m = 0.0;
+  double position_error_m = 0.0;     // MPJPE, metres
+  double pa_position_error_m = 0.0;  // PA-MPJPE, metres
+  bool angles_comparable = true;     // same skeleton as the model set
   double seconds = 0.0;
 };
 TrackingRun RunTracker(const HierarchicalModelSet& models, const SyntheticClip& clip, TrackerKind kind,

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 
 namespace hgpt {
@@ -33,6 +35,47 @@ TEST(Metrics, ViewAndPointErrors) {
   const MeanSpread s = Summarize({1, 2, 3, 4});
   EXPECT_DOUBLE_EQ(s.mean, 2.5);
   EXPECT_NEAR(s.stddev, std::sqrt(5.0 / 3.0), 1e-12);
+}
+
+TEST(Metrics, ProcrustesErrorIgnoresASimilarityTransformAndMatchesAClosedForm) {
+  Eigen::Matrix3Xd truth(3, 5);
+  truth << 0, 1, 0, 0, 1, 0, 0, 1, 0, 1, 0, 0, 0, 1, 1;
+  // Rotated, scaled and moved: PA-MPJPE 0, MPJPE large.
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Matrix3Xd moved = ((1.7 * r) * truth).colwise() + Eigen::Vector3d(0.3, -2.0, 5.0);
+  EXPECT_LT(ProcrustesPointErrorM(moved, truth), 1e-9);
+  EXPECT_GT(MeanPointErrorM(moved, truth), 1.0);
+  // Two points pulled apart symmetrically about the centroid of 4 coplanar
+  // ones: the best similarity transform shrinks them back only partly.
+  Eigen::Matrix3Xd square(3, 4), wide(3, 4);
+  square << -1, 1, 1, -1, -1, -1, 1, 1, 0, 0, 0, 0;
+  wide = square;
+  wide.row(0) *= 2.0;  // a 4 x 2 rectangle against a 2 x 2 square
+  // Scale s on the rectangle (no rotation helps): residual per point
+  // sqrt((2s - 1)^2 + (s - 1)^2), minimised at s = 3/5: sqrt(1/25 + 4/25).
+  EXPECT_NEAR(ProcrustesPointErrorM(wide, square), std::sqrt(5.0) / 5.0, 1e-9);
+  EXPECT_THROW(ProcrustesPointErrorM(truth.leftCols(2), truth.leftCols(2)), std::invalid_argument);
+}
+
+TEST(Metrics, MotionLabelScoresCountSettledFramesAndSwitchDelays) {
+  // Truth: 0 x 6, 1 x 6, 0 x 4. The estimate follows the first switch after
+  // 2 frames and the second after 1, with one wrong frame at the start.
+  const std::vector<int> truth{0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0};
+  const std::vector<int> est{1, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 0, 0, 0};
+  const MotionLabelScore s = ScoreMotionLabels(est, truth, 3);
+  EXPECT_EQ(s.scored, 16);
+  EXPECT_NEAR(s.accuracy, 12.0 / 16.0, 1e-12);
+  EXPECT_EQ(s.switches, 2);
+  EXPECT_NEAR(s.mean_frames_to_switch, (2.0 + 1.0) / 2.0, 1e-12);
+  // Settled: frames 3-5, 9-11 and 15: all right.
+  EXPECT_EQ(s.settled, 7);
+  EXPECT_NEAR(s.settled_accuracy, 1.0, 1e-12);
+  // Unknown truth frames are not scored; a switch never followed counts its segment.
+  const MotionLabelScore never = ScoreMotionLabels({0, 0, 0, 0}, {-1, 0, 1, 1}, 0);
+  EXPECT_EQ(never.scored, 3);
+  EXPECT_EQ(never.switches, 1);
+  EXPECT_NEAR(never.mean_frames_to_switch, 2.0, 1e-12);
+  EXPECT_THROW(ScoreMotionLabels({0}, {0, 1}, 0), std::invalid_argument);
 }
 
 FrameObservation Points(std::initializer_list<std::pair<int, Vec2>> seen) {
