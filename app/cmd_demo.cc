@@ -23,6 +23,7 @@
 #include "pipeline/render_trial.h"
 #include "pipeline/settings_io.h"
 #include "pipeline/track_output.h"
+#include "pipeline/motion_manifest.h"
 #include "pipeline/trials.h"
 #include "pipeline/scoring.h"
 #include "pipeline/video_pipeline.h"
@@ -31,6 +32,7 @@
 #include "core/common/version.h"
 #include "core/eval/metrics.h"
 #include "core/mocap/asf_amc.h"
+#include "core/mocap/concatenate.h"
 #include "core/mocap/features.h"
 #include "core/tracking/model_set_io.h"
 #include "render/osmesa_context.h"
@@ -42,8 +44,13 @@ namespace {
 
 struct DemoArgs {
   std::string data;  // empty: DefaultDataDir(), the repository's assets/
-  std::string train = "35_01";
-  std::string test = "35_02";
+  // What the models learn, LABEL=TRIAL,...; a walk and a jog of subject 35.
+  std::vector<std::string> train{"walk=35_01", "jog=35_17"};
+  // What is rendered and tracked, in order, LABEL=TRIAL (a bare TRIAL: the
+  // label is not known and not scored): a walk that turns into a jog, from
+  // trials the models never saw.
+  std::vector<std::string> test{"walk=35_02", "jog=35_18"};
+  int blend = 8;
   std::string model = "models/demo.hgpm";
   std::string output = "out/demo";
   std::vector<double> view{90.0, 10.0};
@@ -70,19 +77,67 @@ std::string SubjectAsf(const std::string& data, const std::string& trial) {
   return DataFile(data, "mocap/cmu/" + trial.substr(0, trial.find('_')) + ".asf");
 }
 
+// The --train or --test values as labelled groups; a bare trial list is one
+// group labelled `bare_label`.
+std::vector<MotionSpec> ParseDemoMotions(const std::vector<std::string>& values, const std::string& option,
+                                         const std::string& bare_label) {
+  std::vector<MotionSpec> out;
+  for (const std::string& v : values) {
+    MotionSpec spec;
+    if (!ParseMotionSpec(v, option, &spec)) {
+      if (!ParseMotionSpec(bare_label + "=" + v, option, &spec)) throw InputError(option, "bad value '" + v + "'");
+    }
+    out.push_back(std::move(spec));
+  }
+  if (out.empty()) throw InputError(option, "needs at least one value");
+  return out;
+}
+
+// True when `models` holds exactly these motions with these trials.
+bool HoldsMotions(const HierarchicalModelSet& models, const std::vector<MotionSpec>& specs) {
+  if (models.NumMotions() != static_cast<int>(specs.size())) return false;
+  for (size_t m = 0; m < specs.size(); ++m) {
+    const HierarchicalModelSet& motion = models.MotionModels(static_cast<int>(m));
+    if (motion.motion_label != specs[m].label || motion.trial_names != specs[m].trials) return false;
+  }
+  return true;
+}
+
+std::string Describe(const std::vector<MotionSpec>& specs) {
+  std::string s;
+  for (const MotionSpec& m : specs) {
+    s += (s.empty() ? "" : ", ") + m.label + " (";
+    for (size_t i = 0; i < m.trials.size(); ++i) s += (i ? " " : "") + m.trials[i];
+    s += ")";
+  }
+  return s;
+}
+
 int RunDemo(DemoArgs a) {
   if (a.quick) a.grid_step = std::max(a.grid_step, 30.0);
+  const std::vector<MotionSpec> train = ParseDemoMotions(a.train, "--train", HierarchicalModelSet::kDefaultMotionLabel);
+  const std::vector<MotionSpec> test = ParseDemoMotions(a.test, "--test", "unlabelled");
   ConfigureMallocForSoftwareRendering();
   ProgressBar bar(a.quiet);
 
   // 1. Models: load, or learn and keep them for the next run.
   HierarchicalModelSet models;
   bool trained = false;
-  if (!a.retrain && std::filesystem::exists(a.model)) {
+  bool cached = !a.retrain && std::filesystem::exists(a.model);
+  if (cached) {
     models = LoadModelSet(a.model);
-    std::printf("models      %s (%d views, trained on %s)\n", a.model.c_str(), models.NumTrainedViews(),
-                models.trial_names.empty() ? "?" : models.trial_names.front().c_str());
-  } else {
+    if (!HoldsMotions(models, train)) {
+      std::vector<MotionSpec> held;
+      for (int m = 0; m < models.NumMotions(); ++m)
+        held.push_back({models.MotionModels(m).motion_label, models.MotionModels(m).trial_names});
+      std::printf("models      %s holds %s, not %s: training again\n", a.model.c_str(), Describe(held).c_str(),
+                  Describe(train).c_str());
+      cached = false;
+    } else {
+      std::printf("models      %s (%d views, %s)\n", a.model.c_str(), models.NumTrainedViews(), Describe(train).c_str());
+    }
+  }
+  if (!cached) {
     ModelSetOptions mo;
     mo.grid.theta_step_deg = mo.grid.phi_step_deg = a.grid_step;
     mo.grid.phi_min_deg = -30.0;
@@ -92,25 +147,54 @@ int RunDemo(DemoArgs a) {
       mo.view_gpdm.minimize.max_iterations = 60;
       mo.lift.num_restarts = 1;
     }
-    const std::string asf = SubjectAsf(a.data, a.train);
-    const auto trials = LoadTrials(asf, {DataFile(a.data, "mocap/cmu/" + a.train + ".amc")});
+    std::vector<MotionGroup> groups;
+    for (const MotionSpec& spec : train) {
+      const std::string asf = SubjectAsf(a.data, spec.trials.front());
+      std::vector<std::string> files;
+      for (const std::string& t : spec.trials) files.push_back(DataFile(a.data, "mocap/cmu/" + t + ".amc"));
+      groups.push_back({spec.label, LoadTrials(asf, files)});
+    }
     MakeParentDirectories(a.model);
-    models = TrainModelSet(trials, mo, bar.Callback(), [&](const HierarchicalModelSet& p) { SaveModelSet(p, a.model); });
+    models = TrainMotionSet(groups, mo, bar.Callback(), [&](const HierarchicalModelSet& p) { SaveModelSet(p, a.model); });
     bar.Finish();
     SaveModelSet(models, a.model);
     trained = true;
-    std::printf("models      trained on %s: %d views every %.0f deg -> %s\n", a.train.c_str(), models.NumTrainedViews(),
-                a.grid_step, a.model.c_str());
+    std::printf("models      trained on %s: %d views every %.0f deg -> %s\n", Describe(train).c_str(),
+                models.NumTrainedViews(), a.grid_step, a.model.c_str());
   }
-  if (std::find(models.trial_names.begin(), models.trial_names.end(), a.test) != models.trial_names.end())
-    Warn("the test trial " + a.test + " is one of the training trials");
+  std::vector<std::string> trained_trials;
+  for (int m = 0; m < models.NumMotions(); ++m)
+    for (const std::string& t : models.MotionModels(m).trial_names) trained_trials.push_back(t);
+  for (const MotionSpec& spec : test)
+    for (const std::string& t : spec.trials)
+      if (std::find(trained_trials.begin(), trained_trials.end(), t) != trained_trials.end())
+        Warn("the test trial " + t + " is one of the training trials");
 
-  // 2. Render the unseen trial, after an empty scene for the background model.
-  const Skeleton skeleton = ReadAsf(SubjectAsf(a.data, a.test));
-  const Motion full = ReadAmc(DataFile(a.data, "mocap/cmu/" + a.test + ".amc"), skeleton);
-  std::vector<int> kept;
-  const Motion motion = Subsample(full, models.fps, &kept);
-  const int step = kept.size() > 1 ? kept[1] - kept[0] : 1;
+  // 2. Render the unseen trials one after the other (blended), after an
+  // empty scene for the background model.
+  std::vector<Motion> parts;
+  std::vector<int> part_motion;  // the set's motion index of each part (-1: not labelled)
+  int step = 1;
+  for (const MotionSpec& spec : test) {
+    for (const std::string& t : spec.trials) {
+      const Skeleton skeleton = ReadAsf(SubjectAsf(a.data, t));
+      std::vector<int> kept;
+      parts.push_back(Subsample(ReadAmc(DataFile(a.data, "mocap/cmu/" + t + ".amc"), skeleton), models.fps, &kept));
+      step = kept.size() > 1 ? kept[1] - kept[0] : 1;
+      part_motion.push_back(models.FindMotion(spec.label));
+    }
+  }
+  const ConcatenatedMotion joined = ConcatenateMotions(parts, parts.size() > 1 ? a.blend : 0);
+  const Motion& motion = joined.motion;
+  std::vector<int> true_motion;
+  bool labelled = true;
+  for (int p : joined.part_of_frame) {
+    true_motion.push_back(part_motion[p]);
+    labelled = labelled && part_motion[p] >= 0;
+  }
+  std::string test_name;
+  for (const MotionSpec& spec : test)
+    for (const std::string& t : spec.trials) test_name += (test_name.empty() ? "" : "+") + t;
   RenderTrialOptions ro;
   ro.rig.view = {a.view[0], a.view[1]};
   ro.rig.distance_m = a.distance_m;
@@ -138,7 +222,7 @@ int RunDemo(DemoArgs a) {
   input.Close();
   WriteTruthFiles(truth, a.output + "_truth.json", "");
   std::printf("video       %s: %d empty + %zu frames of %s, %dx%d, static camera at view (%.0f, %.0f), %.1f m\n",
-              input_video.c_str(), a.warmup_frames, truth.frames.size(), a.test.c_str(), size.width, size.height,
+              input_video.c_str(), a.warmup_frames, truth.frames.size(), test_name.c_str(), size.width, size.height,
               a.view[0], a.view[1], a.distance_m);
 
   // 3. The whole pipeline on the video file. The view is "given roughly"
@@ -181,7 +265,8 @@ int RunDemo(DemoArgs a) {
                                       std::to_string(truth.frames.size()));
 
   // 4. Score against the truth.
-  const TruthScore score = ScoreAgainstTruth(walk, truth, motion, step, models);
+  const TruthScore score =
+      ScoreAgainstTruth(walk, truth, motion, step, models, labelled ? true_motion : std::vector<int>{});
   const double rms = score.angle_rms_deg;
   const double view_err = score.view_error_deg;
   const DetectionError& det = score.detection;
@@ -190,7 +275,14 @@ int RunDemo(DemoArgs a) {
 
   std::printf("\n%-40s %10s\n", "demo result (unseen trial)", "value");
   std::printf("%-40s %10.2f\n", "joint-angle RMS error [deg]", rms);
+  std::printf("%-40s %10.1f\n", "MPJPE [mm]", 1000.0 * score.mpjpe_m);
+  std::printf("%-40s %10.1f\n", "PA-MPJPE [mm]", 1000.0 * score.pa_mpjpe_m);
   std::printf("%-40s %10.2f\n", "view error [deg]", view_err);
+  if (labelled && models.NumMotions() > 1) {
+    std::printf("%-40s %9.0f%%\n", "motion label right (all frames)", 100.0 * score.labels.accuracy);
+    std::printf("%-40s %9.0f%%\n", "motion label right (15+ after a change)", 100.0 * score.labels.settled_accuracy);
+    std::printf("%-40s %10.1f\n", "frames to follow a change of motion", score.labels.mean_frames_to_switch);
+  }
   std::printf("%-40s %10.2f\n", "2-D detection error [px]", det.MeanPx());
   std::printf("%-40s %9.0f%%\n", "points detected (of those in view)",
               100.0 * det.Recall());
@@ -205,16 +297,28 @@ int RunDemo(DemoArgs a) {
     // docs/formats.md: Demo summary.
     nlohmann::json doc;
     doc["format"] = "hgptrack-demo";
-    doc["version"] = 1;
+    doc["version"] = 2;
     doc["hgptrack_version"] = BuildVersion();
-    doc["train"] = a.train;
-    doc["test"] = a.test;
+    nlohmann::json jtrain = nlohmann::json::array(), jtest = nlohmann::json::array();
+    for (const MotionSpec& m : train) jtrain.push_back({{"label", m.label}, {"trials", m.trials}});
+    for (const MotionSpec& m : test) jtest.push_back({{"label", m.label}, {"trials", m.trials}});
+    doc["train"] = jtrain;
+    doc["test"] = jtest;
+    doc["blend_frames"] = parts.size() > 1 ? a.blend : 0;
     doc["quick"] = a.quick;
     doc["camera"] = {{"theta_deg", a.view[0]}, {"phi_deg", a.view[1]}, {"distance_m", a.distance_m}};
     doc["models"] = {{"path", a.model}, {"views", models.NumTrainedViews()}, {"trained", trained}};
-    doc["frames"] = {{"empty", a.warmup_frames}, {"walk", walk.size()}};
+    doc["frames"] = {{"empty", a.warmup_frames}, {"tracked", walk.size()}};
     doc["particles"] = vo.tracker.num_particles;
+    if (labelled && models.NumMotions() > 1)
+      doc["motion_labels"] = {{"accuracy", score.labels.accuracy},
+                              {"settled_accuracy", score.labels.settled_accuracy},
+                              {"settle_frames", 15},
+                              {"mean_frames_to_switch", score.labels.mean_frames_to_switch},
+                              {"switches", score.labels.switches}};
     doc["results"] = {{"joint_angle_rms_deg", rms},
+                      {"mpjpe_mm", 1000.0 * score.mpjpe_m},
+                      {"pa_mpjpe_mm", 1000.0 * score.pa_mpjpe_m},
                       {"view_error_deg", view_err},
                       {"detection_error_px", det.MeanPx()},
                       {"detection_recall", det.Recall()},
@@ -237,8 +341,13 @@ void RegisterDemoCommand(CLI::App& app, CommandRunner* run) {
   CLI::App* cmd = app.add_subcommand(
       "demo", "The main job, no camera needed: train/load models, render an unseen CMU trial, track it, score it");
   cmd->add_option("--data", args->data, "folder holding mocap/cmu/ (default: the repository's assets/)");
-  cmd->add_option("--train", args->train, "CMU trial the models learn from")->capture_default_str();
-  cmd->add_option("--test", args->test, "CMU trial rendered and tracked (not a training trial)")->capture_default_str();
+  cmd->add_option("--train", args->train,
+                  "motions the models learn, LABEL=TRIAL,... (repeat per motion; CMU trial names)")
+      ->capture_default_str();
+  cmd->add_option("--test", args->test,
+                  "trials rendered and tracked one after the other, LABEL=TRIAL (not training trials)")
+      ->capture_default_str();
+  cmd->add_option("--blend", args->blend, "frames of blend between the test trials")->capture_default_str();
   cmd->add_option("--model", args->model, "model set: loaded when it exists, else trained and saved here")
       ->capture_default_str();
   cmd->add_flag("--retrain", args->retrain, "train even when --model exists");

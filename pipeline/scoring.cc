@@ -3,12 +3,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/eval/tracking_eval.h"
 #include "core/mocap/features.h"
 
 namespace hgpt::pipeline {
 
 TruthScore ScoreAgainstTruth(const std::vector<TrackOutputFrame>& frames, const TrialTruth& truth,
-                             const Motion& motion, int step, const HierarchicalModelSet& models) {
+                             const Motion& motion, int step, const HierarchicalModelSet& models,
+                             const std::vector<int>& true_motion, int settle_frames) {
   if (frames.size() != truth.frames.size())
     throw std::invalid_argument("ScoreAgainstTruth: " + std::to_string(frames.size()) + " estimates for " +
                                 std::to_string(truth.frames.size()) + " rendered frames");
@@ -18,15 +20,25 @@ TruthScore ScoreAgainstTruth(const std::vector<TrackOutputFrame>& frames, const 
   std::vector<ViewAngles> est_views, true_views;
   TruthScore score;
   const ObservationSequence truth_points = ToObservations(truth);
+  if (!true_motion.empty() && static_cast<int>(true_motion.size()) != n)
+    throw std::invalid_argument("ScoreAgainstTruth: " + std::to_string(true_motion.size()) + " motion labels for " +
+                                std::to_string(n) + " frames");
+  std::vector<int> est_motion;
   for (int i = 0; i < n; ++i) {
     est.row(i) = frames[i].estimate.y_all.transpose();
     ref.row(i) = truth_features.y_all.row(truth.frames[i].source_frame / step).transpose();
+    const Eigen::Matrix3Xd e = JointTipsRelativeToPelvis(models.skeleton, models.layout, est.row(i).transpose());
+    const Eigen::Matrix3Xd t = JointTipsRelativeToPelvis(motion.skeleton, truth_features, ref.row(i).transpose());
+    score.mpjpe_m += MeanPointErrorM(e, t) / n;
+    score.pa_mpjpe_m += ProcrustesPointErrorM(e, t) / n;
+    est_motion.push_back(frames[i].estimate.motion);
     est_views.push_back(frames[i].estimate.view);
     true_views.push_back(truth.frames[i].view);
     AccumulateDetectionError(frames[i].observation, truth_points.frames[i], &score.detection);
   }
   score.angle_rms_deg = RmsAngleErrorDeg(est, ref, MovingColumns(models.y_all));
   score.view_error_deg = MeanViewErrorDeg(est_views, true_views);
+  if (!true_motion.empty()) score.labels = ScoreMotionLabels(est_motion, true_motion, settle_frames);
   score.frames = n;
   return score;
 }

@@ -2,7 +2,9 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <exception>
 #include <memory>
 
@@ -110,7 +112,25 @@ TrackedFrame OverlayStage::Process(TrackedFrame f) {
   const Vec3 lift(0.0, models_.PelvisHeightM(), 0.0);
   for (auto& q : standing.position_m) q += lift;
   for (auto& q : standing.tip_m) q += lift;
-  const cv::Mat right = renderer_->Render(BuildBodyDrawList(standing, topology_), cam);
+  cv::Mat right = renderer_->Render(BuildBodyDrawList(standing, topology_), cam);
+  if (models_.NumMotions() > 1) {
+    // The motion posterior (docs/method.md: Several motions), most probable first.
+    std::string text = "motion";
+    std::vector<int> order(models_.NumMotions());
+    for (int m = 0; m < models_.NumMotions(); ++m) order[m] = m;
+    const std::vector<double>& p = f.estimate.motion_posterior;
+    const auto weight = [&](int m) { return m < static_cast<int>(p.size()) ? p[m] : 0.0; };
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return weight(a) > weight(b); });
+    for (int m : order) {
+      char item[96];
+      std::snprintf(item, sizeof item, " %s %.2f", models_.MotionModels(m).motion_label.c_str(), weight(m));
+      text += item;
+    }
+    cv::putText(right, text, cv::Point(16, right.rows - 20), cv::FONT_HERSHEY_SIMPLEX, 0.7, cv::Scalar(0, 0, 0), 4,
+                cv::LINE_AA);
+    cv::putText(right, text, cv::Point(16, right.rows - 20), cv::FONT_HERSHEY_SIMPLEX, 0.7, cv::Scalar(255, 255, 255),
+                1, cv::LINE_AA);
+  }
   f.composed = ComposeSideBySide(left, right, so);
   Count(timing_, t0);
   return f;

@@ -29,14 +29,6 @@ bool TrackingScenario::Check(std::string* error) const {
 
 namespace {
 
-// All joint tips in the heading frame relative to the pelvis.
-Eigen::Matrix3Xd JointTips(const Skeleton& skeleton, const VecX& frame_in_heading) {
-  const SkeletonPose pose = skeleton.ForwardKinematics(frame_in_heading);
-  Eigen::Matrix3Xd out(3, pose.tip_m.size());
-  for (size_t j = 0; j < pose.tip_m.size(); ++j) out.col(j) = pose.tip_m[j] - pose.position_m[0];
-  return out;
-}
-
 // Same joints and bone offsets: joint angles then mean the same pose.
 bool SameBones(const Skeleton& a, const Skeleton& b) {
   if (a.NumJoints() != b.NumJoints()) return false;
@@ -48,6 +40,13 @@ bool SameBones(const Skeleton& a, const Skeleton& b) {
 }
 
 }  // namespace
+
+Eigen::Matrix3Xd JointTipsRelativeToPelvis(const Skeleton& skeleton, const FeatureSet& layout, const VecX& y_all) {
+  const SkeletonPose pose = skeleton.ForwardKinematics(HeadingFrameFromFeatures(skeleton, layout, y_all));
+  Eigen::Matrix3Xd out(3, pose.tip_m.size());
+  for (size_t j = 0; j < pose.tip_m.size(); ++j) out.col(j) = pose.tip_m[j] - pose.position_m[0];
+  return out;
+}
 
 TrackingRun RunTracker(const HierarchicalModelSet& models, const SyntheticClip& clip, TrackerKind kind,
                        const TrackerOptions& options) {
@@ -74,11 +73,9 @@ TrackingRun RunTracker(const HierarchicalModelSet& models, const SyntheticClip& 
   double pos = 0.0, pa = 0.0;
   run.angles_comparable = SameBones(models.skeleton, clip.motion.skeleton);
   for (int i = 0; i < n; ++i) {
-    const Eigen::Matrix3Xd e = JointTips(models.skeleton, HeadingFrameFromFeatures(models.skeleton, models.layout,
-                                                                                    est.row(i).transpose()));
-    const Eigen::Matrix3Xd t = JointTips(clip.motion.skeleton,
-                                         HeadingFrameFromFeatures(clip.motion.skeleton, truth_layout,
-                                                                  clip.y_all_truth.row(i).transpose()));
+    const Eigen::Matrix3Xd e = JointTipsRelativeToPelvis(models.skeleton, models.layout, est.row(i).transpose());
+    const Eigen::Matrix3Xd t =
+        JointTipsRelativeToPelvis(clip.motion.skeleton, truth_layout, clip.y_all_truth.row(i).transpose());
     if (e.cols() != t.cols()) throw std::invalid_argument("RunTracker: skeletons differ in joint count");
     pos += MeanPointErrorM(e, t);
     pa += ProcrustesPointErrorM(e, t);

@@ -101,4 +101,8 @@ struct TrackingRun {
 TrackingRun RunTracker(const HierarchicalModelSet& models, const SyntheticClip& clip, TrackerKind kind,
                        const TrackerOptions& options);
 
+// Every joint's bone tip relative to the pelvis in the heading frame (3 x
+// joints) for a y_all row in `layout`: what MPJPE compares.
+Eigen::Matrix3Xd JointTipsRelativeToPelvis(const Skeleton& skeleton, const FeatureSet& layout, const VecX& y_all);
+
 }  // namespace hgpt

@@ -41,7 +41,8 @@ string(JSON version GET "${summary}" hgptrack_version)
 if(NOT format STREQUAL "hgptrack-demo" OR version STREQUAL "")
   message(FATAL_ERROR "summary.json: format '${format}', hgptrack_version '${version}'")
 endif()
-foreach(field joint_angle_rms_deg view_error_deg detection_error_px detection_recall pipeline_fps filter_fps)
+foreach(field joint_angle_rms_deg mpjpe_mm pa_mpjpe_mm view_error_deg detection_error_px detection_recall pipeline_fps
+              filter_fps)
   string(JSON value ERROR_VARIABLE missing GET "${summary}" results ${field})
   if(missing)
     message(FATAL_ERROR "summary.json has no results.${field}: ${missing}")
@@ -56,14 +57,31 @@ foreach(field bvh json jsonl csv overlay_mp4 overlay_codec png input_mp4 truth_j
 endforeach()
 string(JSON codec GET "${summary}" outputs overlay_codec)
 message(STATUS "overlay codec: ${codec}")
+# The default clip is a walk that turns into a jog; the models know both.
+# Measured with --quick: 86 % of the frames 15 or more after a change
+# labelled right, 88 % of all, the change followed after 1 frame.
+string(JSON settled ERROR_VARIABLE missing GET "${summary}" motion_labels settled_accuracy)
+if(missing)
+  message(FATAL_ERROR "summary.json has no motion_labels.settled_accuracy: ${missing}")
+endif()
+if(settled LESS 0.6)
+  message(FATAL_ERROR "demo labelled ${settled} of the settled frames with the right motion (bound 0.6)")
+endif()
+if(NOT out MATCHES "motion label right \\(15\\+ after a change\\) +([0-9]+)%")
+  message(FATAL_ERROR "no motion label score in the demo's report:\n${out}")
+endif()
+if(mpjpe_mm GREATER 150)
+  message(FATAL_ERROR "demo MPJPE ${mpjpe_mm} mm exceeds the bound of 150 mm (measured 86 with --quick)")
+endif()
 if(joint_angle_rms_deg GREATER 18)
   message(FATAL_ERROR "demo joint-angle RMS error ${joint_angle_rms_deg} deg exceeds the bound of 18 deg")
 endif()
 if(detection_error_px GREATER 25)
   message(FATAL_ERROR "demo 2-D detection error ${detection_error_px} px exceeds the bound of 25 px")
 endif()
-# Measured 15.2 deg with --quick (11.1 with the full settings); it was 30 deg
-# and more while the filter diffused through the empty warm-up frames.
+# Measured 25.6 deg with --quick on the walk-to-jog clip (15.2 on the walk
+# alone, 11.1 with the full settings); it was 30 deg and more while the
+# filter diffused through the empty warm-up frames.
 if(view_error_deg GREATER 30)
   message(FATAL_ERROR "demo view error ${view_error_deg} deg exceeds the bound of 30 deg")
 endif()
