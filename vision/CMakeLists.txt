@@ -7,6 +7,7 @@ target_sources(hgpt_vision PRIVATE
   detector_fields.cc
   points_detector.cc
   io/keypoint_mapping.cc
+  io/marks_io.cc
   io/mediapipe_io.cc
   io/openpose_io.cc
   io/points_formats.cc

@@ -10,8 +10,9 @@ foreach(name asf amc bvh model)
 endforeach()
 
 # The 2-D points readers: ours (JSON and CSV; the first byte picks the
-# format), OpenPose BODY_25 frame files and MediaPipe Pose landmarks.
-foreach(name points openpose mediapipe)
+# format), OpenPose BODY_25 frame files and MediaPipe Pose landmarks; the
+# hand-marks reader.
+foreach(name points openpose mediapipe marks)
   add_executable(fuzz_${name} fuzz_${name}.cc)
   target_link_libraries(fuzz_${name} PRIVATE hgpt::vision hgpt_flags)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -3,6 +3,7 @@ target_sources(vision_test PRIVATE
   detector_test.cc
   input_limits_test.cc
   io/mediapipe_io_test.cc
+  io/marks_io_test.cc
   io/openpose_io_test.cc
   io/points_io_test.cc
   labelling_test.cc
