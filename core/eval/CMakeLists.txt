@@ -3,4 +3,5 @@ target_sources(hgpt_core PRIVATE
   regression_eval.cc
   synthetic.cc
   tracking_eval.cc
+  video_marks.cc
 )

@@ -26,4 +26,5 @@ target_sources(core_test PRIVATE
   tracking/view_transition_test.cc
   eval/metrics_test.cc
   eval/regression_eval_test.cc
+  eval/video_marks_test.cc
 )
