@@ -8,7 +8,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
+#include <stdexcept>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -30,11 +33,49 @@ const char* ModeName(CameraRigMode mode) { return mode == CameraRigMode::kStatic
 
 }  // namespace
 
+bool SecondWalkerOptions::Check(std::string* error) const {
+  const OptionFailure fail(error, "SecondWalkerOptions: ");
+  if (!(std::abs(depth_offset_m) <= 50.0)) return fail("depth_offset_m must be in [-50, 50] (got " + std::to_string(depth_offset_m) + ")");
+  if (!(std::abs(side_offset_m) <= 50.0)) return fail("side_offset_m must be in [-50, 50] (got " + std::to_string(side_offset_m) + ")");
+  if (std::abs(delay_frames) > 1000000) return fail("delay_frames must be in [-1000000, 1000000] (got " + std::to_string(delay_frames) + ")");
+  return style.Check(error);
+}
+
 bool RenderTrialOptions::Check(std::string* error) const {
   const OptionFailure fail(error, "RenderTrialOptions: ");
   if (first_frame < 0) return fail("first_frame must be >= 0 (got " + std::to_string(first_frame) + ")");
   if (max_frames < 0) return fail("max_frames must be >= 0 (got " + std::to_string(max_frames) + ")");
-  return rig.Check(error) && renderer.Check(error) && style.Check(error) && truth.Check(error);
+  return rig.Check(error) && renderer.Check(error) && style.Check(error) && truth.Check(error) &&
+         (second_motion == nullptr || second.Check(error));
+}
+
+bool CameraEffectsOptions::Check(std::string* error) const {
+  const OptionFailure fail(error, "CameraEffectsOptions: ");
+  if (!(light_drift >= 0.0 && light_drift <= 0.9)) return fail("light_drift must be in [0, 0.9] (got " + std::to_string(light_drift) + ")");
+  if (!(light_period_s > 0.0 && std::isfinite(light_period_s)))
+    return fail("light_period_s must be > 0 (got " + std::to_string(light_period_s) + ")");
+  if (!(noise_sigma >= 0.0 && noise_sigma <= 100.0)) return fail("noise_sigma must be in [0, 100] (got " + std::to_string(noise_sigma) + ")");
+  return true;
+}
+
+void ApplyCameraEffects(const CameraEffectsOptions& options, uint64_t frame, double fps, cv::Mat* image) {
+  if (image == nullptr || image->type() != CV_8UC3) throw std::invalid_argument("ApplyCameraEffects: expected a CV_8UC3 image");
+  if (options.light_drift > 0.0) {
+    const double s = std::sin(2.0 * 3.14159265358979323846 * (frame / fps) / options.light_period_s);
+    const double gain = 1.0 + options.light_drift * s;
+    const double warm = 0.2 * options.light_drift * s;
+    cv::multiply(*image, cv::Scalar(gain * (1.0 - warm), gain, gain * (1.0 + warm)), *image);  // BGR
+  }
+  if (options.noise_sigma > 0.0) {
+    // One generator per (seed, frame): the noise of a frame does not depend on the frames before it.
+    cv::RNG rng(options.seed * 0x9E3779B97F4A7C15ULL + frame + 1);
+    cv::Mat noise(image->size(), CV_16SC3);
+    rng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(0.0), cv::Scalar::all(options.noise_sigma));
+    cv::Mat wide;
+    image->convertTo(wide, CV_16SC3);
+    wide += noise;
+    wide.convertTo(*image, CV_8UC3);  // saturates to [0, 255]
+  }
 }
 
 TrialTruth RenderMocapTrial(const Motion& motion, int source_step, const RenderTrialOptions& options,
@@ -74,6 +115,37 @@ TrialTruth RenderMocapTrial(const Motion& motion, int source_step, const RenderT
     anchor.pelvis_m.y() = features.root[options.first_frame].position_m.y();
   }
   const CameraRig rig(options.rig, anchor);
+
+  // The second walker: its path centred on the anchor, turned to run
+  // parallel (or anti-parallel) to the target's, moved along the ground
+  // direction to the camera (SecondWalkerOptions).
+  const Motion* second = options.second_motion;
+  BodyTopology second_topology;
+  Mat3 second_rotation = Mat3::Identity();
+  Vec3 second_from = Vec3::Zero(), second_to = Vec3::Zero();
+  if (second != nullptr) {
+    if (second->NumFrames() == 0) throw InputError(second->source, "the second walker's motion has no frames");
+    second_topology = TopologyFromSkeleton(second->skeleton);
+    const FeatureSet f2 = ExtractFeatures(*second);
+    Vec3 lo = f2.root[0].position_m, hi = lo;
+    for (const auto& r : f2.root) {
+      lo = lo.cwiseMin(r.position_m);
+      hi = hi.cwiseMax(r.position_m);
+    }
+    second_from = 0.5 * (lo + hi);
+    second_from.y() = 0.0;
+    const double yaw = anchor.heading_deg - f2.root[0].heading_deg + (options.second.reverse ? 180.0 : 0.0);
+    second_rotation = WorldFromHeading(yaw);
+    const Camera at_anchor = rig.CameraFor(anchor);
+    Vec3 toward = at_anchor.position_m - anchor.pelvis_m;
+    toward.y() = 0.0;
+    toward = toward.norm() > 1e-9 ? Vec3(toward.normalized()) : Vec3(0.0, 0.0, 1.0);
+    const Vec3 right = Vec3::UnitY().cross(toward).normalized();  // the image's right, seen from the camera
+    second_to = anchor.pelvis_m + options.second.depth_offset_m * toward + options.second.side_offset_m * right;
+    second_to.y() = 0.0;
+  }
+  SkeletonPose second_pose;
+
   SkeletonPose pose;
   cv::Mat image;
   cv::Mat depth;
@@ -90,7 +162,17 @@ TrialTruth RenderMocapTrial(const Motion& motion, int source_step, const RenderT
     t.points_world = ExtremityPositions(pose, extremity_joints);
     t.joint_positions_m = pose.position_m;
     t.joint_angles = frame;
-    renderer->RenderInto(BuildBodyDrawList(pose, topology, options.style), t.camera, &image, &depth);
+    BodyDrawList draw = BuildBodyDrawList(pose, topology, options.style);
+    const int g = f - options.first_frame - options.second.delay_frames;
+    if (second != nullptr && g >= 0 && g < second->NumFrames()) {
+      second->skeleton.ForwardKinematics(second->frames.row(g).transpose(), &second_pose);
+      for (auto* points : {&second_pose.position_m, &second_pose.tip_m})
+        for (Vec3& q : *points) q = second_rotation * (q - second_from) + second_to;
+      const BodyDrawList other = BuildBodyDrawList(second_pose, second_topology, options.second.style);
+      draw.capsules.insert(draw.capsules.end(), other.capsules.begin(), other.capsules.end());
+      draw.spheres.insert(draw.spheres.end(), other.spheres.begin(), other.spheres.end());
+    }
+    renderer->RenderInto(draw, t.camera, &image, &depth);
     t.points = ComputePointsTruth(t.camera, t.points_world, &depth, options.truth);
     if (sink) sink(image, t);
     truth.frames.push_back(std::move(t));
@@ -116,6 +198,49 @@ ObservationSequence ToObservations(const TrialTruth& truth) {
     seq.frames.push_back(obs);
   }
   return seq;
+}
+
+VideoMarks MarksFromTruth(const TrialTruth& truth, int every) {
+  if (every < 1) throw std::invalid_argument("MarksFromTruth: every must be >= 1 (got " + std::to_string(every) + ")");
+  VideoMarks marks;
+  marks.image_width = truth.options.rig.width;
+  marks.image_height = truth.options.rig.height;
+  auto mark = [&](const TrackedPointTruth& p) -> std::optional<Vec2> {
+    const bool inside = p.visible && p.px.x() >= -0.5 && p.px.x() <= marks.image_width - 0.5 &&
+                        p.px.y() >= -0.5 && p.px.y() <= marks.image_height - 0.5;
+    return inside ? std::optional<Vec2>(p.px) : std::nullopt;
+  };
+  std::vector<double> thetas;
+  double phi_lo = 90.0, phi_hi = -90.0;
+  for (const FrameTruth& t : truth.frames) {
+    thetas.push_back(WrapDeg360(t.view.theta_deg));
+    phi_lo = std::min(phi_lo, t.view.phi_deg);
+    phi_hi = std::max(phi_hi, t.view.phi_deg);
+    if (t.frame % static_cast<uint64_t>(every) != 0) continue;
+    FrameMarks m;
+    m.frame = t.frame;
+    m.head_top = mark(t.points[kHeadIndex]);
+    m.pelvis = mark(t.points[kPelvisIndex]);
+    m.hands = {mark(t.points[kLeftHandIndex]), mark(t.points[kRightHandIndex])};
+    m.foot_tips = {mark(t.points[kLeftFootIndex]), mark(t.points[kRightFootIndex])};
+    marks.frames.push_back(m);
+  }
+  if (!thetas.empty()) {
+    // The smallest arc that holds every azimuth: the complement of the
+    // largest gap between neighbours on the circle.
+    std::sort(thetas.begin(), thetas.end());
+    size_t after_gap = 0;
+    double gap = 360.0 - thetas.back() + thetas.front();
+    for (size_t i = 1; i < thetas.size(); ++i)
+      if (thetas[i] - thetas[i - 1] > gap) {
+        gap = thetas[i] - thetas[i - 1];
+        after_gap = i;
+      }
+    const double lo = thetas[after_gap];
+    const double hi = thetas[after_gap == 0 ? thetas.size() - 1 : after_gap - 1];
+    marks.view = ViewRange{lo, hi, std::clamp(phi_lo, -90.0, 90.0), std::clamp(phi_hi, -90.0, 90.0)};
+  }
+  return marks;
 }
 
 std::string FormatTruthJson(const TrialTruth& truth) {

@@ -42,6 +42,7 @@
 #include <vector>
 
 #include "core/common/progress.h"
+#include "core/eval/video_marks.h"
 #include "core/geometry/view_sphere.h"
 #include "core/mocap/skeleton.h"
 #include "core/tracking/observation.h"
@@ -51,6 +52,21 @@
 #include "render/ground_truth.h"
 
 namespace hgpt::pipeline {
+
+// A second person walking through the scene (render-mocap --second-amc): a
+// clutter walker the detector must not follow; the truth stays the target's
+// (a target point it hides is marked occluded). Its path is turned to run
+// the other way (or the same way) along a line parallel to the target's,
+// centred on the target's camera anchor and moved toward the camera (in
+// front of the target) or away (behind), in its own colours.
+struct SecondWalkerOptions {
+  double depth_offset_m = 1.0;  // + toward the camera (passes in front), - away (behind); |x| <= 50
+  double side_offset_m = 0.0;   // along the image's right axis at the anchor, metres; |x| <= 50
+  int delay_frames = 0;         // its frame k is drawn with the target's frame k + delay_frames; |x| <= 10^6
+  bool reverse = true;          // true: walks the other way; false: the same way
+  BodyStyleOptions style{{0.30f, 0.72f, 0.30f}, {0.15f, 0.48f, 0.20f}, {0.55f, 0.55f, 0.58f}, {0.40f, 0.40f, 0.40f}};
+  bool Check(std::string* error) const;
+};
 
 struct RenderTrialOptions {
   CameraRigOptions rig;          // camera mode, view, distance, field of view, image size
@@ -65,8 +81,31 @@ struct RenderTrialOptions {
   // heading, so a long walk stays in view (the true view then differs at
   // frame 0).
   bool anchor_at_path_middle = false;
+  // A second walker's motion (not owned; must outlive the call; already at
+  // the output rate), or null for none.
+  const Motion* second_motion = nullptr;
+  SecondWalkerOptions second;
   bool Check(std::string* error) const;
 };
+
+// What a camera adds to the rendered image (render-mocap --light-drift,
+// --noise): the truth does not change. Every draw is a function of (seed,
+// frame).
+struct CameraEffectsOptions {
+  // The light drifts over the clip: each frame is scaled by
+  // 1 + light_drift * sin(2 pi t / light_period_s), warmer when brighter (red
+  // up and blue down by a fifth of that); [0, 0.9].
+  double light_drift = 0.0;
+  double light_period_s = 8.0;  // seconds per cycle; > 0
+  double noise_sigma = 0.0;     // Gaussian noise per pixel and channel, in 0-255 levels; [0, 100]
+  uint64_t seed = 1;
+  bool Any() const { return light_drift > 0.0 || noise_sigma > 0.0; }
+  bool Check(std::string* error) const;
+};
+
+// Applies the effects to a CV_8UC3 image of frame `frame` at `fps`.
+// Throws std::invalid_argument for another image type.
+void ApplyCameraEffects(const CameraEffectsOptions& options, uint64_t frame, double fps, cv::Mat* image);
 
 struct FrameTruth {
   uint64_t frame = 0;           // output frame index, from 0
@@ -111,6 +150,12 @@ cv::Mat WithTruthOverlay(const cv::Mat& image, const FrameTruth& truth);
 
 // The 2-D part as an observation sequence (hgptrack-points).
 ObservationSequence ToObservations(const TrialTruth& truth);
+// Hand marks as a person would make them (docs/formats.md: Marks JSON) from
+// every `every`-th rendered frame (from frame 0): each point inside the image,
+// occluded ones too (a person marks where a hidden hand must be); the view
+// range is the smallest that holds every rendered frame's true view.
+// Throws std::invalid_argument for every < 1.
+VideoMarks MarksFromTruth(const TrialTruth& truth, int every);
 // The JSON document described above.
 std::string FormatTruthJson(const TrialTruth& truth);
 // The 3-D CSV described above.
