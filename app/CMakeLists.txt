@@ -4,6 +4,7 @@ add_executable(hgptrack
   cmd_demo.cc
   cmd_eval_regression.cc
   cmd_eval_tracking.cc
+  cmd_eval_video.cc
   cmd_mocap.cc
   cmd_recover.cc
   cmd_render.cc

@@ -30,6 +30,9 @@ void RegisterEvalTrackingCommand(CLI::App& eval, CommandRunner* run);
 // `eval regression` under the `eval` command: experiment E1, paper 4.1
 // (app/cmd_eval_regression.cc).
 void RegisterEvalRegressionCommand(CLI::App& eval, CommandRunner* run);
+// `eval video` under the `eval` command: a video scored against hand marks
+// (app/cmd_eval_video.cc).
+void RegisterEvalVideoCommand(CLI::App& eval, CommandRunner* run);
 // `demo` (app/cmd_demo.cc).
 void RegisterDemoCommand(CLI::App& app, CommandRunner* run);
 

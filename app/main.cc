@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   eval->require_subcommand(1);
   hgpt::app::RegisterEvalTrackingCommand(*eval, &run);
   hgpt::app::RegisterEvalRegressionCommand(*eval, &run);
+  hgpt::app::RegisterEvalVideoCommand(*eval, &run);
   hgpt::app::RegisterDemoCommand(app, &run);
   hgpt::app::RegisterRecoverCommand(app, &run);
   hgpt::app::RegisterRenderCommands(app, &run);

@@ -5,6 +5,7 @@
 # Links core, vision and render; no CLI11 (docs/architecture.md).
 hgpt_add_module(pipeline)
 target_sources(hgpt_pipeline PRIVATE
+  eval_video.cc
   gui_worker.cc
   latent_plot.cc
   mocap_summary.cc

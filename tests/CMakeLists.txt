@@ -30,6 +30,7 @@ hgpt_add_test(pipeline)
 target_sources(pipeline_test PRIVATE
   pipeline/atomic_save_test.cc
   pipeline/detector_render_test.cc
+  pipeline/eval_video_test.cc
   pipeline/fault_test.cc
   pipeline/gui_worker_test.cc
   pipeline/output_files_test.cc
@@ -51,6 +52,11 @@ add_test(NAME app/demo
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/app_demo -P ${CMAKE_CURRENT_SOURCE_DIR}/app/demo_test.cmake)
 set_tests_properties(app/demo PROPERTIES TIMEOUT 900)
 
+# eval video on a small render with marks from its truth, and its errors.
+add_test(NAME app/eval_video
+         COMMAND ${CMAKE_COMMAND} -DHGPTRACK=$<TARGET_FILE:hgptrack> -DDATA_DIR=${HGPT_SCRIPT_DATA_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/app_eval_video -P ${CMAKE_CURRENT_SOURCE_DIR}/app/eval_video_test.cmake)
+set_tests_properties(app/eval_video PROPERTIES TIMEOUT 300 FIXTURES_SETUP eval_video_model)
 # The CMU files shipped in assets/ against assets/mocap/cmu/SHA256SUMS.
 add_test(NAME assets/sha256
          COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/assets/mocap/cmu -P ${CMAKE_CURRENT_SOURCE_DIR}/assets_test.cmake)

@@ -1,0 +1,147 @@
+// hgptrack eval video: a video tracked as `track VIDEO` tracks it (the same
+// settings, defaults and frame path), scored against hand marks: PCK at 0.1
+// body height, mean error in pixels and in body heights, pelvis error and
+// view error, for the detector's points and for the reprojected estimate
+// (pipeline/eval_video.h; docs/formats.md: Marks JSON, Video evaluation JSON).
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/commands.h"
+#include "app/log.h"
+#include "app/option_cli.h"
+#include "app/progress_bar.h"
+#include "core/common/error.h"
+#include "core/common/number_format.h"
+#include "core/common/version.h"
+#include "core/tracking/model_set_io.h"
+#include "pipeline/eval_video.h"
+#include "pipeline/output_files.h"
+#include "pipeline/settings_io.h"
+#include "render/osmesa_context.h"
+#include "vision/io/marks_io.h"
+#include "vision/silhouette_detector.h"
+
+namespace hgpt::app {
+namespace {
+
+std::atomic<bool> g_stop{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+extern "C" void OnEvalInterrupt(int) {
+  g_stop.store(true);
+  std::signal(SIGINT, SIG_DFL);
+}
+
+struct EvalVideoArgs {
+  std::string video;
+  std::string marks;
+  std::string model;
+  std::string output;   // the evaluation JSON; empty: not written
+  std::string overlay;  // the overlay MP4 of the run; empty: none
+  std::string tracker = "hierarchical";
+  std::vector<double> view{0.0, 0.0};
+  double pck_fraction = 0.1;
+  std::string settings;
+  bool quiet = false;
+  CLI::App* cmd = nullptr;
+  std::shared_ptr<SettingsFlags> flags;
+};
+
+int RunEvalVideo(const EvalVideoArgs& a) {
+  // The marks first: a bad marks file fails before the models load.
+  const VideoMarks marks = vision::ReadMarks(a.marks);
+  // The settings `track VIDEO` resolves: detector-input defaults < settings
+  // file < explicit options (pipeline/settings_io.h).
+  ExplicitSettings given = a.flags->Explicit();
+  const bool view_given = a.cmd->count("--view") > 0;
+  if (view_given) {
+    given.Set("view_prior.theta_deg", a.view[0]);
+    given.Set("view_prior.phi_deg", a.view[1]);
+  }
+  const AppSettings settings = ResolveSettings(DetectorInputDefaults(), a.settings, given);
+  std::unique_ptr<vision::FrameSource> source = vision::OpenFrameSource(a.video);
+  CheckMarksAgainstSource(marks, source->Info(), a.video);
+  const HierarchicalModelSet models = LoadModelSet(a.model);
+
+  EvalVideoOptions options;
+  options.track.kind = a.tracker == "baseline" ? TrackerKind::kBaseline : TrackerKind::kHierarchical;
+  options.track.tracker = settings.tracker;
+  options.track.detector = settings.detector;
+  options.track.overlay_mp4 = a.overlay;
+  options.pck_fraction = a.pck_fraction;
+  if (!a.overlay.empty()) MakeParentDirectories(a.overlay);
+  vision::SilhouetteDetector detector(settings.detector);
+
+  ConfigureMallocForSoftwareRendering();
+  std::signal(SIGINT, OnEvalInterrupt);
+  ProgressBar bar(a.quiet);
+  EvalVideoResult r;
+  try {
+    r = EvaluateVideo(*source, &detector, models, marks, options, {}, &g_stop, bar.Callback());
+  } catch (...) {
+    bar.Finish();
+    throw;
+  }
+  bar.Finish();
+  if (g_stop.load()) {
+    Warn("interrupted after " + std::to_string(r.run.frames_written) + " frames; nothing scored");
+    return 130;
+  }
+  std::printf("eval video: %s, %lld frames tracked (%s tracker, %d particles, view %s), marks %s\n", a.video.c_str(),
+              static_cast<long long>(r.run.frames_written), TrackerKindName(options.track.kind).c_str(),
+              options.track.tracker.num_particles,
+              view_given ? (FormatNumber(a.view[0]) + " " + FormatNumber(a.view[1]) + " given").c_str() : "from the settings",
+              a.marks.c_str());
+  std::printf("%s", FormatEvalVideoTable(r.score).c_str());
+  if (!a.output.empty()) {
+    EvalVideoInfo info;
+    info.hgptrack_version = BuildVersion();
+    info.video = a.video;
+    info.marks = a.marks;
+    info.model = a.model;
+    info.tracker = TrackerKindName(options.track.kind);
+    info.num_particles = options.track.tracker.num_particles;
+    if (view_given) info.view_prior = ViewAngles{a.view[0], a.view[1]};
+    info.frames_tracked = r.run.frames_written;
+    WriteTextFile(a.output, EvalVideoJson(r.score, info, marks.view).dump(1) + "\n");
+    std::printf("  json: %s\n", a.output.c_str());
+  }
+  if (!a.overlay.empty()) std::printf("  overlay: %s\n", a.overlay.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void RegisterEvalVideoCommand(CLI::App& eval, CommandRunner* run) {
+  auto a = std::make_shared<EvalVideoArgs>();
+  CLI::App* cmd = eval.add_subcommand(
+      "video",
+      "Track a video as `track VIDEO` does and score it against hand marks (hgptrack-marks JSON): PCK at 0.1 body\n"
+      "height, mean error in pixels and body heights, pelvis error and view error, for the detector's points and\n"
+      "the tracker's reprojected estimate (docs/formats.md: Marks JSON, Video evaluation JSON)");
+  cmd->add_option("video", a->video, "video file or folder of images")->required();
+  cmd->add_option("--marks", a->marks, "hand marks of the video (hgptrack-marks JSON)")->required();
+  cmd->add_option("--model", a->model, "model set file from `hgptrack train`")->required()->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", a->output, "write the evaluation JSON (hgptrack-eval-video) to FILE");
+  cmd->add_option("--overlay", a->overlay, "also write the run's overlay video (MP4) to FILE");
+  cmd->add_option("--tracker", a->tracker, "hierarchical (the paper's) or baseline (conventional GPDM)")
+      ->check(CLI::IsMember({"hierarchical", "baseline"}))
+      ->capture_default_str();
+  cmd->add_option("--view", a->view, "initial view THETA PHI in degrees (0 = front, 90 = left side, 180 = back)")
+      ->expected(2);
+  cmd->add_option("--pck-fraction", a->pck_fraction, "a point is correct within this fraction of the body height")
+      ->check(CLI::Range(1e-6, 1.0))
+      ->capture_default_str();
+  a->flags = std::make_shared<SettingsFlags>(cmd, DetectorInputDefaults(),
+                                             std::vector<std::string>{"tracker", "view_prior", "detector"});
+  cmd->add_option("--settings", a->settings, "settings JSON: tracker, view prior and detector options; explicit options win")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("-q,--quiet", a->quiet, "no progress bar (as --log-level warning)");
+  a->cmd = cmd;
+  cmd->callback([run, a] { *run = [a] { return RunEvalVideo(*a); }; });
+}
+
+}  // namespace hgpt::app

@@ -1,0 +1,94 @@
+# CTest `app/eval_video`: `hgptrack eval video` end to end on a small render.
+# render-mocap writes a 320x240 clip of 35_02 seen from the side, after an
+# empty opening, and marks from its truth (--marks-out); a tiny model set is
+# trained on 35_01; eval video scores the run and writes its JSON, read back
+# here with string(JSON). Also: bad marks, a missing video, marks of another
+# size and a frame past the clip each give exit 1 and one line naming the file.
+# cmake -DHGPTRACK=<exe> -DDATA_DIR=<folder with mocap/cmu> -DWORK_DIR=<scratch> -P eval_video_test.cmake
+cmake_minimum_required(VERSION 3.25)
+foreach(var HGPTRACK DATA_DIR WORK_DIR)
+  if(NOT DEFINED ${var})
+    message(FATAL_ERROR "eval_video_test.cmake needs -D${var}=...")
+  endif()
+endforeach()
+set(cmu "${DATA_DIR}/mocap/cmu")
+file(REMOVE_RECURSE "${WORK_DIR}")
+file(MAKE_DIRECTORY "${WORK_DIR}")
+
+function(run_ok name)
+  execute_process(COMMAND "${HGPTRACK}" ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${name}: exit ${rc}\nstdout: ${out}\nstderr: ${err}")
+  endif()
+  set(last_out "${out}" PARENT_SCOPE)
+endfunction()
+
+# Exit 1 and exactly one stderr line matching `pattern`.
+function(expect_failure name pattern)
+  execute_process(COMMAND "${HGPTRACK}" ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  string(REGEX MATCHALL "\n" lines "${err}")
+  list(LENGTH lines n)
+  if(NOT rc EQUAL 1 OR NOT err MATCHES "${pattern}" OR NOT n EQUAL 1)
+    message(FATAL_ERROR "${name}: expected exit 1 and one line matching '${pattern}', got exit ${rc}\nstderr: ${err}")
+  endif()
+endfunction()
+
+run_ok(train train --asf "${cmu}/35.asf" --amc "${cmu}/35_01.amc" --grid-step 90 --phi-min 0 --phi-max 0
+       --full-iterations 20 --view-iterations 10 -q -o "${WORK_DIR}/t.hgpm")
+run_ok(render render-mocap --asf "${cmu}/35.asf" --amc "${cmu}/35_02.amc" --size 320x240 --view 90,0 --distance 4.5
+       --anchor middle --count 30 --empty-frames 30 --msaa 0 -q
+       -o "${WORK_DIR}/clip.mp4" --marks-out "${WORK_DIR}/clip.marks.json" --marks-every 5)
+run_ok(eval eval video "${WORK_DIR}/clip.mp4" --marks "${WORK_DIR}/clip.marks.json" --model "${WORK_DIR}/t.hgpm"
+       --view 90 0 --particles 100 -q -o "${WORK_DIR}/eval.json")
+message(STATUS "${last_out}")
+if(NOT last_out MATCHES "detector" OR NOT last_out MATCHES "estimate")
+  message(FATAL_ERROR "eval video printed no table:\n${last_out}")
+endif()
+
+file(READ "${WORK_DIR}/eval.json" doc)
+string(JSON format GET "${doc}" format)
+string(JSON frames GET "${doc}" frames_tracked)
+string(JSON marked GET "${doc}" marked_frames)
+string(JSON nstages LENGTH "${doc}" stages)
+string(JSON d_name GET "${doc}" stages 0 name)
+string(JSON d_pck GET "${doc}" stages 0 all pck)
+string(JSON d_marked GET "${doc}" stages 0 all marked)
+string(JSON e_name GET "${doc}" stages 1 name)
+string(JSON e_view_frames GET "${doc}" stages 1 view frames)
+string(JSON d_view_type TYPE "${doc}" stages 0 view)
+# 30 empty + 30 walking frames; marks every 5 frames of the walk: frames 30, 35, ..., 55.
+if(NOT format STREQUAL "hgptrack-eval-video" OR NOT frames EQUAL 60 OR NOT marked EQUAL 6 OR NOT nstages EQUAL 2
+   OR NOT d_name STREQUAL "detector" OR NOT e_name STREQUAL "estimate" OR NOT d_view_type STREQUAL "NULL"
+   OR d_marked LESS 24)
+  message(FATAL_ERROR "eval.json: format ${format}, ${frames} frames, ${marked} marked, ${nstages} stages "
+                      "(${d_name}, ${e_name}), detector view ${d_view_type}, ${d_marked} points marked")
+endif()
+# The detector on a plain render finds most points within 0.1 body height
+# (measured 0.56: the side view hides the hands and sometimes a foot against the body, which
+# the marks keep). A broken scoring or a shifted frame number gives near 0.
+if(d_pck LESS 0.35)
+  message(FATAL_ERROR "detector PCK ${d_pck} on a plain render (measured 0.56)")
+endif()
+if(e_view_frames LESS 1)
+  message(FATAL_ERROR "the estimate has no view error although the marks give a view range")
+endif()
+
+# Bad input: one line naming the file, exit 1.
+file(WRITE "${WORK_DIR}/bad.marks.json" "{\"format\": \"hgptrack-marks\", \"version\": 1, \"image_size\": [320, 240],\n\"frames\": {\"07\": {}}}\n")
+expect_failure(bad_marks "^hgptrack: error: [^\n]*bad\\.marks\\.json:2: frames: key \"07\" is not a frame number"
+               eval video "${WORK_DIR}/clip.mp4" --marks "${WORK_DIR}/bad.marks.json" --model "${WORK_DIR}/t.hgpm")
+expect_failure(missing_marks "^hgptrack: error: [^\n]*absent\\.json: cannot open marks file"
+               eval video "${WORK_DIR}/clip.mp4" --marks "${WORK_DIR}/absent.json" --model "${WORK_DIR}/t.hgpm")
+expect_failure(missing_video "^hgptrack: error: [^\n]*absent\\.mp4"
+               eval video "${WORK_DIR}/absent.mp4" --marks "${WORK_DIR}/clip.marks.json" --model "${WORK_DIR}/t.hgpm")
+file(WRITE "${WORK_DIR}/size.marks.json" "{\"format\": \"hgptrack-marks\", \"version\": 1, \"image_size\": [640, 480],\n\"frames\": {\"3\": {}}}\n")
+expect_failure(other_size "^hgptrack: error: [^\n]*size\\.marks\\.json: image_size 640x480 is not the size of"
+               eval video "${WORK_DIR}/clip.mp4" --marks "${WORK_DIR}/size.marks.json" --model "${WORK_DIR}/t.hgpm")
+file(WRITE "${WORK_DIR}/past.marks.json" "{\"format\": \"hgptrack-marks\", \"version\": 1, \"image_size\": [320, 240],\n\"frames\": {\"3\": {},\n\"60\": {}}}\n")
+expect_failure(past_end "^hgptrack: error: [^\n]*past\\.marks\\.json:3: frame 60 is past the end of [^\n]*clip\\.mp4 \\(60 frames"
+               eval video "${WORK_DIR}/clip.mp4" --marks "${WORK_DIR}/past.marks.json" --model "${WORK_DIR}/t.hgpm")
+execute_process(COMMAND "${HGPTRACK}" eval video --help RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "--marks" OR NOT out MATCHES "--view")
+  message(FATAL_ERROR "eval video --help: exit ${rc}\n${out}")
+endif()
+message(STATUS "app/eval_video: all checks passed")
