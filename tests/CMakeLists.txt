@@ -52,11 +52,23 @@ add_test(NAME app/demo
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/app_demo -P ${CMAKE_CURRENT_SOURCE_DIR}/app/demo_test.cmake)
 set_tests_properties(app/demo PROPERTIES TIMEOUT 900)
 
-# eval video on a small render with marks from its truth, and its errors.
+# eval video on a small render with marks from its truth, and its errors;
+# it trains the small model set that app/eval_video_real uses.
 add_test(NAME app/eval_video
          COMMAND ${CMAKE_COMMAND} -DHGPTRACK=$<TARGET_FILE:hgptrack> -DDATA_DIR=${HGPT_SCRIPT_DATA_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/app_eval_video -P ${CMAKE_CURRENT_SOURCE_DIR}/app/eval_video_test.cmake)
 set_tests_properties(app/eval_video PROPERTIES TIMEOUT 300 FIXTURES_SETUP eval_video_model)
+# eval video on the real clip with the hand marks of assets/marks/ (skipped
+# without ../shared/data).
+add_test(NAME app/eval_video_real
+         COMMAND ${CMAKE_COMMAND} -DHGPTRACK=$<TARGET_FILE:hgptrack>
+                 -DVIDEO=${HGPT_DATA_DIR}/video/intel_one_by_one_person_detection.mp4
+                 -DMARKS=${PROJECT_SOURCE_DIR}/assets/marks/intel_one_by_one_person_detection.marks.json
+                 -DMODEL=${CMAKE_CURRENT_BINARY_DIR}/app_eval_video/t.hgpm
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/app_eval_video_real -P ${CMAKE_CURRENT_SOURCE_DIR}/app/eval_video_real_test.cmake)
+set_tests_properties(app/eval_video_real PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED eval_video_model
+                     SKIP_REGULAR_EXPRESSION "SKIPPED: needs")
+
 # The CMU files shipped in assets/ against assets/mocap/cmu/SHA256SUMS.
 add_test(NAME assets/sha256
          COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/assets/mocap/cmu -P ${CMAKE_CURRENT_SOURCE_DIR}/assets_test.cmake)
