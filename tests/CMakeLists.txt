@@ -33,6 +33,7 @@ target_sources(pipeline_test PRIVATE
   pipeline/eval_video_test.cc
   pipeline/fault_test.cc
   pipeline/gui_worker_test.cc
+  pipeline/harder_render_test.cc
   pipeline/output_files_test.cc
   pipeline/points_sink_test.cc
   pipeline/render_trial_test.cc
