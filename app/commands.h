@@ -34,6 +34,9 @@ void RegisterEvalTrackingCommand(CLI::App& eval, CommandRunner* run);
 void RegisterEvalRegressionCommand(CLI::App& eval, CommandRunner* run);
 // `eval motions`: several motions of one set (app/cmd_eval_tracking.cc).
 void RegisterEvalMotionsCommand(CLI::App& eval, CommandRunner* run);
+// `eval video` under the `eval` command: a video scored against hand marks
+// (app/cmd_eval_video.cc).
+void RegisterEvalVideoCommand(CLI::App& eval, CommandRunner* run);
 // `demo` (app/cmd_demo.cc).
 void RegisterDemoCommand(CLI::App& app, CommandRunner* run);
 

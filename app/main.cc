@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   hgpt::app::RegisterEvalTrackingCommand(*eval, &run);
   hgpt::app::RegisterEvalRegressionCommand(*eval, &run);
   hgpt::app::RegisterEvalMotionsCommand(*eval, &run);
+  hgpt::app::RegisterEvalVideoCommand(*eval, &run);
   hgpt::app::RegisterDemoCommand(app, &run);
   hgpt::app::RegisterRecoverCommand(app, &run);
   hgpt::app::RegisterRenderCommands(app, &run);

@@ -30,8 +30,10 @@ hgpt_add_test(pipeline)
 target_sources(pipeline_test PRIVATE
   pipeline/atomic_save_test.cc
   pipeline/detector_render_test.cc
+  pipeline/eval_video_test.cc
   pipeline/fault_test.cc
   pipeline/gui_worker_test.cc
+  pipeline/harder_render_test.cc
   pipeline/output_files_test.cc
   pipeline/points_sink_test.cc
   pipeline/render_trial_test.cc
@@ -50,6 +52,23 @@ add_test(NAME app/demo
          COMMAND ${CMAKE_COMMAND} -DHGPTRACK=$<TARGET_FILE:hgptrack> -DDATA_DIR=${PROJECT_SOURCE_DIR}/assets
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/app_demo -P ${CMAKE_CURRENT_SOURCE_DIR}/app/demo_test.cmake)
 set_tests_properties(app/demo PROPERTIES TIMEOUT 900)
+
+# eval video on a small render with marks from its truth, and its errors;
+# it trains the small model set that app/eval_video_real uses.
+add_test(NAME app/eval_video
+         COMMAND ${CMAKE_COMMAND} -DHGPTRACK=$<TARGET_FILE:hgptrack> -DDATA_DIR=${HGPT_SCRIPT_DATA_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/app_eval_video -P ${CMAKE_CURRENT_SOURCE_DIR}/app/eval_video_test.cmake)
+set_tests_properties(app/eval_video PROPERTIES TIMEOUT 300 FIXTURES_SETUP eval_video_model)
+# eval video on the real clip with the hand marks of assets/marks/ (skipped
+# without ../shared/data).
+add_test(NAME app/eval_video_real
+         COMMAND ${CMAKE_COMMAND} -DHGPTRACK=$<TARGET_FILE:hgptrack>
+                 -DVIDEO=${HGPT_DATA_DIR}/video/intel_one_by_one_person_detection.mp4
+                 -DMARKS=${PROJECT_SOURCE_DIR}/assets/marks/intel_one_by_one_person_detection.marks.json
+                 -DMODEL=${CMAKE_CURRENT_BINARY_DIR}/app_eval_video/t.hgpm
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/app_eval_video_real -P ${CMAKE_CURRENT_SOURCE_DIR}/app/eval_video_real_test.cmake)
+set_tests_properties(app/eval_video_real PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED eval_video_model
+                     SKIP_REGULAR_EXPRESSION "SKIPPED: needs")
 
 # The CMU files shipped in assets/ against assets/mocap/cmu/SHA256SUMS.
 add_test(NAME assets/sha256
