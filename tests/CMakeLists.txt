@@ -38,6 +38,7 @@ target_sources(pipeline_test PRIVATE
   pipeline/points_sink_test.cc
   pipeline/render_trial_test.cc
   pipeline/settings_io_test.cc
+  pipeline/motion_manifest_test.cc
   pipeline/video_pipeline_test.cc
   pipeline/track_output_test.cc
   pipeline/video_writer_test.cc

@@ -19,6 +19,12 @@ foreach(name points openpose mediapipe marks)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
 endforeach()
 
+# The motion manifest (train --manifest) and --motion LABEL=TRIALS.
+add_executable(fuzz_manifest fuzz_manifest.cc)
+target_link_libraries(fuzz_manifest PRIVATE hgpt::pipeline hgpt_flags)
+target_compile_options(fuzz_manifest PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_options(fuzz_manifest PRIVATE -fsanitize=fuzzer,address,undefined)
+
 # The settings reader (track --settings, the GUI's Load).
 add_executable(fuzz_settings fuzz_settings.cc)
 target_link_libraries(fuzz_settings PRIVATE hgpt::pipeline hgpt_flags)

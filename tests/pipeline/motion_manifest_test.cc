@@ -1,0 +1,106 @@
+// The motion manifest and --motion LABEL=TRIALS (pipeline/motion_manifest.h,
+// docs/formats.md: Motion manifest): what they accept, and the clear errors
+// for unknown trials, empty groups, bad labels and mismatched skeletons.
+#include "pipeline/motion_manifest.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/common/error.h"
+#include "tests/test_data.h"
+
+namespace hgpt::pipeline {
+namespace {
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(MotionManifest, ParsesLabelledGroupsFromTheCommandLine) {
+  MotionSpec spec;
+  ASSERT_TRUE(ParseMotionSpec("jog= 35_17 ,35_18", "--motion", &spec));
+  EXPECT_EQ(spec.label, "jog");
+  EXPECT_EQ(spec.trials, (std::vector<std::string>{"35_17", "35_18"}));
+  EXPECT_FALSE(ParseMotionSpec("35_17.amc", "--motion", &spec));  // a plain file: not a group
+  EXPECT_NE(ErrorOf([&] { ParseMotionSpec("walk=", "--motion", &spec); }).find("has no trials"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ParseMotionSpec("walk=35_01,,35_02", "--motion", &spec); }).find("empty trial"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ParseMotionSpec("=35_01", "--motion", &spec); }).find("label is empty"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ParseMotionSpec("a b=35_01", "--motion", &spec); }).find("letters, digits"),
+            std::string::npos);
+}
+
+TEST(MotionManifest, ReadsTheJsonFormAndRefusesBadOnes) {
+  const MotionManifest m = ParseMotionManifest(
+      R"({"format": "hgptrack-motions", "version": 1, "asf": "35.asf",
+          "motions": [{"label": "walk", "trials": ["35_01", "35_03"]}, {"label": "jog", "trials": ["35_17"]}]})",
+      "m.json");
+  EXPECT_EQ(m.asf, "35.asf");
+  ASSERT_EQ(m.motions.size(), 2u);
+  EXPECT_EQ(m.motions[0].label, "walk");  // the file's order: motion 0 first
+  EXPECT_EQ(m.motions[1].trials, std::vector<std::string>{"35_17"});
+  const auto error = [](const std::string& text) { return ErrorOf([&] { ParseMotionManifest(text, "m.json"); }); };
+  EXPECT_NE(error("{\n\"format\": \"hgptrack-motions\",\n  oops}").find("m.json:3"), std::string::npos);
+  EXPECT_NE(error(R"({"format": "other", "version": 1, "motions": []})").find("\"format\""), std::string::npos);
+  EXPECT_NE(error(R"({"format": "hgptrack-motions", "version": 2, "motions": []})").find("\"version\""),
+            std::string::npos);
+  EXPECT_NE(error(R"({"format": "hgptrack-motions", "version": 1, "motions": []})").find("non-empty array"),
+            std::string::npos);
+  EXPECT_NE(error(R"({"format": "hgptrack-motions", "version": 1, "motions": [{"label": "walk", "trials": []}]})")
+                .find("motion 'walk') needs a non-empty \"trials\""),
+            std::string::npos);
+  EXPECT_NE(error(R"({"format": "hgptrack-motions", "version": 1,
+                      "motions": [{"label": "walk", "trials": ["a"]}, {"label": "walk", "trials": ["b"]}]})")
+                .find("used twice"),
+            std::string::npos);
+  EXPECT_NE(error(R"({"format": "hgptrack-motions", "version": 1, "motions": [{"label": "walk", "trials": [3]}]})")
+                .find("not a non-empty string"),
+            std::string::npos);
+}
+
+TEST(MotionManifest, ResolvesTrialNamesBesideTheAsfAndNamesUnknownOnes) {
+  const std::string asf = testing::DataPath("mocap/cmu/35.asf");
+  const std::string file = ResolveTrialFile("35_01", asf);
+  EXPECT_EQ(std::filesystem::path(file).filename(), "35_01.amc");
+  EXPECT_EQ(ResolveTrialFile(file, asf), file);
+  const std::string err = ErrorOf([&] { ResolveTrialFile("35_99", asf); });
+  EXPECT_NE(err.find("35_99: unknown trial"), std::string::npos) << err;
+  EXPECT_NE(err.find("35_99.amc"), std::string::npos) << err;
+}
+
+TEST(MotionManifest, AFileResolvesItsPathsFromItsOwnFolderAndLoadsTheGroups) {
+  const std::filesystem::path dir = testing::TempDir("manifest");
+  const std::filesystem::path data = std::filesystem::path(testing::DataPath("mocap/cmu/35.asf")).parent_path();
+  const std::filesystem::path asf = dir / "35.asf";
+  const std::filesystem::path amc = dir / "35_01.amc";
+  std::filesystem::copy_file(data / "35.asf", asf, std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::copy_file(data / "35_01.amc", amc, std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::copy_file(data / "35_17.amc", dir / "35_17.amc", std::filesystem::copy_options::overwrite_existing);
+  std::ofstream(dir / "m.json") << R"({"format": "hgptrack-motions", "version": 1, "asf": "35.asf",
+      "motions": [{"label": "walk", "trials": ["35_01.amc"]}, {"label": "jog", "trials": ["35_17"]}]})";
+  const MotionManifest m = ReadMotionManifest((dir / "m.json").string());
+  EXPECT_EQ(m.asf, asf.string());
+  const std::vector<MotionGroup> groups = LoadMotionGroups(m, "m.json");
+  ASSERT_EQ(groups.size(), 2u);
+  EXPECT_EQ(groups[0].label, "walk");
+  EXPECT_EQ(groups[0].trials.front().name, "35_01");
+  EXPECT_EQ(groups[1].trials.front().name, "35_17");
+  MotionManifest unknown = m;
+  unknown.motions[1].trials = {"35_55"};
+  EXPECT_NE(ErrorOf([&] { LoadMotionGroups(unknown, "m.json"); }).find("unknown trial"), std::string::npos);
+  MotionManifest empty = m;
+  empty.motions[1].trials.clear();
+  EXPECT_NE(ErrorOf([&] { LoadMotionGroups(empty, "m.json"); }).find("has no trials"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ReadMotionManifest((dir / "missing.json").string()); }).find("cannot open"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace hgpt::pipeline
