@@ -21,6 +21,7 @@
 #include "pipeline/settings_io.h"
 #include "pipeline/video_pipeline.h"
 #include "render/osmesa_context.h"
+#include "vision/clip_background.h"
 #include "vision/io/points_formats.h"
 #include "vision/points_detector.h"
 #include "vision/silhouette_detector.h"
@@ -45,6 +46,7 @@ struct TrackArgs {
   std::vector<int> points_image_size;    // W H for MediaPipe's normalised landmarks (a VIDEO gives it)
   std::string points_correction = "measured";  // other tools' keypoints: measured or none
   std::string save_points;               // the detections in our points schema
+  std::string background;                // a clean plate of the scene (docs/detector.md: Background)
   bool no_overlay = false;
   std::string png;
   int64_t png_frame = 0;
@@ -125,7 +127,9 @@ int RunTrack(const TrackArgs& a) {
     if (!source) source = std::make_unique<vision::PointsFrameSource>(seq, a.points);
     detector = std::make_unique<vision::PointsDetector>(std::move(seq), a.points);
   } else {
-    detector = std::make_unique<vision::SilhouetteDetector>(settings.detector);
+    auto silhouette = std::make_unique<vision::SilhouetteDetector>(settings.detector);
+    Info(vision::SeedBackgroundForSource(silhouette.get(), a.video, a.background, source->Info().frame_size));
+    detector = std::move(silhouette);
   }
 
   VideoTrackOptions vo;
@@ -201,9 +205,13 @@ int RunTrack(const TrackArgs& a) {
   if (!r.any_started && !g_stop.load()) {
     if (detected)
       throw InputError(input, "no frame showed a person (" + std::to_string(r.frames_written) +
-                                  " frames; the detector learns the background from the first " +
-                                  std::to_string(vo.detector.warmup_frames) +
-                                  ", so the video should start on the empty scene)");
+                                  " frames; " +
+                                  (vo.detector.clip_background || !a.background.empty()
+                                       ? std::string("is someone in view, and the camera still?")
+                                       : "the detector learns the background from the first " +
+                                             std::to_string(vo.detector.warmup_frames) +
+                                             ", so the video should start on the empty scene") +
+                                  ")");
     throw InputError(a.points, "no frame has the " + std::to_string(vo.tracker.min_points_to_start) +
                                    " visible points the filter needs to start (" +
                                    std::to_string(r.frames_written) + " frames)");
@@ -240,6 +248,10 @@ void RegisterTrackCommand(CLI::App& app, CommandRunner* run) {
       ->capture_default_str();
   cmd->add_option("--save-points", args->save_points,
                   "write every frame's detections to FILE (.json or .csv, hgptrack-points schema) for --points");
+  cmd->add_option("--background", args->background,
+                  "a clean plate: an image of the scene without people, of the video's size (default for a file: "
+                  "the median of frames sampled over the clip; a camera warms up on its first frames)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--model", args->model, "model set file from `hgptrack train`")->required()->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->output,
                   "output prefix: writes PREFIX.bvh, PREFIX.json, PREFIX.jsonl, PREFIX.csv (as it goes; "

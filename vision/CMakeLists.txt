@@ -3,6 +3,7 @@ hgpt_add_module(vision)
 target_link_libraries(hgpt_vision PUBLIC hgpt::core nlohmann_json::nlohmann_json
                       opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_video)
 target_sources(hgpt_vision PRIVATE
+  clip_background.cc
   detector.cc
   detector_fields.cc
   points_detector.cc

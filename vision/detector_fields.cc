@@ -31,6 +31,13 @@ OptionTable<DetectorOptions> BuildDetectorFields() {
       [](auto& o) -> auto& { return o.warmup_learning_rate; });
   add("learning_rate", "learning rate after the warm-up (-1: automatic)",
       [](auto& o) -> auto& { return o.learning_rate; });
+  add("clip_background", "a video file or image folder starts from its own background, the mode of frames sampled over it (no warm-up)",
+      [](auto& o) -> auto& { return o.clip_background; }, {0, 1});
+  add("clip_background_frames", "frames sampled over the clip for its background (3-200)",
+      [](auto& o) -> auto& { return o.clip_background_frames; }, {3, 200});
+  add("clip_background_clean_threshold",
+      "a sampled pixel this far from the background (levels) is a person or shadow, not background",
+      [](auto& o) -> auto& { return o.clip_background_clean_threshold; }, {5.0, 100.0});
   add("compensate_exposure", "undo global brightness changes before subtraction",
       [](auto& o) -> auto& { return o.compensate_exposure; }, {0, 1});
   add("foreground_threshold", "raw-mask values of at least this are foreground (1-255)",

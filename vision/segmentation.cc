@@ -32,6 +32,10 @@ bool SegmentationOptions::Check(std::string* error) const {
   if (!ValidRate(warmup_learning_rate))
     return Fail(error, "warmup_learning_rate", "-1 or in [0, 1]", warmup_learning_rate);
   if (!ValidRate(learning_rate)) return Fail(error, "learning_rate", "-1 or in [0, 1]", learning_rate);
+  if (clip_background_frames < 3 || clip_background_frames > 200)
+    return Fail(error, "clip_background_frames", "in [3, 200]", clip_background_frames);
+  if (!(clip_background_clean_threshold > 0.0 && clip_background_clean_threshold <= 255.0))
+    return Fail(error, "clip_background_clean_threshold", "in (0, 255]", clip_background_clean_threshold);
   if (foreground_threshold < 1 || foreground_threshold > 255)
     return Fail(error, "foreground_threshold", "in [1, 255]", foreground_threshold);
   if (open_kernel_px < 0) return Fail(error, "open_kernel_px", ">= 0", open_kernel_px);
@@ -150,16 +154,44 @@ cv::Mat MatchExposure(const cv::Mat& bgr, const cv::Mat& reference_bgr) {
   }
   cv::Mat lut(1, 256, CV_8UC3);
   for (int c = 0; c < 3; ++c) {
-    std::vector<double> from, to;  // frame value -> background value
+    // Bins in order of the background value with their frame median and
+    // pixel count; the transfer function runs through the increasing run of
+    // bins of the largest total count (a weighted longest increasing
+    // subsequence). Dropping each bin that broke the order instead let one
+    // small bin rule the rest: dark clothes of a person in the background (a
+    // clip's median with someone who stood still) took the frame's white wall
+    // as their median, and every darker bin after it was dropped (the red
+    // channel of a real clip went from 126 to 44).
+    std::vector<double> medians, references, counts;
     for (int b = 0; b < kBins; ++b) {
       std::vector<uchar>& v = frame_values[c][b];
       if (static_cast<int>(v.size()) < kMinSamples) continue;
       std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-      const double median = v[v.size() / 2];
-      // Monotone: a brighter background never maps from a darker frame value.
-      if (!from.empty() && median <= from.back()) continue;
-      from.push_back(median);
-      to.push_back(reference_sum[c][b] / static_cast<double>(v.size()));
+      medians.push_back(v[v.size() / 2]);
+      references.push_back(reference_sum[c][b] / static_cast<double>(v.size()));
+      counts.push_back(static_cast<double>(v.size()));
+    }
+    const size_t n = medians.size();
+    std::vector<double> best(n);
+    std::vector<int> previous(n, -1);
+    for (size_t i = 0; i < n; ++i) {
+      best[i] = counts[i];
+      for (size_t j = 0; j < i; ++j) {
+        if (medians[j] < medians[i] && best[j] + counts[i] > best[i]) {
+          best[i] = best[j] + counts[i];
+          previous[i] = static_cast<int>(j);
+        }
+      }
+    }
+    std::vector<double> from, to;  // frame value -> background value
+    if (n > 0) {
+      int i = static_cast<int>(std::max_element(best.begin(), best.end()) - best.begin());
+      for (; i >= 0; i = previous[static_cast<size_t>(i)]) {
+        from.push_back(medians[static_cast<size_t>(i)]);
+        to.push_back(references[static_cast<size_t>(i)]);
+      }
+      std::reverse(from.begin(), from.end());
+      std::reverse(to.begin(), to.end());
     }
     if (from.size() < 2) return bgr;
     for (int value = 0; value < 256; ++value) {
@@ -223,6 +255,40 @@ bool BackgroundModel::Learn(const cv::Mat& image, double learning_rate) {
   model_->apply(bgr, unused, learning_rate);
   ++frames_learned_;
   return restarted;
+}
+
+void BackgroundModel::Seed(const cv::Mat& plate, const std::vector<cv::Mat>& samples) {
+  if (plate.empty()) throw std::invalid_argument("BackgroundModel::Seed: empty plate");
+  const cv::Mat plate_bgr = ToBgr8(plate);
+  Reset();
+  EnsureModel(plate_bgr);
+  cv::Mat unused;
+  // Learning rate 1 makes the plate the model's one mode; the samples then
+  // give each pixel the spread of the scene's noise and compression (a model
+  // of the plate alone has MOG2's initial variance everywhere and flickers).
+  model_->apply(plate_bgr, unused, 1.0);
+  frames_learned_ = 1;
+  const double threshold = options_.clip_background_clean_threshold;
+  for (const cv::Mat& sample : samples) {
+    const cv::Mat bgr = ToBgr8(sample);
+    if (bgr.size() != plate_bgr.size())
+      throw std::invalid_argument("BackgroundModel::Seed: a sample of another size than the plate");
+    cv::Mat diff;
+    cv::absdiff(bgr, plate_bgr, diff);
+    std::vector<cv::Mat> planes;
+    cv::split(diff, planes);
+    cv::Mat largest = cv::max(cv::max(planes[0], planes[1]), planes[2]);
+    cv::Mat moving;
+    cv::compare(largest, threshold, moving, cv::CMP_GT);
+    // The rim of a person is darker or lighter by less than the threshold
+    // (blur, compression): widen the replaced region a little.
+    cv::dilate(moving, moving, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(7, 7)));
+    cv::Mat cleaned = bgr.clone();
+    plate_bgr.copyTo(cleaned, moving);
+    ++frames_learned_;
+    model_->apply(cleaned, unused, 1.0 / frames_learned_);
+  }
+  frames_learned_ = std::max(frames_learned_, options_.warmup_frames);
 }
 
 BackgroundResult BackgroundModel::Apply(const cv::Mat& image) {

@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include <string>
+#include <vector>
 
 #include "vision/detector.h"
 
@@ -42,6 +43,20 @@ struct SegmentationOptions {
   // the background (MOG2 absorbs a static object after about
   // 0.1 / learning_rate frames).
   double learning_rate = 0.0002;
+  // A video file or image folder starts from its own background: the
+  // per-pixel temporal mode of clip_background_frames frames spread evenly
+  // over the clip, so there is no warm-up on an empty scene and a person in
+  // view from frame 0 is found at once (docs/detector.md: Background). Off:
+  // the first warmup_frames frames train the model (a camera always does).
+  bool clip_background = true;
+  // Frames sampled for the clip's median background, in [3, 200]. Each is
+  // decoded once (a seek); they are held in memory until the model is seeded.
+  int clip_background_frames = 25;
+  // A sampled frame's pixel that differs from the median background by more
+  // than this (largest channel difference, 0-255 levels; the person, a
+  // shadow) is replaced by the median before the frame trains the model, so
+  // the model learns the scene's noise but not the people, in (0, 255].
+  double clip_background_clean_threshold = 30.0;
   // Undo a global change of brightness (camera auto-exposure and white
   // balance react to a dark-clothed person filling the view) before
   // subtraction: each channel of the frame goes through the brightness
@@ -121,6 +136,14 @@ class BackgroundModel {
   // BackgroundResult::restarted). Throws std::invalid_argument for an empty
   // image or a learning rate outside -1 or [0, 1].
   bool Learn(const cv::Mat& image, double learning_rate = -1.0);
+
+  // Starts the model from a known background `plate` (CV_8UC3): the model
+  // restarts at the plate's size, learns the plate, then each of `samples`
+  // (frames of the same scene, same size) with its pixels that differ from
+  // the plate by more than clip_background_clean_threshold replaced by the
+  // plate's, and counts as warmed up. Throws std::invalid_argument for an
+  // empty plate or a sample of another size.
+  void Seed(const cv::Mat& plate, const std::vector<cv::Mat>& samples);
 
   // One frame (any depth, 1, 3 or 4 channels): during the warm-up
   // (warmup_frames frames learned) it trains the model at

@@ -43,6 +43,11 @@ void SilhouetteDetector::LearnBackground(const cv::Mat& image, double learning_r
   if (background_.Learn(image, learning_rate)) labeller_.Reset();
 }
 
+void SilhouetteDetector::SeedBackground(const cv::Mat& plate, const std::vector<cv::Mat>& samples) {
+  background_.Seed(plate, samples);
+  labeller_.Reset();
+}
+
 void SilhouetteDetector::LearnEmptyScene(const cv::Mat& image) { LearnBackground(image); }
 
 Detection SilhouetteDetector::Detect(const cv::Mat& image, uint64_t frame_index, int64_t time_ns) {

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "vision/detector.h"
 #include "vision/labelling.h"
@@ -63,6 +64,11 @@ class SilhouetteDetector : public Detector {
   // Trains the background on a frame known to show the empty scene
   // (learning_rate -1: automatic). Counts towards the warm-up.
   void LearnBackground(const cv::Mat& image, double learning_rate = -1.0);
+
+  // Starts the background model from a known background (a clean plate, or
+  // a clip's median) and `samples` of the scene (BackgroundModel::Seed): no
+  // warm-up follows. Forgets the label history.
+  void SeedBackground(const cv::Mat& plate, const std::vector<cv::Mat>& samples = {});
 
   // LearnBackground(image) at the automatic learning rate.
   void LearnEmptyScene(const cv::Mat& image) override;

@@ -591,24 +591,26 @@ TEST(TrackCommand, TruncatedVideoFailsNamingTheFileAndKeepsTheFramesRead) {
 TEST(TrackCommand, SettingsFileReachesTheDetector) {
   const Scene& scene = TheScene();
   const fs::path dir = testing::TempDir("settings");
-  // Frames started: the default warm-up (30) hides the walk's first frames;
-  // a warm-up of kWarmup shows all of it; one longer than the video none.
+  // Frames started: by default the clip's own background (no warm-up) shows
+  // the whole walk; with clip_background off, the default warm-up (30) hides
+  // the walk's first frames, a warm-up of kWarmup shows all of it, and one
+  // longer than the video none.
   const int default_warmup = vision::DetectorOptions{}.warmup_frames;
   ASSERT_GT(default_warmup, kWarmup);
   struct Case {
-    int warmup;  // 0: no settings file
+    int warmup;  // -1: no settings file; else the warm-up with clip_background off
     int min_started, max_started;
   };
-  for (const Case c : {Case{0, 1, kFrames - default_warmup}, Case{kWarmup, kWalkFrames - 2, kWalkFrames},
-                       Case{1000, 0, 0}}) {
+  for (const Case c : {Case{-1, kWalkFrames - 2, kWalkFrames}, Case{default_warmup, 1, kFrames - default_warmup},
+                       Case{kWarmup, kWalkFrames - 2, kWalkFrames}, Case{1000, 0, 0}}) {
     const bool nobody = c.max_started == 0;  // an error naming the file, the outputs still written
     SCOPED_TRACE("warm-up " + std::to_string(c.warmup));
     const std::string prefix = (dir / ("w" + std::to_string(c.warmup))).string();
     std::vector<std::string> args{"track", scene.mp4, "--model", scene.model_path, "-o", prefix, "--no-overlay", "-q"};
-    if (c.warmup > 0) {
+    if (c.warmup >= 0) {
       const fs::path settings = dir / ("settings" + std::to_string(c.warmup) + ".json");
-      std::ofstream(settings) << R"({"schema": "hgptrack-settings", "version": 1, "detector": {"warmup_frames": )"
-                              << c.warmup << "}}";
+      std::ofstream(settings) << R"({"schema": "hgptrack-settings", "version": 1, "detector": )"
+                              << R"({"clip_background": false, "warmup_frames": )" << c.warmup << "}}";
       args.insert(args.end(), {"--settings", settings.string()});
     }
     const pid_t pid = Spawn(args, dir / "stdout.txt", dir / "stderr.txt");

@@ -1,5 +1,6 @@
 target_sources(vision_test PRIVATE
   bounded_queue_test.cc
+  clip_background_test.cc
   detector_test.cc
   input_limits_test.cc
   io/mediapipe_io_test.cc

@@ -192,6 +192,26 @@ double MeanAbsDiff(const cv::Mat& a, const cv::Mat& b) {
   return (m[0] + m[1] + m[2]) / 3.0;
 }
 
+TEST(MatchExposure, ADarkPatchOfTheBackgroundThatTheFrameShowsWhiteDoesNotBendTheCurve) {
+  // The background holds a person's dark clothes (a clip's median) where the
+  // frame shows the white wall: the darkest bin's frame median is 240. The
+  // curve stays the identity elsewhere (it once dropped every darker bin
+  // after it and mapped 126 to 44).
+  cv::Mat reference(240, 320, CV_8UC3);
+  for (int y = 0; y < reference.rows; ++y)
+    for (int x = 0; x < reference.cols; ++x) reference.at<cv::Vec3b>(y, x) = cv::Vec3b::all(20 + (x * 210) / 319);
+  cv::Mat frame = reference.clone();
+  reference(cv::Rect(100, 60, 40, 60)).setTo(cv::Scalar::all(4));
+  frame(cv::Rect(100, 60, 40, 60)).setTo(cv::Scalar::all(240));
+  const cv::Mat matched = MatchExposure(frame, reference);
+  cv::Mat diff;
+  cv::absdiff(matched, frame, diff);
+  diff(cv::Rect(100, 60, 40, 60)).setTo(cv::Scalar::all(0));
+  double worst = 0.0;
+  cv::minMaxLoc(diff.reshape(1), nullptr, &worst);
+  EXPECT_LE(worst, 4.0);
+}
+
 TEST(MatchExposure, UndoesAToneCurveDespiteAPersonInTheFrame) {
   const cv::Mat reference = Scene();
   cv::Mat frame = Brighter(reference);

@@ -1,0 +1,220 @@
+// The background of a clip without an empty opening (vision/clip_background.h):
+// the temporal median, the sampling of files and folders, and a person in
+// view from frame 0 found at once, with its shadow dropped.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <string>
+#include <vector>
+
+#include "core/common/error.h"
+#include "tests/test_data.h"
+#include "tests/vision/synthetic_figure.h"
+#include "vision/clip_background.h"
+
+namespace hgpt::vision {
+namespace {
+
+using testing::DrawStickFigure;
+using testing::StickPose;
+using testing::StickTips;
+
+constexpr int kWidth = 320, kHeight = 240, kFrames = 60;
+
+// A textured scene (fixed seed) that every frame shows, with camera noise.
+cv::Mat Scene() {
+  cv::Mat scene(kHeight, kWidth, CV_8UC3);
+  cv::RNG rng(7);
+  rng.fill(scene, cv::RNG::UNIFORM, cv::Scalar(60, 70, 80), cv::Scalar(190, 180, 170));
+  cv::GaussianBlur(scene, scene, cv::Size(7, 7), 2.0);
+  return scene;
+}
+
+// Frame `f` of a walk across the scene that starts with the person in view:
+// its drawn tips in *tips; with `shadow`, a darker patch of the scene (the
+// same chroma, 0.6 of its brightness) beside the feet.
+cv::Mat WalkFrame(const cv::Mat& scene, int f, bool shadow, StickTips* tips) {
+  cv::Mat frame = scene.clone();
+  StickPose pose;
+  pose.height = 150;
+  pose.hip = {60.0 + 3.3 * f, 60.0 + 0.47 * 150};
+  const double swing = 20.0 * std::sin(f * 0.4);
+  pose.left_leg_deg = -swing;
+  pose.right_leg_deg = swing;
+  pose.left_arm_deg = swing;
+  pose.right_arm_deg = -swing;
+  if (shadow) {
+    const cv::Rect patch(cvRound(pose.hip.x) + 10, 205, 70, 20);
+    cv::Mat roi = frame(patch & cv::Rect(0, 0, kWidth, kHeight));
+    roi.convertTo(roi, -1, 0.6);
+  }
+  *tips = DrawStickFigure(frame, pose, cv::Scalar(40, 40, 200));
+  cv::Mat noise(frame.size(), CV_16SC3);
+  cv::RNG rng(1000 + f);
+  rng.fill(noise, cv::RNG::NORMAL, 0, 3);
+  cv::Mat noisy;
+  frame.convertTo(noisy, CV_16SC3);
+  noisy += noise;
+  noisy.convertTo(frame, CV_8UC3);
+  return frame;
+}
+
+// The walk as an image folder; tips[f] are frame f's drawn tips.
+std::string WriteWalkFolder(const std::string& name, bool shadow, std::vector<StickTips>* tips) {
+  const auto dir = hgpt::testing::TempDir(name);
+  const cv::Mat scene = Scene();
+  tips->resize(kFrames);
+  for (int f = 0; f < kFrames; ++f) {
+    char file[32];
+    std::snprintf(file, sizeof file, "frame_%04d.png", f);
+    EXPECT_TRUE(cv::imwrite((dir / file).string(), WalkFrame(scene, f, shadow, &(*tips)[f])));
+  }
+  return dir.string();
+}
+
+TEST(TemporalMedian, TakesTheMiddleValueOfEachPixelAndChannel) {
+  std::vector<cv::Mat> frames;
+  for (int v : {10, 200, 30, 40, 250}) frames.emplace_back(2, 3, CV_8UC3, cv::Scalar(v, 255 - v, v / 2));
+  const cv::Mat m = TemporalMedian(frames);
+  ASSERT_EQ(m.type(), CV_8UC3);
+  EXPECT_EQ(m.at<cv::Vec3b>(1, 2), cv::Vec3b(40, 215, 20));
+  frames.emplace_back(3, 3, CV_8UC3);
+  EXPECT_THROW(TemporalMedian(frames), std::invalid_argument);
+  EXPECT_THROW(TemporalMedian({}), std::invalid_argument);
+}
+
+TEST(TemporalMode, KeepsTheBackgroundWherePeopleStoodMostOfTheTime) {
+  // Three frames of background (100) and four of two people standing where
+  // it is (20 and 40, two frames each): the median is a person, the mode the
+  // background, averaged over the frames that agree with it.
+  std::vector<cv::Mat> frames;
+  for (int v : {20, 100, 40, 102, 20, 40, 98}) frames.emplace_back(2, 2, CV_8UC3, cv::Scalar(v, v, v));
+  EXPECT_EQ(TemporalMedian(frames).at<cv::Vec3b>(0, 0), cv::Vec3b(40, 40, 40));
+  EXPECT_EQ(TemporalMode(frames, 10.0).at<cv::Vec3b>(1, 1), cv::Vec3b(100, 100, 100));
+  EXPECT_THROW(TemporalMode(frames, 0.0), std::invalid_argument);
+}
+
+TEST(TemporalMedian, RemovesAPersonWhoMoves) {
+  std::vector<StickTips> tips;
+  const std::string folder = WriteWalkFolder("median", false, &tips);
+  const cv::Mat median = TemporalMedian(SampleClipFrames(folder, 25));
+  cv::Mat diff;
+  cv::absdiff(median, Scene(), diff);
+  // The camera noise (sigma 3) leaves about a level; the person (red on a
+  // grey scene, about 100 levels) is gone everywhere.
+  double max_diff = 0.0;
+  cv::minMaxLoc(diff.reshape(1), nullptr, &max_diff);
+  EXPECT_LT(max_diff, 20.0);
+}
+
+TEST(SampleClipFrames, SpreadsTheSamplesOverAVideo) {
+  const auto path = (hgpt::testing::TempDir("sample_video") / "clip.avi").string();
+  {
+    cv::VideoWriter writer(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10.0, cv::Size(64, 48));
+    ASSERT_TRUE(writer.isOpened());
+    for (int f = 0; f < 40; ++f) writer.write(cv::Mat(48, 64, CV_8UC3, cv::Scalar(f * 6, 0, 0)));
+  }
+  const std::vector<cv::Mat> frames = SampleClipFrames(path, 8);
+  ASSERT_EQ(frames.size(), 8u);
+  // Sample k of 8 is frame 5k + 2 (the middle of each eighth); blue = 6 * frame.
+  for (int k = 0; k < 8; ++k) EXPECT_NEAR(frames[k].at<cv::Vec3b>(24, 32)[0], 6 * (5 * k + 2), 4.0) << k;
+}
+
+TEST(SampleClipFrames, NamesTheFileItCannotRead) {
+  const auto dir = hgpt::testing::TempDir("sample_bad");
+  const std::string text = (dir / "not_a_video.mp4").string();
+  std::FILE* f = std::fopen(text.c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fputs("no video here\n", f);
+  std::fclose(f);
+  try {
+    SampleClipFrames(text, 10);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not_a_video.mp4"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ReadBackgroundImage(text), InputError);
+  EXPECT_THROW(ReadBackgroundImage((dir / "missing.png").string()), InputError);
+}
+
+// Frames of a walk whose silhouette is where the figure is drawn.
+struct WalkScore {
+  int warming_up = 0, found = 0, on_target = 0, scored = 0;
+  double max_box_bottom = 0.0;
+};
+
+WalkScore RunWalk(SilhouetteDetector* detector, const std::string& folder, const std::vector<StickTips>& tips) {
+  WalkScore s;
+  ImageFolderSource source(folder);
+  VideoFrame frame;
+  while (source.Read(&frame) != FrameStatus::kEndOfStream) {
+    const Detection d = detector->Process(frame);
+    const int f = static_cast<int>(frame.frame_index);
+    if (d.report.status == DetectionStatus::kWarmingUp) ++s.warming_up;
+    if (f < 30) continue;  // the bound holds from frame 30 on (issue 11)
+    ++s.scored;
+    if (d.report.status == DetectionStatus::kNoPerson) continue;
+    ++s.found;
+    const cv::Rect box = d.report.blob_box;
+    const StickTips& t = tips[static_cast<size_t>(f)];
+    // The box spans the drawn figure (head top to the lower foot) within 8 px.
+    const double foot = std::max(t.left_foot.y, t.right_foot.y);
+    if (std::abs(box.y - t.head.y) < 8 && std::abs(box.y + box.height - foot) < 8 &&
+        std::abs(d.report.centroid_px.x - t.hip.x) < 10)
+      ++s.on_target;
+    s.max_box_bottom = std::max<double>(s.max_box_bottom, box.y + box.height);
+  }
+  return s;
+}
+
+TEST(ClipBackground, FindsAPersonInViewFromFrameZero) {
+  std::vector<StickTips> tips;
+  const std::string folder = WriteWalkFolder("walk", true, &tips);
+  DetectorOptions options = testing::StickFigureOptions();
+  SilhouetteDetector detector(options);
+  const std::string how = SeedBackgroundForSource(&detector, folder, "", cv::Size(kWidth, kHeight));
+  EXPECT_NE(how.find("mode of 25 frames"), std::string::npos) << how;
+  EXPECT_TRUE(detector.IsWarmedUp());
+  const WalkScore s = RunWalk(&detector, folder, tips);
+  EXPECT_EQ(s.warming_up, 0);
+  EXPECT_EQ(s.found, s.scored);
+  EXPECT_EQ(s.on_target, s.scored);
+}
+
+TEST(ClipBackground, WithoutItTheFirstSecondIsLost) {
+  // The same walk on a detector that warms up (a camera's way): the first 30
+  // frames, a second at 30 fps, only train the model and give no point.
+  std::vector<StickTips> tips;
+  const std::string folder = WriteWalkFolder("walk_warmup", true, &tips);
+  DetectorOptions options = testing::StickFigureOptions();
+  options.clip_background = false;
+  SilhouetteDetector detector(options);
+  const std::string how = SeedBackgroundForSource(&detector, folder, "", cv::Size(kWidth, kHeight));
+  EXPECT_NE(how.find("first 30 frames"), std::string::npos) << how;
+  const WalkScore s = RunWalk(&detector, folder, tips);
+  EXPECT_EQ(s.warming_up, 30);
+}
+
+TEST(ClipBackground, ACleanPlateSeedsTheModelAndMustFitTheFrames) {
+  std::vector<StickTips> tips;
+  const std::string folder = WriteWalkFolder("walk_plate", true, &tips);
+  const auto plate = (hgpt::testing::TempDir("plate") / "plate.png").string();
+  ASSERT_TRUE(cv::imwrite(plate, Scene()));
+  SilhouetteDetector detector(testing::StickFigureOptions());
+  const std::string how = SeedBackgroundForSource(&detector, folder, plate, cv::Size(kWidth, kHeight));
+  EXPECT_NE(how.find("plate.png"), std::string::npos) << how;
+  const WalkScore s = RunWalk(&detector, folder, tips);
+  EXPECT_EQ(s.on_target, s.scored);
+  try {
+    SeedBackgroundForSource(&detector, folder, plate, cv::Size(640, 480));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("320x240"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace hgpt::vision
