@@ -55,6 +55,7 @@ struct TrackArgs {
   std::string output = "out/track";
   std::string tracker = "hierarchical";
   std::vector<double> view{0.0, 0.0};
+  std::vector<double> target;  // X Y: the first target is the blob nearest that image point
   bool stats = false;
   bool quiet = false;
   double bvh_unit_m = 0.01;
@@ -98,6 +99,10 @@ int RunTrack(const TrackArgs& a) {
   if (a.cmd->count("--view") > 0) {
     given.Set("view_prior.theta_deg", a.view[0]);
     given.Set("view_prior.phi_deg", a.view[1]);
+  }
+  if (a.target.size() == 2) {
+    given.Set("detector.target_x_px", a.target[0]);
+    given.Set("detector.target_y_px", a.target[1]);
   }
   const AppSettings settings =
       ResolveSettings(detected ? DetectorInputDefaults() : AppSettings{}, a.settings, given);
@@ -252,6 +257,11 @@ void RegisterTrackCommand(CLI::App& app, CommandRunner* run) {
                   "a clean plate: an image of the scene without people, of the video's size (default for a file: "
                   "the median of frames sampled over the clip; a camera warms up on its first frames)")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--target", args->target,
+                  "X Y in pixels: follow the person whose blob is nearest this image point (default: the largest "
+                  "blob of the first frame with someone in it; docs/detector.md)")
+      ->expected(2)
+      ->check(CLI::Range(0.0, 1e6));
   cmd->add_option("--model", args->model, "model set file from `hgptrack train`")->required()->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->output,
                   "output prefix: writes PREFIX.bvh, PREFIX.json, PREFIX.jsonl, PREFIX.csv (as it goes; "

@@ -26,6 +26,7 @@ TrackOutputFrame ToTrackRecord(const TrackedFrame& f) {
   out.observation = f.detection.observation;
   out.step_ms = f.track_ms;
   out.detection = vision::DetectionStatusName(f.detection.report.status);
+  out.target = f.detection.report.target_reason;
   out.joints_m = PelvisRelativeJoints(f.pose);
   return out;
 }

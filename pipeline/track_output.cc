@@ -129,6 +129,7 @@ nlohmann::json TrackJsonFrame(const HierarchicalModelSet& models, const TrackOut
   o["resampled"] = e.resampled;
   o["started"] = e.started;
   if (!f.detection.empty()) o["detection"] = f.detection;
+  if (!f.target.empty()) o["target"] = f.target;
   o["observed_points"] = e.observed_points;
   o["step_ms"] = f.step_ms;
   o["angles_deg"] = std::vector<double>(e.y_all.data(), e.y_all.data() + e.y_all.size());

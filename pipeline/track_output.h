@@ -22,6 +22,9 @@ struct TrackOutputFrame {
   // The detector's verdict on the frame ("ok", "several_blobs", "no_person",
   // "decode_failure", "warming_up", "given" for points read from a file).
   std::string detection;
+  // Why the detector's blob is the person (the target tracker's reason,
+  // docs/detector.md: One person, followed); empty for --points input.
+  std::string target;
   // The estimate's joints in the heading frame with the pelvis at the origin
   // (one per skeleton joint): the frame's one pose reconstruction, made by the
   // track stage (pipeline/video_pipeline.h) and shared by every writer.

@@ -20,5 +20,6 @@ target_sources(hgpt_vision PRIVATE
   segmentation.cc
   silhouette_detector.cc
   star_skeleton.cc
+  target_tracker.cc
   video_source.cc
 )

@@ -10,6 +10,7 @@ const char* DetectionStatusName(DetectionStatus status) {
     case DetectionStatus::kDecodeFailure: return "decode_failure";
     case DetectionStatus::kWarmingUp: return "warming_up";
     case DetectionStatus::kGiven: return "given";
+    case DetectionStatus::kTargetMerged: return "target_merged";
   }
   return "unknown";
 }

@@ -19,11 +19,12 @@ namespace hgpt::vision {
 
 enum class DetectionStatus {
   kOk,             // one person blob
-  kSeveralBlobs,   // a second blob of comparable size (several_blobs_min_fraction): the largest is used
+  kSeveralBlobs,   // a second blob of comparable size (several_blobs_min_fraction): the target (or largest) is used
   kNoPerson,       // no blob of at least min_blob_area_px; no points given for the frame
   kDecodeFailure,  // the frame could not be decoded (VideoFrame status)
   kWarmingUp,      // the frame trained the background model only
   kGiven,          // the points were given (a points file), not detected
+  kTargetMerged,   // the followed target is merged with another person's blob: no points, its position predicted
 };
 
 // Short name of a status ("ok", "several_blobs", "no_person", "given", ...).
@@ -49,6 +50,10 @@ struct DetectorReport {
   cv::Mat silhouette;              // CV_8UC1 0/255: the chosen blob, filled (empty when none)
   std::vector<cv::Point> contour;  // outer contour of the chosen blob
   std::vector<StarPeak> peaks;     // every star-skeleton candidate
+  // Which blob is the person, and why (docs/detector.md: One person,
+  // followed): "the largest blob" without following, else the target
+  // tracker's reason ("cost 0.12 (...)", "merged with another blob ...").
+  std::string target_reason;
 };
 
 // What the detector stage hands downstream.

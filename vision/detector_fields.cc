@@ -51,6 +51,22 @@ OptionTable<DetectorOptions> BuildDetectorFields() {
       [](auto& o) -> auto& { return o.min_blob_area_px; }, {10.0, 10000.0, true});
   add("several_blobs_min_fraction", "a second blob this large (fraction of the largest) is another person",
       [](auto& o) -> auto& { return o.several_blobs_min_fraction; });
+  add("follow_target", "follow one person over frames (position, size, colour) instead of the largest blob",
+      [](auto& o) -> auto& { return o.follow_target; }, {0, 1});
+  add("target_x_px", "the first target is the blob nearest this point: x, px (negative: the largest blob)",
+      [](auto& o) -> auto& { return o.target_x_px; });
+  add("target_y_px", "the first target is the blob nearest this point: y, px (negative: the largest blob)",
+      [](auto& o) -> auto& { return o.target_y_px; });
+  add("target_gate_heights", "a blob this far from the target's predicted position is not it (target heights)",
+      [](auto& o) -> auto& { return o.target_gate_heights; }, {0.1, 2.0});
+  add("target_max_area_ratio", "a blob this many times larger than the target that covers it and another blob holds both",
+      [](auto& o) -> auto& { return o.target_max_area_ratio; }, {1.05, 4.0});
+  add("target_max_colour_distance", "a blob whose colours are this far from the target's is not it (0-1)",
+      [](auto& o) -> auto& { return o.target_max_colour_distance; }, {0.1, 1.0});
+  add("target_colour_weight", "weight of the colour distance in the target's association cost",
+      [](auto& o) -> auto& { return o.target_colour_weight; }, {0.0, 10.0});
+  add("target_max_missed_frames", "frames the target may go unmatched before it is acquired afresh",
+      [](auto& o) -> auto& { return o.target_max_missed_frames; }, {0, 300});
   add("contour_samples", "contour points resampled for the star skeleton",
       [](auto& o) -> auto& { return o.contour_samples; });
   add("smoothing_window", "moving average on the distance signal, samples (odd)",

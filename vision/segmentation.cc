@@ -77,51 +77,71 @@ cv::Mat CleanForeground(const cv::Mat& raw_mask, const SegmentationOptions& opti
   return fg;
 }
 
-DetectorReport SelectPersonBlob(const cv::Mat& fg, const SegmentationOptions& options) {
-  if (fg.type() != CV_8UC1) throw std::invalid_argument("SelectPersonBlob: expected a CV_8UC1 foreground mask");
-  DetectorReport report;
+std::vector<Blob> FindBlobs(const cv::Mat& fg, const SegmentationOptions& options, cv::Mat* kept_foreground) {
+  if (fg.type() != CV_8UC1) throw std::invalid_argument("FindBlobs: expected a CV_8UC1 foreground mask");
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(fg, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-
-  std::vector<int> kept;
-  std::vector<double> areas;
-  for (size_t i = 0; i < contours.size(); ++i) {
-    const double area = cv::contourArea(contours[i]);
-    if (area >= options.min_blob_area_px) {
-      kept.push_back(static_cast<int>(i));
-      areas.push_back(area);
-    }
+  std::vector<Blob> blobs;
+  for (std::vector<cv::Point>& contour : contours) {
+    const double area = cv::contourArea(contour);
+    if (area < options.min_blob_area_px) continue;
+    const cv::Moments m = cv::moments(contour);
+    if (!(m.m00 > 0.0)) continue;
+    Blob blob;
+    blob.area_px = area;
+    blob.box = cv::boundingRect(contour);
+    blob.centroid_px = cv::Point2d(m.m10 / m.m00, m.m01 / m.m00);
+    blob.contour = std::move(contour);
+    blobs.push_back(std::move(blob));
   }
-  report.num_blobs = static_cast<int>(kept.size());
-  report.foreground = cv::Mat::zeros(fg.size(), CV_8UC1);
-  for (int i : kept) cv::drawContours(report.foreground, contours, i, cv::Scalar(255), cv::FILLED);
-  if (!options.fill_holes) report.foreground &= fg;
-  if (kept.empty()) {
+  if (kept_foreground != nullptr) {
+    *kept_foreground = cv::Mat::zeros(fg.size(), CV_8UC1);
+    for (const Blob& blob : blobs)
+      cv::drawContours(*kept_foreground, std::vector<std::vector<cv::Point>>{blob.contour}, 0, cv::Scalar(255),
+                       cv::FILLED);
+    if (!options.fill_holes) *kept_foreground &= fg;
+  }
+  return blobs;
+}
+
+DetectorReport ReportForBlob(const cv::Mat& fg, std::vector<Blob> blobs, int chosen, const cv::Mat& kept_foreground,
+                             const SegmentationOptions& options) {
+  if (chosen < -1 || chosen >= static_cast<int>(blobs.size()))
+    throw std::invalid_argument("ReportForBlob: chosen blob out of range");
+  DetectorReport report;
+  report.num_blobs = static_cast<int>(blobs.size());
+  report.foreground = kept_foreground;
+  if (chosen < 0) {
     report.status = DetectionStatus::kNoPerson;
     return report;
   }
-
-  const size_t largest = static_cast<size_t>(std::max_element(areas.begin(), areas.end()) - areas.begin());
-  std::vector<cv::Point>& contour = contours[static_cast<size_t>(kept[largest])];
-  const cv::Moments m = cv::moments(contour);
-  if (!(m.m00 > 0.0)) {
-    report.status = DetectionStatus::kNoPerson;
-    return report;
+  Blob& blob = blobs[static_cast<size_t>(chosen)];
+  double other_area = 0.0;
+  for (int i = 0; i < static_cast<int>(blobs.size()); ++i) {
+    if (i != chosen) other_area = std::max(other_area, blobs[static_cast<size_t>(i)].area_px);
   }
-  double second_area = 0.0;
-  for (size_t i = 0; i < areas.size(); ++i) {
-    if (i != largest) second_area = std::max(second_area, areas[i]);
-  }
-  report.status = second_area >= options.several_blobs_min_fraction * areas[largest] ? DetectionStatus::kSeveralBlobs
-                                                                                       : DetectionStatus::kOk;
-  report.blob_area_px = areas[largest];
-  report.blob_box = cv::boundingRect(contour);
-  report.centroid_px = cv::Point2d(m.m10 / m.m00, m.m01 / m.m00);
+  report.status = other_area >= options.several_blobs_min_fraction * blob.area_px ? DetectionStatus::kSeveralBlobs
+                                                                                  : DetectionStatus::kOk;
+  report.blob_area_px = blob.area_px;
+  report.blob_box = blob.box;
+  report.centroid_px = blob.centroid_px;
   report.silhouette = cv::Mat::zeros(fg.size(), CV_8UC1);
-  cv::drawContours(report.silhouette, std::vector<std::vector<cv::Point>>{contour}, 0, cv::Scalar(255), cv::FILLED);
+  cv::drawContours(report.silhouette, std::vector<std::vector<cv::Point>>{blob.contour}, 0, cv::Scalar(255),
+                   cv::FILLED);
   if (!options.fill_holes) report.silhouette &= fg;
-  report.contour = std::move(contour);
+  report.contour = std::move(blob.contour);
   return report;
+}
+
+DetectorReport SelectPersonBlob(const cv::Mat& fg, const SegmentationOptions& options) {
+  if (fg.type() != CV_8UC1) throw std::invalid_argument("SelectPersonBlob: expected a CV_8UC1 foreground mask");
+  cv::Mat kept;
+  std::vector<Blob> blobs = FindBlobs(fg, options, &kept);
+  int largest = -1;
+  for (int i = 0; i < static_cast<int>(blobs.size()); ++i) {
+    if (largest < 0 || blobs[static_cast<size_t>(i)].area_px > blobs[static_cast<size_t>(largest)].area_px) largest = i;
+  }
+  return ReportForBlob(fg, std::move(blobs), largest, kept, options);
 }
 
 DetectorReport SegmentForeground(const cv::Mat& raw_mask, const SegmentationOptions& options) {

@@ -95,6 +95,28 @@ cv::Mat MaskToBinary(const cv::Mat& mask);
 // close_kernel_px (elliptic kernels).
 cv::Mat CleanForeground(const cv::Mat& raw_mask, const SegmentationOptions& options);
 
+// One blob of a cleaned foreground: an outer contour of at least
+// min_blob_area_px.
+struct Blob {
+  double area_px = 0.0;
+  cv::Rect box;
+  cv::Point2d centroid_px;
+  std::vector<cv::Point> contour;
+};
+
+// The blobs of a cleaned foreground (CV_8UC1, 0/255) in contour order; with
+// `kept_foreground`, the foreground of every blob kept (holes filled when
+// fill_holes). Throws std::invalid_argument for another image type.
+std::vector<Blob> FindBlobs(const cv::Mat& foreground, const SegmentationOptions& options,
+                            cv::Mat* kept_foreground = nullptr);
+
+// The report for blob `chosen` of `blobs` (-1: none, kNoPerson): status kOk,
+// or kSeveralBlobs when another blob has several_blobs_min_fraction of its
+// area; the fields as SelectPersonBlob fills them. Throws
+// std::invalid_argument for an index out of range.
+DetectorReport ReportForBlob(const cv::Mat& foreground, std::vector<Blob> blobs, int chosen,
+                             const cv::Mat& kept_foreground, const SegmentationOptions& options);
+
 // The person in a cleaned foreground (CV_8UC1, 0/255): the blobs (outer
 // contours) of at least min_blob_area_px, the largest one chosen. Fills
 // status (kOk, kSeveralBlobs or kNoPerson), num_blobs, the foreground of

@@ -21,6 +21,7 @@
 #include "vision/labelling.h"
 #include "vision/segmentation.h"
 #include "vision/star_skeleton.h"
+#include "vision/target_tracker.h"
 
 namespace hgpt::vision {
 
@@ -29,7 +30,7 @@ namespace hgpt::vision {
 // parts (segmentation.h, star_skeleton.h, labelling.h) so that each part
 // takes its own slice and is tested alone, while the settings reader, the GUI
 // and the tests keep writing options.history, options.max_jump, ...
-struct DetectorOptions : SegmentationOptions, StarSkeletonOptions, LabellingOptions {
+struct DetectorOptions : SegmentationOptions, TargetOptions, StarSkeletonOptions, LabellingOptions {
   // False (with the field and value in *error unless error is null) when a
   // field is out of range: every part's Check(), in the order above.
   bool Check(std::string* error) const;
@@ -87,11 +88,13 @@ class SilhouetteDetector : public Detector {
 
  private:
   // Segmentation, star skeleton and labelling of a raw foreground mask.
-  Detection FromMask(const cv::Mat& raw_mask, uint64_t frame_index, int64_t time_ns);
+  // `bgr` (may be empty) gives the target tracker its colours.
+  Detection FromMask(const cv::Mat& raw_mask, const cv::Mat& bgr, uint64_t frame_index, int64_t time_ns);
 
   DetectorOptions options_;
   BackgroundModel background_;
   ExtremityLabeller labeller_;
+  TargetTracker target_;
 };
 
 // A SilhouetteDetector behind the interface (the pipeline's and the GUI's

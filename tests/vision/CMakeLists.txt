@@ -14,5 +14,6 @@ target_sources(vision_test PRIVATE
   silhouette_detector_real_video_test.cc
   silhouette_detector_test.cc
   star_skeleton_test.cc
+  target_tracker_test.cc
   video_source_test.cc
 )

@@ -23,6 +23,10 @@ TEST(DetectorOnRealVideo, FindsThePeopleOfTheIntelClip) {
   VideoFileSource source(testing::DataPath("video/intel_one_by_one_person_detection.mp4"));
   DetectorOptions options;
   options.warmup_frames = 0;  // learned explicitly below
+  // The detector sees every 10th frame: a target that left is given up after
+  // 3 of them (30 frames, 3 s), and the next person walks in 2 s later.
+  options.target_max_missed_frames = 3;
+  options.target_gate_heights = 2.0;
   SilhouetteDetector detector(options);
   const auto out_dir = testing::TempDir("overlays");
 

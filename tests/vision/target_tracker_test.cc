@@ -1,0 +1,150 @@
+// One person, followed (vision/target_tracker.h): a second, larger person in
+// other colours crosses in front of and behind the target; the detector stays
+// on the target.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include <string>
+#include <vector>
+
+#include "core/common/error.h"
+#include "tests/vision/synthetic_figure.h"
+#include "vision/silhouette_detector.h"
+
+namespace hgpt::vision {
+namespace {
+
+using testing::DrawStickFigure;
+using testing::StickPose;
+
+constexpr int kWidth = 400, kHeight = 240, kFrames = 90;
+
+cv::Mat Scene() {
+  cv::Mat scene(kHeight, kWidth, CV_8UC3);
+  cv::RNG rng(3);
+  rng.fill(scene, cv::RNG::UNIFORM, cv::Scalar(110, 110, 110), cv::Scalar(160, 160, 160));
+  cv::GaussianBlur(scene, scene, cv::Size(5, 5), 1.5);
+  return scene;
+}
+
+StickPose Walker(double hip_x, double height, int f) {
+  StickPose pose;
+  pose.height = height;
+  pose.hip = {hip_x, 225.0 - 0.53 * height};
+  const double swing = 18.0 * std::sin(f * 0.35);
+  pose.left_leg_deg = -swing;
+  pose.right_leg_deg = swing;
+  pose.left_arm_deg = swing;
+  pose.right_arm_deg = -swing;
+  return pose;
+}
+
+// Frame f: the target (blue, 120 px) walks right, the intruder (green,
+// 150 px, larger) walks left and passes in front of it (`in_front`) or
+// behind it around frame 45. *target_centroid: the centroid of the target's
+// own drawn pixels; *intruder_centroid the intruder's.
+cv::Mat CrossingFrame(const cv::Mat& scene, int f, bool in_front, cv::Point2d* target_centroid,
+                      cv::Point2d* intruder_centroid) {
+  cv::Mat frame = scene.clone();
+  const StickPose target = Walker(60.0 + 3.0 * f, 120, f);
+  const StickPose intruder = Walker(340.0 - 3.2 * f, 150, f + 7);
+  const cv::Scalar blue(200, 70, 30), green(40, 170, 40);
+  if (in_front) {
+    DrawStickFigure(frame, target, blue);
+    DrawStickFigure(frame, intruder, green);
+  } else {
+    DrawStickFigure(frame, intruder, green);
+    DrawStickFigure(frame, target, blue);
+  }
+  const auto centroid = [](const StickPose& pose) {
+    const cv::Moments m = cv::moments(testing::StickMask(pose, cv::Size(kWidth, kHeight), nullptr), true);
+    return cv::Point2d(m.m10 / m.m00, m.m01 / m.m00);
+  };
+  *target_centroid = centroid(target);
+  *intruder_centroid = centroid(intruder);
+  return frame;
+}
+
+struct Followed {
+  int frames = 0, on_target = 0, on_intruder = 0, merged = 0;
+};
+
+Followed RunCrossing(DetectorOptions options, bool in_front) {
+  const cv::Mat scene = Scene();
+  options.target_x_px = 60;  // where the target starts
+  options.target_y_px = 160;
+  SilhouetteDetector detector(options);
+  detector.SeedBackground(scene);
+  Followed r;
+  for (int f = 0; f < kFrames; ++f) {
+    cv::Point2d target, intruder;
+    const Detection d = detector.Detect(CrossingFrame(scene, f, in_front, &target, &intruder), f);
+    ++r.frames;
+    r.merged += d.report.status == DetectionStatus::kTargetMerged ? 1 : 0;
+    if (d.report.status == DetectionStatus::kNoPerson) continue;
+    // On the target: within a fifth of its height of its own centroid (while
+    // merged the followed position is the prediction).
+    const double to_target = testing::Distance(d.report.centroid_px, target);
+    const double to_intruder = testing::Distance(d.report.centroid_px, intruder);
+    r.on_target += to_target < 0.2 * 120 ? 1 : 0;
+    r.on_intruder += to_intruder < 0.2 * 150 && to_intruder < to_target ? 1 : 0;
+  }
+  return r;
+}
+
+TEST(TargetTracker, StaysOnTheTargetWhenALargerPersonCrossesInFront) {
+  const Followed r = RunCrossing(testing::StickFigureOptions(), true);
+  EXPECT_GE(r.on_target, 0.98 * r.frames) << "on the intruder in " << r.on_intruder;
+  EXPECT_GT(r.merged, 0);  // the crossing did merge the blobs
+  EXPECT_EQ(r.on_intruder, 0);
+}
+
+TEST(TargetTracker, StaysOnTheTargetWhenALargerPersonCrossesBehind) {
+  const Followed r = RunCrossing(testing::StickFigureOptions(), false);
+  EXPECT_GE(r.on_target, 0.98 * r.frames) << "on the intruder in " << r.on_intruder;
+  EXPECT_EQ(r.on_intruder, 0);
+}
+
+TEST(TargetTracker, TheLargestBlobRuleLetsTheIntruderTakeOver) {
+  // The rule this replaces: the larger intruder is taken whenever it is apart.
+  DetectorOptions options = testing::StickFigureOptions();
+  options.follow_target = false;
+  const Followed r = RunCrossing(options, true);
+  EXPECT_LT(r.on_target, 0.6 * r.frames);
+  EXPECT_GT(r.on_intruder, 0.4 * r.frames);
+}
+
+TEST(TargetTracker, ReportsWhyABlobIsTheTarget) {
+  const cv::Mat scene = Scene();
+  DetectorOptions options = testing::StickFigureOptions();
+  options.target_x_px = 60;
+  options.target_y_px = 160;
+  SilhouetteDetector detector(options);
+  detector.SeedBackground(scene);
+  cv::Point2d target, intruder;
+  const Detection first = detector.Detect(CrossingFrame(scene, 0, true, &target, &intruder), 0);
+  EXPECT_EQ(first.report.target_reason, "the blob nearest the target point (60, 160)");
+  const Detection second = detector.Detect(CrossingFrame(scene, 1, true, &target, &intruder), 1);
+  EXPECT_EQ(second.report.target_reason.rfind("cost ", 0), 0u) << second.report.target_reason;
+}
+
+TEST(TargetOptions, BadFieldsAreNamed) {
+  TargetOptions o;
+  std::string error;
+  EXPECT_TRUE(o.Check(&error));
+  o.target_gate_heights = 0.0;
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_NE(error.find("target_gate_heights"), std::string::npos) << error;
+  o = {};
+  o.target_max_area_ratio = 1.0;
+  EXPECT_FALSE(o.Check(nullptr));
+  o = {};
+  o.target_max_colour_distance = 1.5;
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_NE(error.find("target_max_colour_distance"), std::string::npos) << error;
+  EXPECT_THROW(TargetTracker{o}, OptionsError);
+}
+
+}  // namespace
+}  // namespace hgpt::vision
