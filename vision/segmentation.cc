@@ -32,6 +32,10 @@ bool SegmentationOptions::Check(std::string* error) const {
   if (!ValidRate(warmup_learning_rate))
     return Fail(error, "warmup_learning_rate", "-1 or in [0, 1]", warmup_learning_rate);
   if (!ValidRate(learning_rate)) return Fail(error, "learning_rate", "-1 or in [0, 1]", learning_rate);
+  if (clip_background_frames < 3 || clip_background_frames > 200)
+    return Fail(error, "clip_background_frames", "in [3, 200]", clip_background_frames);
+  if (!(clip_background_clean_threshold > 0.0 && clip_background_clean_threshold <= 255.0))
+    return Fail(error, "clip_background_clean_threshold", "in (0, 255]", clip_background_clean_threshold);
   if (foreground_threshold < 1 || foreground_threshold > 255)
     return Fail(error, "foreground_threshold", "in [1, 255]", foreground_threshold);
   if (open_kernel_px < 0) return Fail(error, "open_kernel_px", ">= 0", open_kernel_px);
@@ -73,51 +77,71 @@ cv::Mat CleanForeground(const cv::Mat& raw_mask, const SegmentationOptions& opti
   return fg;
 }
 
-DetectorReport SelectPersonBlob(const cv::Mat& fg, const SegmentationOptions& options) {
-  if (fg.type() != CV_8UC1) throw std::invalid_argument("SelectPersonBlob: expected a CV_8UC1 foreground mask");
-  DetectorReport report;
+std::vector<Blob> FindBlobs(const cv::Mat& fg, const SegmentationOptions& options, cv::Mat* kept_foreground) {
+  if (fg.type() != CV_8UC1) throw std::invalid_argument("FindBlobs: expected a CV_8UC1 foreground mask");
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(fg, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-
-  std::vector<int> kept;
-  std::vector<double> areas;
-  for (size_t i = 0; i < contours.size(); ++i) {
-    const double area = cv::contourArea(contours[i]);
-    if (area >= options.min_blob_area_px) {
-      kept.push_back(static_cast<int>(i));
-      areas.push_back(area);
-    }
+  std::vector<Blob> blobs;
+  for (std::vector<cv::Point>& contour : contours) {
+    const double area = cv::contourArea(contour);
+    if (area < options.min_blob_area_px) continue;
+    const cv::Moments m = cv::moments(contour);
+    if (!(m.m00 > 0.0)) continue;
+    Blob blob;
+    blob.area_px = area;
+    blob.box = cv::boundingRect(contour);
+    blob.centroid_px = cv::Point2d(m.m10 / m.m00, m.m01 / m.m00);
+    blob.contour = std::move(contour);
+    blobs.push_back(std::move(blob));
   }
-  report.num_blobs = static_cast<int>(kept.size());
-  report.foreground = cv::Mat::zeros(fg.size(), CV_8UC1);
-  for (int i : kept) cv::drawContours(report.foreground, contours, i, cv::Scalar(255), cv::FILLED);
-  if (!options.fill_holes) report.foreground &= fg;
-  if (kept.empty()) {
+  if (kept_foreground != nullptr) {
+    *kept_foreground = cv::Mat::zeros(fg.size(), CV_8UC1);
+    for (const Blob& blob : blobs)
+      cv::drawContours(*kept_foreground, std::vector<std::vector<cv::Point>>{blob.contour}, 0, cv::Scalar(255),
+                       cv::FILLED);
+    if (!options.fill_holes) *kept_foreground &= fg;
+  }
+  return blobs;
+}
+
+DetectorReport ReportForBlob(const cv::Mat& fg, std::vector<Blob> blobs, int chosen, const cv::Mat& kept_foreground,
+                             const SegmentationOptions& options) {
+  if (chosen < -1 || chosen >= static_cast<int>(blobs.size()))
+    throw std::invalid_argument("ReportForBlob: chosen blob out of range");
+  DetectorReport report;
+  report.num_blobs = static_cast<int>(blobs.size());
+  report.foreground = kept_foreground;
+  if (chosen < 0) {
     report.status = DetectionStatus::kNoPerson;
     return report;
   }
-
-  const size_t largest = static_cast<size_t>(std::max_element(areas.begin(), areas.end()) - areas.begin());
-  std::vector<cv::Point>& contour = contours[static_cast<size_t>(kept[largest])];
-  const cv::Moments m = cv::moments(contour);
-  if (!(m.m00 > 0.0)) {
-    report.status = DetectionStatus::kNoPerson;
-    return report;
+  Blob& blob = blobs[static_cast<size_t>(chosen)];
+  double other_area = 0.0;
+  for (int i = 0; i < static_cast<int>(blobs.size()); ++i) {
+    if (i != chosen) other_area = std::max(other_area, blobs[static_cast<size_t>(i)].area_px);
   }
-  double second_area = 0.0;
-  for (size_t i = 0; i < areas.size(); ++i) {
-    if (i != largest) second_area = std::max(second_area, areas[i]);
-  }
-  report.status = second_area >= options.several_blobs_min_fraction * areas[largest] ? DetectionStatus::kSeveralBlobs
-                                                                                       : DetectionStatus::kOk;
-  report.blob_area_px = areas[largest];
-  report.blob_box = cv::boundingRect(contour);
-  report.centroid_px = cv::Point2d(m.m10 / m.m00, m.m01 / m.m00);
+  report.status = other_area >= options.several_blobs_min_fraction * blob.area_px ? DetectionStatus::kSeveralBlobs
+                                                                                  : DetectionStatus::kOk;
+  report.blob_area_px = blob.area_px;
+  report.blob_box = blob.box;
+  report.centroid_px = blob.centroid_px;
   report.silhouette = cv::Mat::zeros(fg.size(), CV_8UC1);
-  cv::drawContours(report.silhouette, std::vector<std::vector<cv::Point>>{contour}, 0, cv::Scalar(255), cv::FILLED);
+  cv::drawContours(report.silhouette, std::vector<std::vector<cv::Point>>{blob.contour}, 0, cv::Scalar(255),
+                   cv::FILLED);
   if (!options.fill_holes) report.silhouette &= fg;
-  report.contour = std::move(contour);
+  report.contour = std::move(blob.contour);
   return report;
+}
+
+DetectorReport SelectPersonBlob(const cv::Mat& fg, const SegmentationOptions& options) {
+  if (fg.type() != CV_8UC1) throw std::invalid_argument("SelectPersonBlob: expected a CV_8UC1 foreground mask");
+  cv::Mat kept;
+  std::vector<Blob> blobs = FindBlobs(fg, options, &kept);
+  int largest = -1;
+  for (int i = 0; i < static_cast<int>(blobs.size()); ++i) {
+    if (largest < 0 || blobs[static_cast<size_t>(i)].area_px > blobs[static_cast<size_t>(largest)].area_px) largest = i;
+  }
+  return ReportForBlob(fg, std::move(blobs), largest, kept, options);
 }
 
 DetectorReport SegmentForeground(const cv::Mat& raw_mask, const SegmentationOptions& options) {
@@ -150,16 +174,44 @@ cv::Mat MatchExposure(const cv::Mat& bgr, const cv::Mat& reference_bgr) {
   }
   cv::Mat lut(1, 256, CV_8UC3);
   for (int c = 0; c < 3; ++c) {
-    std::vector<double> from, to;  // frame value -> background value
+    // Bins in order of the background value with their frame median and
+    // pixel count; the transfer function runs through the increasing run of
+    // bins of the largest total count (a weighted longest increasing
+    // subsequence). Dropping each bin that broke the order instead let one
+    // small bin rule the rest: dark clothes of a person in the background (a
+    // clip's median with someone who stood still) took the frame's white wall
+    // as their median, and every darker bin after it was dropped (the red
+    // channel of a real clip went from 126 to 44).
+    std::vector<double> medians, references, counts;
     for (int b = 0; b < kBins; ++b) {
       std::vector<uchar>& v = frame_values[c][b];
       if (static_cast<int>(v.size()) < kMinSamples) continue;
       std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-      const double median = v[v.size() / 2];
-      // Monotone: a brighter background never maps from a darker frame value.
-      if (!from.empty() && median <= from.back()) continue;
-      from.push_back(median);
-      to.push_back(reference_sum[c][b] / static_cast<double>(v.size()));
+      medians.push_back(v[v.size() / 2]);
+      references.push_back(reference_sum[c][b] / static_cast<double>(v.size()));
+      counts.push_back(static_cast<double>(v.size()));
+    }
+    const size_t n = medians.size();
+    std::vector<double> best(n);
+    std::vector<int> previous(n, -1);
+    for (size_t i = 0; i < n; ++i) {
+      best[i] = counts[i];
+      for (size_t j = 0; j < i; ++j) {
+        if (medians[j] < medians[i] && best[j] + counts[i] > best[i]) {
+          best[i] = best[j] + counts[i];
+          previous[i] = static_cast<int>(j);
+        }
+      }
+    }
+    std::vector<double> from, to;  // frame value -> background value
+    if (n > 0) {
+      int i = static_cast<int>(std::max_element(best.begin(), best.end()) - best.begin());
+      for (; i >= 0; i = previous[static_cast<size_t>(i)]) {
+        from.push_back(medians[static_cast<size_t>(i)]);
+        to.push_back(references[static_cast<size_t>(i)]);
+      }
+      std::reverse(from.begin(), from.end());
+      std::reverse(to.begin(), to.end());
     }
     if (from.size() < 2) return bgr;
     for (int value = 0; value < 256; ++value) {
@@ -223,6 +275,40 @@ bool BackgroundModel::Learn(const cv::Mat& image, double learning_rate) {
   model_->apply(bgr, unused, learning_rate);
   ++frames_learned_;
   return restarted;
+}
+
+void BackgroundModel::Seed(const cv::Mat& plate, const std::vector<cv::Mat>& samples) {
+  if (plate.empty()) throw std::invalid_argument("BackgroundModel::Seed: empty plate");
+  const cv::Mat plate_bgr = ToBgr8(plate);
+  Reset();
+  EnsureModel(plate_bgr);
+  cv::Mat unused;
+  // Learning rate 1 makes the plate the model's one mode; the samples then
+  // give each pixel the spread of the scene's noise and compression (a model
+  // of the plate alone has MOG2's initial variance everywhere and flickers).
+  model_->apply(plate_bgr, unused, 1.0);
+  frames_learned_ = 1;
+  const double threshold = options_.clip_background_clean_threshold;
+  for (const cv::Mat& sample : samples) {
+    const cv::Mat bgr = ToBgr8(sample);
+    if (bgr.size() != plate_bgr.size())
+      throw std::invalid_argument("BackgroundModel::Seed: a sample of another size than the plate");
+    cv::Mat diff;
+    cv::absdiff(bgr, plate_bgr, diff);
+    std::vector<cv::Mat> planes;
+    cv::split(diff, planes);
+    cv::Mat largest = cv::max(cv::max(planes[0], planes[1]), planes[2]);
+    cv::Mat moving;
+    cv::compare(largest, threshold, moving, cv::CMP_GT);
+    // The rim of a person is darker or lighter by less than the threshold
+    // (blur, compression): widen the replaced region a little.
+    cv::dilate(moving, moving, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(7, 7)));
+    cv::Mat cleaned = bgr.clone();
+    plate_bgr.copyTo(cleaned, moving);
+    ++frames_learned_;
+    model_->apply(cleaned, unused, 1.0 / frames_learned_);
+  }
+  frames_learned_ = std::max(frames_learned_, options_.warmup_frames);
 }
 
 BackgroundResult BackgroundModel::Apply(const cv::Mat& image) {

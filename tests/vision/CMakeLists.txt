@@ -1,5 +1,6 @@
 target_sources(vision_test PRIVATE
   bounded_queue_test.cc
+  clip_background_test.cc
   detector_test.cc
   input_limits_test.cc
   io/mediapipe_io_test.cc
@@ -14,5 +15,6 @@ target_sources(vision_test PRIVATE
   silhouette_detector_real_video_test.cc
   silhouette_detector_test.cc
   star_skeleton_test.cc
+  target_tracker_test.cc
   video_source_test.cc
 )
