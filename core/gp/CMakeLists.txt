@@ -8,4 +8,5 @@ target_sources(hgpt_core PRIVATE
   model_archive.cc
   model_io.cc
   pca.cc
+  sparse.cc
 )

@@ -16,6 +16,7 @@
 #include "core/gp/kernels.h"
 #include "core/gp/linalg.h"
 #include "core/gp/optimizer.h"
+#include "core/gp/sparse.h"
 
 namespace hgpt {
 
@@ -38,6 +39,10 @@ struct GpRegressionOptions {
   // a noise-free linear map from diverging (min < max).
   double min_log_param = -18.0;
   double max_log_param = 18.0;
+  // Sparse approximation (docs/method.md: Sparse approximation): 0 = exact;
+  // M > 0 fits and predicts with DTC on M inducing inputs, an evenly spaced
+  // fixed subset of the training inputs (all of them when M >= N). >= 0.
+  int inducing_points = 0;
   // L-BFGS settings for each restart.
   MinimizeOptions minimize;
   // Jitter ladder for C_N when it is not numerically positive definite.
@@ -51,6 +56,12 @@ struct GpRegressionOptions {
 // +inf when C_N cannot be factored even with jitter.
 double GpNegLogLikelihood(KernelType type, const VecX& log_params, const MatX& inputs,
                           const MatX& outputs, const JitterOptions& jitter, VecX* grad);
+// The same with the DTC covariance K_fu K_uu^-1 K_uf + I/gamma in place of
+// C_N, the inducing inputs being the rows `inducing` of `inputs` (strictly
+// increasing). With every row it equals GpNegLogLikelihood.
+double GpSparseNegLogLikelihood(KernelType type, const VecX& log_params, const MatX& inputs,
+                                const MatX& outputs, const std::vector<int>& inducing,
+                                const JitterOptions& jitter, VecX* grad);
 
 // A fitted GP regression. Immutable after construction; prediction functions
 // are const, thread-safe and do not allocate.
@@ -60,11 +71,15 @@ class GpRegression {
   // Builds the predictor for training pairs (inputs N x q_in, outputs
   // N x q_out): A = C_N^-1 (outputs - mean), paper eq. 24. Throws
   // std::runtime_error when C_N cannot be factored even with jitter.
+  // With `inducing` (rows of inputs, strictly increasing; empty = exact) the
+  // model is DTC and alpha = (s2 K_uu + K_uf K_fu)^-1 K_uf (outputs - mean)
+  // holds M rows; predictions then cost O(M).
   GpRegression(const Kernel& kernel, const MatX& inputs, const MatX& outputs, bool subtract_mean,
-               const JitterOptions& jitter = {});
+               const JitterOptions& jitter = {}, const std::vector<int>& inducing = {});
   // Reassembles a model from stored parts (model_io); no factorisation.
   static GpRegression FromParts(const Kernel& kernel, const MatX& inputs, const MatX& outputs,
-                                const VecX& output_mean, const MatX& alpha, double jitter);
+                                const VecX& output_mean, const MatX& alpha, double jitter,
+                                const std::vector<int>& inducing = {});
 
   bool empty() const { return inputs_.rows() == 0; }
   int NumTrain() const { return static_cast<int>(inputs_.rows()); }
@@ -75,9 +90,13 @@ class GpRegression {
   const MatX& outputs() const { return outputs_; }
   // Zero unless subtract_mean was set.
   const VecX& output_mean() const { return output_mean_; }
-  // A = C_N^-1 (outputs - mean), N x q_out (paper eq. 24).
+  // A = C_N^-1 (outputs - mean), N x q_out (paper eq. 24); sparse: the DTC
+  // weights, M x q_out.
   const MatX& alpha() const { return alpha_; }
-  // Jitter added to the diagonal of C_N (0 when none was needed).
+  // Rows of inputs that are the inducing inputs; empty for an exact model.
+  const std::vector<int>& inducing() const { return inducing_; }
+  bool sparse() const { return !inducing_.empty(); }
+  // Jitter added to the diagonal of C_N (sparse: of K_uu; 0 when none was needed).
   double jitter() const { return jitter_; }
   // How the model was fitted, as key=value text (FitGpRegression fills it;
   // model files store it under "train.").
@@ -93,9 +112,12 @@ class GpRegression {
   // Factors C_N (+ the stored jitter) for the variance; call once after
   // loading, before sharing the model across threads. Fit() does it already.
   void PrepareVariance();
-  bool HasVariance() const { return factor_ != nullptr; }
-  // Frees the factor of PrepareVariance() (N^2 doubles).
-  void ReleaseVariance() { factor_.reset(); }
+  bool HasVariance() const { return factor_ != nullptr || sparse_factors_ != nullptr; }
+  // Frees the factor of PrepareVariance() (N^2 doubles; sparse: 2 M^2).
+  void ReleaseVariance() {
+    factor_.reset();
+    sparse_factors_.reset();
+  }
   // Predictive variance of one output column at x, including the noise:
   // k(x,x) + 1/gamma - k^T C_N^-1 k. `workspace` is resized to N on the first
   // call and then reused (no allocation). Needs PrepareVariance().
@@ -105,13 +127,16 @@ class GpRegression {
   Kernel kernel_{KernelType::kRbf};
   MatX inputs_;        // N x q_in
   MatX inputs_t_;      // q_in x N: contiguous columns for the prediction loop
+  MatX support_t_;     // q_in x S: inputs_t_, or the inducing inputs
   MatX outputs_;       // N x q_out, as given (not centred)
   VecX output_mean_;   // q_out
   MatX alpha_;         // N x q_out
   MatX alpha_t_;       // q_out x N
+  std::vector<int> inducing_;  // empty: exact
   double jitter_ = 0.0;
   std::vector<std::pair<std::string, std::string>> training_;
   std::shared_ptr<const Eigen::LLT<MatX>> factor_;
+  std::shared_ptr<const DtcVarianceFactors> sparse_factors_;
 };
 
 struct GpRestartSummary {

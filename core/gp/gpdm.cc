@@ -59,6 +59,10 @@ bool GpdmOptions::Check(std::string* error) const {
       return fail(std::string(names[i]) + " must be > 0 (got " + std::to_string(inits[i]) + ")");
     }
   }
+  if (std::isnan(max_log_alpha4) || std::isnan(max_log_beta3))
+    return fail("max_log_alpha4 and max_log_beta3 must be numbers (+inf: no bound)");
+  if (inducing_points < 0)
+    return fail("inducing_points must be >= 0 (got " + std::to_string(inducing_points) + ")");
   if (!(init_noise >= 0.0) || !std::isfinite(init_noise)) {
     return fail("init_noise must be finite and >= 0 (got " + std::to_string(init_noise) + ")");
   }
@@ -72,8 +76,14 @@ bool GpdmOptions::Check(std::string* error) const {
 // Objective
 
 GpdmObjective::GpdmObjective(const MatX& y, const std::vector<int>& sequence_lengths,
-                             int latent_dim, double dynamics_weight, const JitterOptions& jitter)
-    : y_(y), q_(latent_dim), dynamics_weight_(dynamics_weight), jitter_(jitter) {
+                             int latent_dim, double dynamics_weight, const JitterOptions& jitter,
+                             std::vector<int> inducing_y, std::vector<int> inducing_x)
+    : y_(y),
+      q_(latent_dim),
+      dynamics_weight_(dynamics_weight),
+      jitter_(jitter),
+      inducing_y_(std::move(inducing_y)),
+      inducing_x_(std::move(inducing_x)) {
   int total = 0;
   for (int len : sequence_lengths) {
     if (len < 2) throw std::invalid_argument("GpdmObjective: every sequence needs >= 2 frames");
@@ -84,6 +94,14 @@ GpdmObjective::GpdmObjective(const MatX& y, const std::vector<int>& sequence_len
                                 " but the data have " + std::to_string(y.rows()) + " rows");
   }
   TransitionIndex(sequence_lengths, &in_index_, &out_index_, &first_index_);
+  for (const std::vector<int>* idx : {&inducing_y_, &inducing_x_}) {
+    for (size_t i = 0; i < idx->size(); ++i) {
+      if ((*idx)[i] < 0 || (*idx)[i] >= total || (i > 0 && (*idx)[i] <= (*idx)[i - 1]))
+        throw std::invalid_argument("GpdmObjective: inducing rows must be strictly increasing rows of X");
+    }
+  }
+  if (inducing_y_.empty() != inducing_x_.empty())
+    throw std::invalid_argument("GpdmObjective: give inducing rows for both mappings or neither");
 }
 
 int GpdmObjective::NumParams() const {
@@ -119,63 +137,102 @@ double GpdmObjective::Evaluate(const VecX& p, VecX* grad) const {
   MatX x;
   VecX log_alpha, log_beta, log_w;
   Unpack(p, &x, &log_alpha, &log_beta, &log_w);
-  if (!p.allFinite()) {
+  const auto fail = [&] {
     if (grad) grad->setZero(NumParams());
     return kInf;
-  }
+  };
+  if (!p.allFinite()) return fail();
   const Kernel kx(KernelType::kGpdmDynamics, log_alpha);
   const Kernel ky(KernelType::kGpdmObservation, log_beta);
-
-  // Observation: D/2 ln|K_Y| + 1/2 tr(K_Y^-1 Y W^2 Y^T) - N ln|W|.
-  MatX k_y;
-  ky.Matrix(x, &k_y);
-  Eigen::LLT<MatX> llt_y;
-  if (CholeskyWithJitter(k_y, jitter_, &llt_y) < 0.0) {
-    if (grad) grad->setZero(NumParams());
-    return kInf;
-  }
-  const MatX z_y = llt_y.solve(y_);                                   // K_Y^-1 Y
-  const VecX s = (y_.array() * z_y.array()).colwise().sum().transpose();  // y_d^T K_Y^-1 y_d
   const VecX w2 = (2.0 * log_w).array().exp();
-  double value = 0.5 * d * LogDetFromFactor(llt_y) + 0.5 * w2.dot(s) -
-                 static_cast<double>(n) * log_w.sum();
-
-  // Dynamics: lambda (q/2 ln|K_X| + 1/2 tr(K_X^-1 X_out X_out^T)).
   const MatX x_in = GatherRows(x, in_index_);
   const MatX x_out = GatherRows(x, out_index_);
-  MatX k_x;
-  kx.Matrix(x_in, &k_x);
-  Eigen::LLT<MatX> llt_x;
-  if (CholeskyWithJitter(k_x, jitter_, &llt_x) < 0.0) {
-    if (grad) grad->setZero(NumParams());
-    return kInf;
+  const bool sparse = !inducing_y_.empty();
+
+  // Observation: D/2 ln|K_Y| + 1/2 tr(K_Y^-1 Y W^2 Y^T) - N ln|W| (sparse:
+  // K_Y replaced by the DTC covariance Q_Y).
+  // Dynamics: lambda (q/2 ln|K_X| + 1/2 tr(K_X^-1 X_out X_out^T)).
+  double value = 0.0;
+  VecX s;  // w_d^2 y_d^T K_Y^-1 y_d
+  Eigen::LLT<MatX> llt_y, llt_x;
+  MatX z_y, z_x;  // exact: K_Y^-1 Y, K_X^-1 X_out; sparse: Q_X^-1 X_out in z_x
+  DtcTerms dtc_y, dtc_x;
+  MatX xu_y, xu_x;
+  // Sparse: kernel parts kept for the gradient (Kernel::CrossMatrixParts).
+  MatX d2f_y, ef_y, d2u_y, eu_y, d2f_x, ef_x, d2u_x, eu_x;
+  if (!sparse) {
+    MatX k_y;
+    ky.Matrix(x, &k_y);
+    if (CholeskyWithJitter(k_y, jitter_, &llt_y) < 0.0) return fail();
+    z_y = llt_y.solve(y_);
+    s = (w2.array() * (y_.array() * z_y.array()).colwise().sum().transpose()).matrix();
+    value += 0.5 * d * LogDetFromFactor(llt_y) + 0.5 * s.sum();
+    MatX k_x;
+    kx.Matrix(x_in, &k_x);
+    if (CholeskyWithJitter(k_x, jitter_, &llt_x) < 0.0) return fail();
+    z_x = llt_x.solve(x_out);
+    value += lambda * (0.5 * q * LogDetFromFactor(llt_x) + 0.5 * (x_out.array() * z_x.array()).sum());
+  } else {
+    xu_y = GatherRows(x, inducing_y_);
+    MatX kuf, kuu;
+    ky.CrossMatrixParts(xu_y, x, &d2f_y, &ef_y, &kuf);
+    ky.CrossMatrixParts(xu_y, xu_y, &d2u_y, &eu_y, &kuu);
+    const MatX t = y_ * w2.array().sqrt().matrix().asDiagonal();  // Y W
+    if (!DtcEvaluate(kuf, kuu, ky.noise_variance(), t, jitter_, grad != nullptr, &dtc_y)) return fail();
+    s = dtc_y.t_q_inv_t;
+    value += dtc_y.value;
+    xu_x = GatherRows(x, inducing_x_);
+    kx.CrossMatrixParts(xu_x, x_in, &d2f_x, &ef_x, &kuf);
+    kx.CrossMatrixParts(xu_x, xu_x, &d2u_x, &eu_x, &kuu);
+    if (!DtcEvaluate(kuf, kuu, kx.noise_variance(), x_out, jitter_, grad != nullptr, &dtc_x)) return fail();
+    value += lambda * dtc_x.value;
   }
-  const MatX z_x = llt_x.solve(x_out);  // K_X^-1 X_out
-  value += lambda * (0.5 * q * LogDetFromFactor(llt_x) + 0.5 * (x_out.array() * z_x.array()).sum());
+  value -= static_cast<double>(n) * log_w.sum();
 
   // Priors: 1/2 x_1^T x_1 per sequence, sum ln alpha_i + sum ln beta_i.
   for (int f : first_index_) value += 0.5 * x.row(f).squaredNorm();
   value += log_alpha.sum() + log_beta.sum();
+  // Soft box on the noise precisions (docs/method.md: Convergence).
+  const double box_weight = static_cast<double>(n) * d;
+  const double over_a4 = std::max(0.0, log_alpha[3] - max_log_alpha4_);
+  const double over_b3 = std::max(0.0, log_beta[2] - max_log_beta3_);
+  value += 0.5 * box_weight * (over_a4 * over_a4 + over_b3 * over_b3);
 
-  if (!std::isfinite(value)) {
-    if (grad) grad->setZero(NumParams());
-    return kInf;
-  }
+  if (!std::isfinite(value)) return fail();
   if (!grad) return value;
 
-  // dL/dK_Y = 1/2 (D K_Y^-1 - K_Y^-1 Y W^2 Y^T K_Y^-1).
-  MatX g_y = InverseFromFactor(llt_y);
-  g_y *= 0.5 * d;
-  g_y.noalias() -= 0.5 * z_y * w2.asDiagonal() * z_y.transpose();
-  // dL/dK_X = lambda/2 (q K_X^-1 - K_X^-1 X_out X_out^T K_X^-1).
-  MatX g_x = InverseFromFactor(llt_x);
-  g_x *= 0.5 * lambda * q;
-  g_x.noalias() -= 0.5 * lambda * z_x * z_x.transpose();
-
   MatX dx = MatX::Zero(n, q_);
-  ky.AddInputGradient(x, g_y, &dx);
   MatX dx_in = MatX::Zero(x_in.rows(), q_);
-  kx.AddInputGradient(x_in, g_x, &dx_in);
+  VecX g_alpha, g_beta;
+  if (!sparse) {
+    // dL/dK_Y = 1/2 (D K_Y^-1 - K_Y^-1 Y W^2 Y^T K_Y^-1).
+    MatX g_y = InverseFromFactor(llt_y);
+    g_y *= 0.5 * d;
+    g_y.noalias() -= 0.5 * z_y * w2.asDiagonal() * z_y.transpose();
+    // dL/dK_X = lambda/2 (q K_X^-1 - K_X^-1 X_out X_out^T K_X^-1).
+    MatX g_x = InverseFromFactor(llt_x);
+    g_x *= 0.5 * lambda * q;
+    g_x.noalias() -= 0.5 * lambda * z_x * z_x.transpose();
+    ky.AddInputGradient(x, g_y, &dx);
+    kx.AddInputGradient(x_in, g_x, &dx_in);
+    g_alpha = kx.LogParamGradient(x_in, g_x);
+    g_beta = ky.LogParamGradient(x, g_y);
+  } else {
+    // Chain rule through K_uf = k(X_u, X) and K_uu = k(X_u, X_u), X_u rows of X.
+    MatX dxu = MatX::Zero(xu_y.rows(), q_);
+    g_beta = dtc_y.d_noise * ky.NoiseLogParamGradient();
+    ky.AddCrossGradient(xu_y, x, d2f_y, ef_y, dtc_y.d_kuf, &dxu, &dx, &g_beta);
+    ky.AddCrossGradient(xu_y, xu_y, d2u_y, eu_y, dtc_y.d_kuu, &dxu, &dxu, &g_beta);
+    for (size_t i = 0; i < inducing_y_.size(); ++i) dx.row(inducing_y_[i]) += dxu.row(static_cast<Eigen::Index>(i));
+    const MatX g_kuf = lambda * dtc_x.d_kuf;
+    const MatX g_kuu = lambda * dtc_x.d_kuu;
+    dxu = MatX::Zero(xu_x.rows(), q_);
+    g_alpha = (lambda * dtc_x.d_noise) * kx.NoiseLogParamGradient();
+    kx.AddCrossGradient(xu_x, x_in, d2f_x, ef_x, g_kuf, &dxu, &dx_in, &g_alpha);
+    kx.AddCrossGradient(xu_x, xu_x, d2u_x, eu_x, g_kuu, &dxu, &dxu, &g_alpha);
+    for (size_t i = 0; i < inducing_x_.size(); ++i) dx.row(inducing_x_[i]) += dxu.row(static_cast<Eigen::Index>(i));
+    z_x = dtc_x.q_inv_t;
+  }
   for (size_t i = 0; i < in_index_.size(); ++i) {
     const Eigen::Index r = static_cast<Eigen::Index>(i);
     dx.row(in_index_[i]) += dx_in.row(r);
@@ -183,9 +240,11 @@ double GpdmObjective::Evaluate(const VecX& p, VecX* grad) const {
   }
   for (int f : first_index_) dx.row(f) += x.row(f);
 
-  const VecX g_alpha = kx.LogParamGradient(x_in, g_x) + VecX::Ones(kNumAlpha);
-  const VecX g_beta = ky.LogParamGradient(x, g_y) + VecX::Ones(kNumBeta);
-  const VecX g_w = (w2.array() * s.array()).matrix() - VecX::Constant(DataDim(), double(n));
+  g_alpha += VecX::Ones(kNumAlpha);
+  g_beta += VecX::Ones(kNumBeta);
+  g_alpha[3] += box_weight * over_a4;
+  g_beta[2] += box_weight * over_b3;
+  const VecX g_w = s - VecX::Constant(DataDim(), double(n));
   *grad = Pack(dx, g_alpha, g_beta, g_w);
   return value;
 }
@@ -211,19 +270,29 @@ void GpdmModel::BuildIndex() {
   }
   a_x_t_ = a_x_.transpose();
   a_y_t_ = a_y_.transpose();
+  if (inducing_y_.empty()) {
+    dyn_support_t_ = x_in_t_;
+    obs_support_t_ = latent_t_;
+  } else {
+    dyn_support_t_ = GatherRows(latent_, inducing_x_).transpose();
+    obs_support_t_ = GatherRows(latent_, inducing_y_).transpose();
+  }
 }
 
 GpdmModel::GpdmModel(const MatX& latent, const std::vector<int>& sequence_lengths,
                      const Kernel& dynamics, const Kernel& observation, const VecX& log_w,
                      const VecX& data_mean, const std::vector<int>& kept_columns,
-                     const MatX& y_centred, const JitterOptions& jitter)
+                     const MatX& y_centred, const JitterOptions& jitter,
+                     const std::vector<int>& inducing_x, const std::vector<int>& inducing_y)
     : latent_(latent),
       sequence_lengths_(sequence_lengths),
       dynamics_(dynamics),
       observation_(observation),
       log_w_(log_w),
       data_mean_(data_mean),
-      kept_columns_(kept_columns) {
+      kept_columns_(kept_columns),
+      inducing_x_(inducing_x),
+      inducing_y_(inducing_y) {
   if (y_centred.rows() != latent.rows() ||
       y_centred.cols() != static_cast<Eigen::Index>(kept_columns.size()) ||
       log_w.size() != y_centred.cols()) {
@@ -233,6 +302,39 @@ GpdmModel::GpdmModel(const MatX& latent, const std::vector<int>& sequence_length
   TransitionIndex(sequence_lengths_, &in, &out, nullptr);
   const MatX x_in = GatherRows(latent_, in);
   const MatX x_out = GatherRows(latent_, out);
+  if (inducing_x_.empty() != inducing_y_.empty())
+    throw std::invalid_argument("GpdmModel: give inducing rows for both mappings or neither");
+  if (!inducing_y_.empty()) {
+    // DTC (docs/method.md: Sparse approximation): A = (s2 K_uu + K_uf K_fu)^-1 K_uf T.
+    for (int r : inducing_x_)
+      if (r < 0 || r >= latent.rows()) throw std::invalid_argument("GpdmModel: inducing row out of range");
+    for (int r : inducing_y_)
+      if (r < 0 || r >= latent.rows()) throw std::invalid_argument("GpdmModel: inducing row out of range");
+    const MatX xu_x = GatherRows(latent_, inducing_x_);
+    const MatX xu_y = GatherRows(latent_, inducing_y_);
+    MatX kuf, kuu;
+    Eigen::LLT<MatX> llt;
+    dynamics_.CrossMatrix(xu_x, x_in, &kuf);
+    dynamics_.CrossMatrix(xu_x, xu_x, &kuu);
+    jitter_x_ = CholeskyWithJitter(kuu, jitter, &llt);
+    if (jitter_x_ < 0.0) throw std::runtime_error("GpdmModel: K_uu of the dynamics is not positive definite");
+    a_x_ = DtcMeanWeights(kuf, kuu, dynamics_.noise_variance(), jitter_x_, x_out);
+    auto fx = std::make_shared<DtcVarianceFactors>();
+    if (!DtcPrepareVariance(kuf, kuu, dynamics_.noise_variance(), jitter_x_, fx.get()))
+      throw std::runtime_error("GpdmModel: the dynamics DTC factors failed");
+    observation_.CrossMatrix(xu_y, latent_, &kuf);
+    observation_.CrossMatrix(xu_y, xu_y, &kuu);
+    jitter_y_ = CholeskyWithJitter(kuu, jitter, &llt);
+    if (jitter_y_ < 0.0) throw std::runtime_error("GpdmModel: K_uu of the observation is not positive definite");
+    a_y_ = DtcMeanWeights(kuf, kuu, observation_.noise_variance(), jitter_y_, y_centred);
+    auto fy = std::make_shared<DtcVarianceFactors>();
+    if (!DtcPrepareVariance(kuf, kuu, observation_.noise_variance(), jitter_y_, fy.get()))
+      throw std::runtime_error("GpdmModel: the observation DTC factors failed");
+    sparse_x_ = std::move(fx);
+    sparse_y_ = std::move(fy);
+    BuildIndex();
+    return;
+  }
   MatX k;
   auto llt_x = std::make_shared<Eigen::LLT<MatX>>();
   dynamics_.Matrix(x_in, &k);
@@ -253,8 +355,12 @@ GpdmModel GpdmModel::FromParts(const MatX& latent, const std::vector<int>& seque
                                const Kernel& dynamics, const Kernel& observation,
                                const VecX& log_w, const VecX& data_mean,
                                const std::vector<int>& kept_columns, const MatX& a_x,
-                               const MatX& a_y, double jitter_x, double jitter_y) {
+                               const MatX& a_y, double jitter_x, double jitter_y,
+                               const std::vector<int>& inducing_x,
+                               const std::vector<int>& inducing_y) {
   GpdmModel m;
+  m.inducing_x_ = inducing_x;
+  m.inducing_y_ = inducing_y;
   m.latent_ = latent;
   m.sequence_lengths_ = sequence_lengths;
   m.dynamics_ = dynamics;
@@ -289,16 +395,16 @@ int GpdmModel::NearestTrainingFrame(const LatentPoint& x) const {
 
 LatentPoint GpdmModel::MeanDynamics(const LatentPoint& x) const {
   LatentPoint out = LatentPoint::Zero();
-  for (Eigen::Index i = 0; i < x_in_t_.cols(); ++i) {
-    out.noalias() += dynamics_.Eval(x, x_in_t_.col(i).head<3>()) * a_x_t_.col(i).head<3>();
+  for (Eigen::Index i = 0; i < dyn_support_t_.cols(); ++i) {
+    out.noalias() += dynamics_.Eval(x, dyn_support_t_.col(i).head<3>()) * a_x_t_.col(i).head<3>();
   }
   return out;
 }
 
 void GpdmModel::MeanDynamicsAnyDim(const Eigen::Ref<const VecX>& x, Eigen::Ref<VecX> out) const {
   out.setZero();
-  for (Eigen::Index i = 0; i < x_in_t_.cols(); ++i) {
-    out.noalias() += dynamics_.Eval(x, x_in_t_.col(i)) * a_x_t_.col(i);
+  for (Eigen::Index i = 0; i < dyn_support_t_.cols(); ++i) {
+    out.noalias() += dynamics_.Eval(x, dyn_support_t_.col(i)) * a_x_t_.col(i);
   }
 }
 
@@ -316,8 +422,8 @@ void GpdmModel::ScatterObservation(Eigen::Ref<VecX> y) const {
 void GpdmModel::MeanObservation(const LatentPoint& x, Eigen::Ref<VecX> y) const {
   const Eigen::Index d = a_y_t_.rows();
   y.head(d).setZero();
-  for (Eigen::Index i = 0; i < latent_t_.cols(); ++i) {
-    y.head(d).noalias() += observation_.Eval(x, latent_t_.col(i).head<3>()) * a_y_t_.col(i);
+  for (Eigen::Index i = 0; i < obs_support_t_.cols(); ++i) {
+    y.head(d).noalias() += observation_.Eval(x, obs_support_t_.col(i).head<3>()) * a_y_t_.col(i);
   }
   ScatterObservation(y);
 }
@@ -325,8 +431,8 @@ void GpdmModel::MeanObservation(const LatentPoint& x, Eigen::Ref<VecX> y) const 
 void GpdmModel::MeanObservationAnyDim(const Eigen::Ref<const VecX>& x, Eigen::Ref<VecX> y) const {
   const Eigen::Index d = a_y_t_.rows();
   y.head(d).setZero();
-  for (Eigen::Index i = 0; i < latent_t_.cols(); ++i) {
-    y.head(d).noalias() += observation_.Eval(x, latent_t_.col(i)) * a_y_t_.col(i);
+  for (Eigen::Index i = 0; i < obs_support_t_.cols(); ++i) {
+    y.head(d).noalias() += observation_.Eval(x, obs_support_t_.col(i)) * a_y_t_.col(i);
   }
   ScatterObservation(y);
 }
@@ -376,7 +482,25 @@ double GpdmModel::LatentSmoothness() const {
 }
 
 void GpdmModel::PrepareVariance() {
-  if (factor_x_ || empty()) return;
+  if (HasVariance() || empty()) return;
+  if (sparse()) {
+    MatX kuf, kuu;
+    const MatX xu_x = dyn_support_t_.transpose();
+    const MatX xu_y = obs_support_t_.transpose();
+    auto fx = std::make_shared<DtcVarianceFactors>();
+    dynamics_.CrossMatrix(xu_x, x_in_t_.transpose(), &kuf);
+    dynamics_.CrossMatrix(xu_x, xu_x, &kuu);
+    if (!DtcPrepareVariance(kuf, kuu, dynamics_.noise_variance(), jitter_x_, fx.get()))
+      throw std::runtime_error("GpdmModel: the dynamics DTC factors failed");
+    auto fy = std::make_shared<DtcVarianceFactors>();
+    observation_.CrossMatrix(xu_y, latent_, &kuf);
+    observation_.CrossMatrix(xu_y, xu_y, &kuu);
+    if (!DtcPrepareVariance(kuf, kuu, observation_.noise_variance(), jitter_y_, fy.get()))
+      throw std::runtime_error("GpdmModel: the observation DTC factors failed");
+    sparse_x_ = std::move(fx);
+    sparse_y_ = std::move(fy);
+    return;
+  }
   MatX k;
   auto llt_x = std::make_shared<Eigen::LLT<MatX>>();
   dynamics_.Matrix(x_in_t_.transpose(), &k);
@@ -393,6 +517,11 @@ void GpdmModel::PrepareVariance() {
 }
 
 double GpdmModel::DynamicsVariance(const Eigen::Ref<const VecX>& x, VecX* workspace) const {
+  if (sparse_x_) {
+    VecX k(dyn_support_t_.cols());
+    for (Eigen::Index i = 0; i < dyn_support_t_.cols(); ++i) k[i] = dynamics_.Eval(x, dyn_support_t_.col(i));
+    return dynamics_.PriorVariance(x) + DtcVarianceCorrection(*sparse_x_, k, workspace);
+  }
   if (!factor_x_) throw std::logic_error("GpdmModel::DynamicsVariance needs PrepareVariance()");
   workspace->resize(x_in_t_.cols());
   for (Eigen::Index i = 0; i < x_in_t_.cols(); ++i) {
@@ -403,6 +532,11 @@ double GpdmModel::DynamicsVariance(const Eigen::Ref<const VecX>& x, VecX* worksp
 }
 
 double GpdmModel::ObservationVariance(const Eigen::Ref<const VecX>& x, VecX* workspace) const {
+  if (sparse_y_) {
+    VecX k(obs_support_t_.cols());
+    for (Eigen::Index i = 0; i < obs_support_t_.cols(); ++i) k[i] = observation_.Eval(x, obs_support_t_.col(i));
+    return observation_.PriorVariance(x) + DtcVarianceCorrection(*sparse_y_, k, workspace);
+  }
   if (!factor_y_) throw std::logic_error("GpdmModel::ObservationVariance needs PrepareVariance()");
   workspace->resize(latent_t_.cols());
   for (Eigen::Index i = 0; i < latent_t_.cols(); ++i) {
@@ -477,7 +611,18 @@ GpdmModel TrainGpdm(const std::vector<MatX>& sequences, const GpdmOptions& optio
   }
 
   const double weight = options.balanced ? static_cast<double>(d) / q : 1.0;
-  const GpdmObjective objective(y, lengths, q, weight, options.jitter);
+  // Sparse: a fixed, evenly spaced subset of the frames (of X_in for the
+  // dynamics), chosen once; docs/method.md: Sparse approximation says why.
+  std::vector<int> inducing_y, inducing_x;
+  if (options.inducing_points > 0) {
+    std::vector<int> in, out;
+    TransitionIndex(lengths, &in, &out, nullptr);
+    inducing_y = EvenlySpacedIndices(static_cast<int>(n), options.inducing_points);
+    for (int k : EvenlySpacedIndices(static_cast<int>(in.size()), options.inducing_points))
+      inducing_x.push_back(in[static_cast<size_t>(k)]);
+  }
+  GpdmObjective objective(y, lengths, q, weight, options.jitter, inducing_y, inducing_x);
+  objective.SetNoiseBox(options.max_log_alpha4, options.max_log_beta3);
   const VecX log_alpha = (VecX(4) << std::log(options.init_alpha1), std::log(options.init_alpha2),
                           std::log(options.init_alpha3), std::log(options.init_alpha4))
                              .finished();
@@ -505,6 +650,8 @@ GpdmModel TrainGpdm(const std::vector<MatX>& sequences, const GpdmOptions& optio
         {"init_noise", num(options.init_noise)},
         {"initial_latent", options.initial_latent.size() > 0 ? "given" : "pca"},
         {"seed", std::to_string(options.seed)},
+        {"inducing_points", std::to_string(options.inducing_points)},
+        {"max_log_noise_precision", num(options.max_log_alpha4) + "," + num(options.max_log_beta3)},
         {"max_iterations", std::to_string(options.minimize.max_iterations)},
         {"gradient_tolerance", num(options.minimize.gradient_tolerance)},
         {"objective_tolerance", num(options.minimize.objective_tolerance)},
@@ -525,12 +672,14 @@ GpdmModel TrainGpdm(const std::vector<MatX>& sequences, const GpdmOptions& optio
   summary.evaluations = result.evaluations;
   summary.reason = result.reason;
   summary.message = result.message;
+  summary.gradient_norm = result.gradient_norm;
 
   MatX x_final;
   VecX la, lb, lw;
   objective.Unpack(result.x, &x_final, &la, &lb, &lw);
   GpdmModel model(x_final, lengths, Kernel(KernelType::kGpdmDynamics, la),
-                  Kernel(KernelType::kGpdmObservation, lb), lw, mean, kept, y, options.jitter);
+                  Kernel(KernelType::kGpdmObservation, lb), lw, mean, kept, y, options.jitter,
+                  inducing_x, inducing_y);
   summary.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   model.set_training(summary);
   return model;

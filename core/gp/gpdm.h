@@ -7,6 +7,7 @@
 // (x(n-1) -> x(n)) exist only within a sequence.
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
@@ -19,6 +20,7 @@
 #include "core/gp/kernels.h"
 #include "core/gp/linalg.h"
 #include "core/gp/optimizer.h"
+#include "core/gp/sparse.h"
 
 namespace hgpt {
 
@@ -51,6 +53,17 @@ struct GpdmOptions {
   MatX initial_latent;
   // Seed of init_noise; the same seed gives the same model.
   uint64_t seed = 1;
+  // Sparse approximation (docs/method.md: Sparse approximation): 0 = exact;
+  // M > 0 learns both mappings with DTC on M inducing inputs, a fixed evenly
+  // spaced subset of the latent points (for the dynamics, of X_in). M >= N
+  // is the exact model computed the sparse way. >= 0.
+  int inducing_points = 0;
+  // Soft upper bounds on the noise precisions, ln alpha4 and ln beta3
+  // (docs/method.md: Convergence): beyond one, L gains N D/2 (excess)^2.
+  // Without them alpha4 grows without end and L-BFGS stops at its
+  // iteration limit. +inf disables a bound.
+  double max_log_alpha4 = std::numeric_limits<double>::infinity();
+  double max_log_beta3 = std::numeric_limits<double>::infinity();
   // L-BFGS settings of the joint optimisation of X, hyperparameters and W.
   MinimizeOptions minimize{/*max_iterations=*/1000, /*gradient_tolerance=*/1e-6,
                            /*objective_tolerance=*/1e-10, /*objective_window=*/10,
@@ -69,8 +82,12 @@ class GpdmObjective {
  public:
   // y: N x D centred data (kept columns only); sequence_lengths sum to N,
   // each >= 2. dynamics_weight is 1 (standard) or D/q (balanced).
+  // inducing_y / inducing_x (rows of X, strictly increasing; empty = exact):
+  // the inducing inputs of the observation and of the dynamics mapping,
+  // which then use DTC (docs/method.md: Sparse approximation).
   GpdmObjective(const MatX& y, const std::vector<int>& sequence_lengths, int latent_dim,
-                double dynamics_weight, const JitterOptions& jitter = {});
+                double dynamics_weight, const JitterOptions& jitter = {},
+                std::vector<int> inducing_y = {}, std::vector<int> inducing_x = {});
 
   int NumParams() const;
   int NumFrames() const { return static_cast<int>(y_.rows()); }
@@ -81,9 +98,17 @@ class GpdmObjective {
   const std::vector<int>& in_index() const { return in_index_; }
   const std::vector<int>& out_index() const { return out_index_; }
   const std::vector<int>& first_index() const { return first_index_; }
+  const std::vector<int>& inducing_y() const { return inducing_y_; }
+  const std::vector<int>& inducing_x() const { return inducing_x_; }
 
   VecX Pack(const MatX& x, const VecX& log_alpha, const VecX& log_beta, const VecX& log_w) const;
   void Unpack(const VecX& p, MatX* x, VecX* log_alpha, VecX* log_beta, VecX* log_w) const;
+
+  // The soft box of GpdmOptions::max_log_alpha4 / max_log_beta3 (+inf: off).
+  void SetNoiseBox(double max_log_alpha4, double max_log_beta3) {
+    max_log_alpha4_ = max_log_alpha4;
+    max_log_beta3_ = max_log_beta3;
+  }
 
   // L(p); writes dL/dp when grad != nullptr. Returns +inf (gradient zero)
   // when K_X or K_Y cannot be factored even with jitter.
@@ -95,6 +120,9 @@ class GpdmObjective {
   double dynamics_weight_;
   JitterOptions jitter_;
   std::vector<int> in_index_, out_index_, first_index_;
+  std::vector<int> inducing_y_, inducing_x_;
+  double max_log_alpha4_ = std::numeric_limits<double>::infinity();
+  double max_log_beta3_ = std::numeric_limits<double>::infinity();
 };
 
 struct GpdmTrainingSummary {
@@ -105,6 +133,7 @@ struct GpdmTrainingSummary {
   double time_s = 0.0;
   StopReason reason = StopReason::kMaxIterations;
   std::string message;         // LBFGS++ message when the line search failed
+  double gradient_norm = 0.0;  // |dL/dp| at the result (0 when unknown, e.g. old files)
   bool balanced = false;
   // The options the model was trained with, as key=value text (model files
   // store them under "train.").
@@ -120,16 +149,22 @@ class GpdmModel {
   // when needed) and precomputes A_X = K_X^-1 X_out and A_Y = K_Y^-1 Y.
   // y_centred: N x D_kept. Throws std::runtime_error when a kernel matrix
   // cannot be factored.
+  // With inducing_x / inducing_y (rows of latent; empty = exact) the
+  // mappings are DTC and A_X, A_Y hold M_x and M_y rows:
+  // A = (s2 K_uu + K_uf K_fu)^-1 K_uf T (docs/method.md: Sparse approximation).
   GpdmModel(const MatX& latent, const std::vector<int>& sequence_lengths,
             const Kernel& dynamics, const Kernel& observation, const VecX& log_w,
             const VecX& data_mean, const std::vector<int>& kept_columns,
-            const MatX& y_centred, const JitterOptions& jitter = {});
+            const MatX& y_centred, const JitterOptions& jitter = {},
+            const std::vector<int>& inducing_x = {}, const std::vector<int>& inducing_y = {});
   // Reassembles a model from stored parts (model_io); no factorisation.
   static GpdmModel FromParts(const MatX& latent, const std::vector<int>& sequence_lengths,
                              const Kernel& dynamics, const Kernel& observation,
                              const VecX& log_w, const VecX& data_mean,
                              const std::vector<int>& kept_columns, const MatX& a_x,
-                             const MatX& a_y, double jitter_x, double jitter_y);
+                             const MatX& a_y, double jitter_x, double jitter_y,
+                             const std::vector<int>& inducing_x = {},
+                             const std::vector<int>& inducing_y = {});
 
   bool empty() const { return latent_.rows() == 0; }
   int NumFrames() const { return static_cast<int>(latent_.rows()); }
@@ -159,10 +194,16 @@ class GpdmModel {
   // Rows of X used as X_in and X_out (transitions within sequences).
   const std::vector<int>& in_index() const { return in_index_; }
   const std::vector<int>& out_index() const { return out_index_; }
-  // A_X = K_X^-1 X_out (N_in x q) and A_Y = K_Y^-1 Y (N x D_kept, centred).
+  // A_X = K_X^-1 X_out (N_in x q) and A_Y = K_Y^-1 Y (N x D_kept, centred);
+  // for a sparse model the DTC weights, M_x x q and M_y x D_kept.
   const MatX& a_x() const { return a_x_; }
   const MatX& a_y() const { return a_y_; }
-  // Jitter added to K_X / K_Y (0 when none was needed).
+  // Sparse models: the latent rows that are the inducing inputs of the
+  // dynamics and of the observation mapping; empty for an exact model.
+  const std::vector<int>& inducing_x() const { return inducing_x_; }
+  const std::vector<int>& inducing_y() const { return inducing_y_; }
+  bool sparse() const { return !inducing_y_.empty(); }
+  // Jitter added to K_X / K_Y (sparse: to K_uu; 0 when none was needed).
   double jitter_x() const { return jitter_x_; }
   double jitter_y() const { return jitter_y_; }
 
@@ -193,12 +234,14 @@ class GpdmModel {
   // Factors K_X and K_Y for the variances; call once after loading and before
   // sharing across threads (the trainer does it). Not needed for the means.
   void PrepareVariance();
-  bool HasVariance() const { return factor_x_ != nullptr; }
+  bool HasVariance() const { return factor_x_ != nullptr || sparse_x_ != nullptr; }
   // Frees the factors of PrepareVariance() (2 N^2 doubles): model sets of
   // thousands of views keep only what the means need.
   void ReleaseVariance() {
     factor_x_.reset();
     factor_y_.reset();
+    sparse_x_.reset();
+    sparse_y_.reset();
   }
   // Dynamics predictive variance k_X(x,x) + 1/a4 - k^T K_X^-1 k (the same for
   // every latent dimension). workspace is resized once, then reused.
@@ -221,12 +264,16 @@ class GpdmModel {
   VecX log_w_;
   VecX data_mean_;
   std::vector<int> kept_columns_, constant_columns_;
-  MatX a_x_, a_x_t_;                // N_in x q, q x N_in
+  std::vector<int> inducing_x_, inducing_y_;  // empty: exact
+  MatX dyn_support_t_;              // q x S_x: X_in, or X_u of the dynamics
+  MatX obs_support_t_;              // q x S_y: X, or X_u of the observation
+  MatX a_x_, a_x_t_;                // S_x x q, q x S_x
   MatX a_y_;                        // N x D_kept
   MatX a_y_t_;                      // D_kept x N
   double jitter_x_ = 0.0, jitter_y_ = 0.0;
   GpdmTrainingSummary training_;
   std::shared_ptr<const Eigen::LLT<MatX>> factor_x_, factor_y_;
+  std::shared_ptr<const DtcVarianceFactors> sparse_x_, sparse_y_;
 };
 
 // Learns a GPDM from several sequences (each N_s x D, N_s >= 2): centres the

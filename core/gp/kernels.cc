@@ -201,4 +201,93 @@ void Kernel::AddInputGradient(const MatX& x, const MatX& g, MatX* dx) const {
   if (linear_scale_ != 0.0) dx->noalias() += (2.0 * linear_scale_) * (g * x);
 }
 
+VecX Kernel::CrossLogParamGradient(const MatX& a, const MatX& b, const MatX& g) const {
+  VecX grad = VecX::Zero(NumParams());
+  MatX d2, e;
+  if (rbf_scale_ != 0.0) {
+    d2 = SquaredDistances(a, b);
+    e = (rbf_scale_ * (-rbf_rate_ * d2).array().exp()).matrix();
+  }
+  for (int i = 0; i < NumParams(); ++i) {
+    switch (parts_[i]) {
+      case Part::kRbfScale: grad[i] = signs_[i] * (g.array() * e.array()).sum(); break;
+      case Part::kRbfRate:
+        grad[i] = -signs_[i] * rbf_rate_ * (g.array() * e.array() * d2.array()).sum();
+        break;
+      case Part::kLinearScale:
+        // sum_ij G_ij a_i^T b_j = tr(A^T G B)
+        grad[i] = signs_[i] * linear_scale_ * (a.transpose() * g * b).trace();
+        break;
+      case Part::kNoise: grad[i] = 0.0; break;
+    }
+  }
+  return grad;
+}
+
+void Kernel::AddCrossInputGradient(const MatX& a, const MatX& b, const MatX& g, MatX* da,
+                                   MatX* db) const {
+  // K_ij = s exp(-r |a_i - b_j|^2) + l a_i^T b_j, so with M = G o E:
+  // dL/da_i = -2r sum_j M_ij (a_i - b_j) + l sum_j G_ij b_j, and for b_j the
+  // same with the signs of the difference swapped.
+  if (rbf_scale_ != 0.0) {
+    const MatX m = (g.array() * (rbf_scale_ * (-rbf_rate_ * SquaredDistances(a, b)).array().exp()))
+                       .matrix();
+    const VecX row_sums = m.rowwise().sum();
+    const VecX col_sums = m.colwise().sum().transpose();
+    da->noalias() += (-2.0 * rbf_rate_) * (row_sums.asDiagonal() * a - m * b);
+    db->noalias() += (-2.0 * rbf_rate_) * (col_sums.asDiagonal() * b - m.transpose() * a);
+  }
+  if (linear_scale_ != 0.0) {
+    da->noalias() += linear_scale_ * (g * b);
+    db->noalias() += linear_scale_ * (g.transpose() * a);
+  }
+}
+
+void Kernel::CrossMatrixParts(const MatX& a, const MatX& b, MatX* d2, MatX* e, MatX* k) const {
+  k->setZero(a.rows(), b.rows());
+  if (rbf_scale_ != 0.0) {
+    *d2 = SquaredDistances(a, b);
+    *e = (rbf_scale_ * (-rbf_rate_ * d2->array()).exp()).matrix();
+    *k = *e;
+  } else {
+    d2->resize(0, 0);
+    e->resize(0, 0);
+  }
+  if (linear_scale_ != 0.0) k->noalias() += linear_scale_ * a * b.transpose();
+}
+
+void Kernel::AddCrossGradient(const MatX& a, const MatX& b, const MatX& d2, const MatX& e,
+                              const MatX& g, MatX* da, MatX* db, VecX* dlog) const {
+  MatX m;
+  if (rbf_scale_ != 0.0) {
+    m = (g.array() * e.array()).matrix();
+    const VecX row_sums = m.rowwise().sum();
+    const VecX col_sums = m.colwise().sum().transpose();
+    da->noalias() += (-2.0 * rbf_rate_) * (row_sums.asDiagonal() * a - m * b);
+    db->noalias() += (-2.0 * rbf_rate_) * (col_sums.asDiagonal() * b - m.transpose() * a);
+  }
+  MatX gb;
+  if (linear_scale_ != 0.0) {
+    gb = g * b;
+    da->noalias() += linear_scale_ * gb;
+    db->noalias() += linear_scale_ * (g.transpose() * a);
+  }
+  for (int i = 0; i < NumParams(); ++i) {
+    switch (parts_[i]) {
+      case Part::kRbfScale: (*dlog)[i] += signs_[i] * m.sum(); break;
+      case Part::kRbfRate: (*dlog)[i] += -signs_[i] * rbf_rate_ * (m.array() * d2.array()).sum(); break;
+      case Part::kLinearScale: (*dlog)[i] += signs_[i] * linear_scale_ * (a.array() * gb.array()).sum(); break;
+      case Part::kNoise: break;
+    }
+  }
+}
+
+VecX Kernel::NoiseLogParamGradient() const {
+  VecX grad = VecX::Zero(NumParams());
+  for (int i = 0; i < NumParams(); ++i) {
+    if (parts_[i] == Part::kNoise) grad[i] = signs_[i] * noise_;
+  }
+  return grad;
+}
+
 }  // namespace hgpt

@@ -106,6 +106,23 @@ class Kernel {
   // adds dL/dX (N x q) into *dx.
   void AddInputGradient(const MatX& x, const MatX& g, MatX* dx) const;
 
+  // Chain rule through a cross matrix K(A, B) (no noise; docs/method.md:
+  // Sparse approximation): given G = dL/dK (A.rows() x B.rows()), returns
+  // dL/d ln(params); the noise parameter gets 0.
+  VecX CrossLogParamGradient(const MatX& a, const MatX& b, const MatX& g) const;
+  // The same to the inputs: adds dL/dA into *da and dL/dB into *db.
+  void AddCrossInputGradient(const MatX& a, const MatX& b, const MatX& g, MatX* da,
+                             MatX* db) const;
+  // K(A, B) with its parts kept for CrossGradient: d2 = squared distances, e
+  // = the RBF part (both empty without one). One exp per entry.
+  void CrossMatrixParts(const MatX& a, const MatX& b, MatX* d2, MatX* e, MatX* k) const;
+  // AddCrossInputGradient and CrossLogParamGradient at once from the parts of
+  // CrossMatrixParts (no exp recomputed): adds into *da, *db and *dlog.
+  void AddCrossGradient(const MatX& a, const MatX& b, const MatX& d2, const MatX& e, const MatX& g,
+                        MatX* da, MatX* db, VecX* dlog) const;
+  // d noise_variance() / d ln(params): nonzero only at the noise parameter.
+  VecX NoiseLogParamGradient() const;
+
  private:
   void Update();
 

@@ -71,6 +71,7 @@ ModelRecord GpdmToRecord(const GpdmModel& m, const std::string& name) {
   r.SetSetting("evaluations", std::to_string(t.evaluations));
   r.SetSetting("time_s", FormatSettingDouble(t.time_s));
   r.SetSetting("stop_reason", StopReasonName(t.reason));
+  r.SetSetting("gradient_norm", FormatSettingDouble(t.gradient_norm));
   for (const auto& [k, v] : t.options) r.SetSetting("train." + k, v);
   r.AddMatrix("X", m.latent());
   r.AddInts("sequence_lengths", m.sequence_lengths());
@@ -82,6 +83,12 @@ ModelRecord GpdmToRecord(const GpdmModel& m, const std::string& name) {
   r.AddMatrix("A_X", m.a_x());
   r.AddMatrix("A_Y", m.a_y());
   r.AddMatrix("jitter", (VecX(2) << m.jitter_x(), m.jitter_y()).finished());
+  if (m.sparse()) {
+    // docs/formats.md: Model files, sparse records.
+    r.SetSetting("approximation", "dtc");
+    r.AddInts("inducing_x", m.inducing_x());
+    r.AddInts("inducing_y", m.inducing_y());
+  }
   return r;
 }
 
@@ -113,14 +120,36 @@ GpdmModel GpdmFromRecord(const ModelRecord& r, const std::string& source) {
       RecordKernel(in, "observation_kernel", "log_beta", KernelType::kGpdmObservation, false);
   const ModelBlock& w_b = in.Block("log_w", T::kFloat64, dk, 1);
   const int64_t n_in = n - static_cast<int64_t>(lengths.size());
-  const ModelBlock& ax_b = in.Block("A_X", T::kFloat64, n_in, q);
-  const ModelBlock& ay_b = in.Block("A_Y", T::kFloat64, n, dk);
+  // Sparse records (approximation=dtc) name their inducing rows; A_X and A_Y
+  // then have one row per inducing input. Records without them are exact.
+  const std::string approximation = in.SettingOr("approximation", "exact");
+  if (approximation != "exact" && approximation != "dtc")
+    in.Fail(-1, "setting approximation='" + approximation + "' is not 'exact' or 'dtc'");
+  std::vector<int> inducing_x, inducing_y;
+  if (approximation == "dtc") {
+    for (const auto& [name, rows] : {std::pair<const char*, std::vector<int>*>{"inducing_x", &inducing_x},
+                                     std::pair<const char*, std::vector<int>*>{"inducing_y", &inducing_y}}) {
+      const ModelBlock& b = in.Block(name, T::kInt64, -1, 1);
+      *rows = in.Ints(b, 0, n - 1);
+      if (rows->empty()) in.Fail(b.file_offset, std::string("block '") + name + "' is empty");
+      for (size_t i = 1; i < rows->size(); ++i)
+        if ((*rows)[i] <= (*rows)[i - 1])
+          in.Fail(b.file_offset, std::string("block '") + name + "' is not strictly increasing");
+    }
+  } else if (r.FindBlock("inducing_x") || r.FindBlock("inducing_y")) {
+    in.Fail(-1, "inducing blocks in a record without approximation=dtc");
+  }
+  const int64_t sx = inducing_x.empty() ? n_in : static_cast<int64_t>(inducing_x.size());
+  const int64_t sy = inducing_y.empty() ? n : static_cast<int64_t>(inducing_y.size());
+  const ModelBlock& ax_b = in.Block("A_X", T::kFloat64, sx, q);
+  const ModelBlock& ay_b = in.Block("A_Y", T::kFloat64, sy, dk);
   const ModelBlock& j_b = in.Block("jitter", T::kFloat64, 2, 1);
   if (j_b.f64[0] < 0.0 || j_b.f64[1] < 0.0) in.Fail(j_b.file_offset, "block 'jitter' is negative");
   CheckDimensionSettings(in, {{"latent_dim", q}, {"data_dim", d}, {"kept_dim", dk}, {"num_frames", n}});
   GpdmModel model = GpdmModel::FromParts(x_b.ToMatrix(), lengths, kx, ky, w_b.ToMatrix().col(0),
                                          mean_b.ToMatrix().col(0), kept, ax_b.ToMatrix(),
-                                         ay_b.ToMatrix(), j_b.f64[0], j_b.f64[1]);
+                                         ay_b.ToMatrix(), j_b.f64[0], j_b.f64[1], inducing_x,
+                                         inducing_y);
   GpdmTrainingSummary t;
   t.balanced = in.SettingOr("balanced", "0") == "1";
   t.objective = in.SettingDoubleOr("objective", 0.0);
@@ -129,6 +158,7 @@ GpdmModel GpdmFromRecord(const ModelRecord& r, const std::string& source) {
   t.iterations = static_cast<int>(in.SettingIntOr("iterations", 0, 0, std::numeric_limits<int>::max()));
   t.evaluations = static_cast<int>(in.SettingIntOr("evaluations", 0, 0, std::numeric_limits<int>::max()));
   t.time_s = in.SettingDoubleOr("time_s", 0.0);
+  t.gradient_norm = in.SettingDoubleOr("gradient_norm", 0.0);
   const std::string reason = in.SettingOr("stop_reason", "");
   for (StopReason s : {StopReason::kGradientTolerance, StopReason::kObjectiveStalled,
                        StopReason::kMaxIterations, StopReason::kLineSearchFailed}) {
@@ -156,6 +186,10 @@ ModelRecord GpRegressionToRecord(const GpRegression& m, const std::string& name)
   r.AddMatrix("output_mean", m.output_mean());
   r.AddMatrix("alpha", m.alpha());
   r.AddMatrix("jitter", (VecX(1) << m.jitter()).finished());
+  if (m.sparse()) {
+    r.SetSetting("approximation", "dtc");
+    r.AddInts("inducing", m.inducing());
+  }
   return r;
 }
 
@@ -171,14 +205,28 @@ GpRegression GpRegressionFromRecord(const ModelRecord& r, const std::string& sou
   const int64_t q_out = static_cast<int64_t>(out_b.cols);
   if (q_out < 1) in.Fail(out_b.file_offset, "block 'outputs' has no columns");
   const ModelBlock& mean_b = in.Block("output_mean", T::kFloat64, q_out, 1);
-  const ModelBlock& alpha_b = in.Block("alpha", T::kFloat64, n, q_out);
+  const std::string approximation = in.SettingOr("approximation", "exact");
+  if (approximation != "exact" && approximation != "dtc")
+    in.Fail(-1, "setting approximation='" + approximation + "' is not 'exact' or 'dtc'");
+  std::vector<int> inducing;
+  if (approximation == "dtc") {
+    const ModelBlock& b = in.Block("inducing", T::kInt64, -1, 1);
+    inducing = in.Ints(b, 0, n - 1);
+    if (inducing.empty()) in.Fail(b.file_offset, "block 'inducing' is empty");
+    for (size_t i = 1; i < inducing.size(); ++i)
+      if (inducing[i] <= inducing[i - 1]) in.Fail(b.file_offset, "block 'inducing' is not strictly increasing");
+  } else if (r.FindBlock("inducing")) {
+    in.Fail(-1, "an inducing block in a record without approximation=dtc");
+  }
+  const int64_t s_rows = inducing.empty() ? n : static_cast<int64_t>(inducing.size());
+  const ModelBlock& alpha_b = in.Block("alpha", T::kFloat64, s_rows, q_out);
   const ModelBlock& j_b = in.Block("jitter", T::kFloat64, 1, 1);
   if (j_b.f64[0] < 0.0) in.Fail(j_b.file_offset, "block 'jitter' is negative");
   CheckDimensionSettings(
       in, {{"input_dim", static_cast<int64_t>(in_b.cols)}, {"output_dim", q_out}, {"num_train", n}});
   GpRegression model =
       GpRegression::FromParts(kernel, in_b.ToMatrix(), out_b.ToMatrix(), mean_b.ToMatrix().col(0),
-                              alpha_b.ToMatrix(), j_b.f64[0]);
+                              alpha_b.ToMatrix(), j_b.f64[0], inducing);
   model.set_training(TrainingSettings(r));
   return model;
 }

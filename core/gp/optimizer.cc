@@ -38,6 +38,7 @@ struct GuardedObjective {
   const IterationCallback& on_iteration;
   VecX best_x;
   double best_f = kInf;
+  double best_grad_norm = kInf;
   int evaluations = 0;
   int iterations = 0;  // accepted line-search trials seen so far
   VecX base_x;         // the last accepted point (x0 at first)
@@ -54,6 +55,7 @@ struct GuardedObjective {
     } else if (value < best_f) {
       best_f = value;
       best_x = x;
+      best_grad_norm = grad.norm();
     }
     OnEvaluation(x, value, grad);
     return value;
@@ -149,7 +151,7 @@ MinimizeResult Minimize(const ObjectiveFunction& f, const VecX& x0,
   // from backtracking to Nocedal-Wright, which would change every result.
   LBFGSpp::LBFGSSolver<double, LBFGSpp::LineSearchBacktracking> solver(param);
 
-  GuardedObjective guarded{f, on_iteration, x0, kInf, 0, 0, VecX(), VecX(), kInf, kInf};
+  GuardedObjective guarded{f, on_iteration, x0, kInf, kInf, 0, 0, VecX(), VecX(), kInf, kInf};
   MinimizeResult result;
   VecX x = x0;
   double fx = 0.0;
@@ -183,6 +185,7 @@ MinimizeResult Minimize(const ObjectiveFunction& f, const VecX& x0,
   result.objective = guarded.best_f;
   result.iterations = guarded.iterations;
   result.evaluations = guarded.evaluations;
+  result.gradient_norm = guarded.best_grad_norm;
   return result;
 }
 

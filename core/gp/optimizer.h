@@ -43,6 +43,7 @@ struct MinimizeResult {
   int evaluations = 0;    // objective + gradient evaluations
   StopReason reason = StopReason::kMaxIterations;
   std::string message;    // LBFGS++ message when the line search failed
+  double gradient_norm = 0;  // |grad| at x (compare gradient_tolerance * max(1, |x|))
 };
 
 // f(x, grad) returns the objective and writes the gradient (preallocated to

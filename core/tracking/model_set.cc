@@ -29,6 +29,9 @@ bool ModelSetOptions::Check(std::string* error) const {
   const OptionFailure fail(error);
   if (!(fps > 0.0)) return fail("fps must be > 0 (got " + std::to_string(fps) + ")");
   if (max_threads < 0) return fail("max_threads must be >= 0 (got " + std::to_string(max_threads) + ")");
+  if (sparse_above_frames < 0 || sparse_inducing_points <= 0)
+    return fail("sparse_above_frames must be >= 0 and sparse_inducing_points > 0 (got " +
+                std::to_string(sparse_above_frames) + ", " + std::to_string(sparse_inducing_points) + ")");
   if (checkpoint_views <= 0)
     return fail("checkpoint_views must be > 0 (got " + std::to_string(checkpoint_views) + ")");
   std::string sub;
@@ -131,6 +134,13 @@ HierarchicalModelSet TrainModelSet(const std::vector<TrainingTrial>& trials, con
       set.layout.channel_of_column = f.channel_of_column;
     }
   }
+  // The sparse default (docs/method.md: Sparse approximation).
+  GpdmOptions full_options = options.full_gpdm, view_options = options.view_gpdm;
+  GpRegressionOptions lift_options = options.lift;
+  if (options.sparse_above_frames > 0 && total > options.sparse_above_frames) {
+    for (int* m : {&full_options.inducing_points, &view_options.inducing_points, &lift_options.inducing_points})
+      if (*m == 0) *m = options.sparse_inducing_points;
+  }
   set.y_all.resize(total, y_seqs.front().cols());
   set.extremities.resize(total, 15);
   for (size_t s = 0, row = 0; s < y_seqs.size(); row += y_seqs[s].rows(), ++s) {
@@ -154,7 +164,7 @@ HierarchicalModelSet TrainModelSet(const std::vector<TrainingTrial>& trials, con
     set.views = resume->views;
   } else {
     // Full-body GPDM (paper 3.1).
-    set.full = TrainGpdm(y_seqs, options.full_gpdm, progress);
+    set.full = TrainGpdm(y_seqs, full_options, progress);
     set.full_mean_step = MeanLatentStep(set.full);
     set.views.resize(grid.Size());
   }
@@ -171,11 +181,11 @@ HierarchicalModelSet TrainModelSet(const std::vector<TrainingTrial>& trials, con
   std::mutex failure_mutex;
   auto train_view = [&](int v) {
     try {
-      GpdmOptions vo = options.view_gpdm;
+      GpdmOptions vo = view_options;
       if (options.view_init == ViewLatentInit::kFullLatent) vo.initial_latent = set.full.latent();
       ViewModel& m = set.views[v];
       m.gpdm = TrainGpdm(ViewTrainingSequences(set, grid.View(v)), vo);
-      GpRegressionOptions lo = options.lift;
+      GpRegressionOptions lo = lift_options;
       lo.seed = options.lift.seed + static_cast<uint64_t>(v);
       m.lift = FitGpRegression(m.gpdm.latent(), set.full.latent(), lo).model;
       m.mean_step = MeanLatentStep(m.gpdm);

@@ -40,6 +40,11 @@ struct ModelSetOptions {
   ViewLatentInit view_init = ViewLatentInit::kFullLatent;
   // r_V: x_part -> x_all (paper: RBF).
   GpRegressionOptions lift;
+  // The sparse default (docs/method.md: Sparse approximation): with more
+  // than sparse_above_frames training frames (> 0; 0: never), every model
+  // above whose inducing_points is 0 uses sparse_inducing_points (> 0).
+  int sparse_above_frames = 400;
+  int sparse_inducing_points = 64;
   // Threads for per-view training (0: all cores). Results do not depend on it.
   int max_threads = 0;
   // Views trained between two checkpoints (see TrainModelSet).

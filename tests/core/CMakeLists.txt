@@ -17,6 +17,7 @@ target_sources(core_test PRIVATE
   gp/model_io_test.cc
   gp/optimizer_test.cc
   gp/pca_test.cc
+  gp/sparse_test.cc
   tracking/counter_rng_test.cc
   tracking/latent_map_test.cc
   tracking/likelihood_test.cc

@@ -130,6 +130,38 @@ TEST(GpdmTest, ObjectiveAndGradientMatchDirectFormulaAndFiniteDifferences) {
   }
 }
 
+// The soft box on ln alpha4 and ln beta3 (docs/method.md: Convergence):
+// zero inside, N D/2 (excess)^2 beyond, with its gradient checked like the
+// rest of L, in the exact and the sparse objective.
+TEST(GpdmTest, NoisePrecisionBoxAddsItsPenaltyAndGradient) {
+  GpRandom random = test::TestRandom(303);
+  const std::vector<int> lengths{9, 7};
+  const int n = 16, d = 4, q = 3;
+  const MatX y = random.NormalMatrix(n, d);
+  for (bool sparse : {false, true}) {
+    GpdmObjective free(y, lengths, q, 1.0, {}, sparse ? std::vector<int>{1, 5, 9, 13} : std::vector<int>{},
+                       sparse ? std::vector<int>{0, 4, 10, 12} : std::vector<int>{});
+    GpdmObjective boxed = free;
+    boxed.SetNoiseBox(0.5, 0.25);
+    const MatX x = random.NormalMatrix(n, q);
+    VecX la(4), lb(3), lw = VecX::Zero(d);
+    la << 0.1, -0.2, -1.0, 1.5;  // ln alpha4 1 over its bound
+    lb << 0.2, 0.1, 0.75;        // ln beta3 0.5 over
+    const VecX p = boxed.Pack(x, la, lb, lw);
+    VecX analytic;
+    const double value = boxed.Evaluate(p, &analytic);
+    EXPECT_NEAR(value - free.Evaluate(p, nullptr), 0.5 * n * d * (1.0 + 0.25), 1e-9 * std::abs(value));
+    const VecX numeric = test::NumericGradient([&](const VecX& pp) { return boxed.Evaluate(pp, nullptr); }, p);
+    EXPECT_LT(test::RelativeError(analytic, numeric), 1e-6) << (sparse ? "sparse" : "exact");
+    EXPECT_LT(test::MaxEntryRelativeError(analytic, numeric), 1e-5) << (sparse ? "sparse" : "exact");
+    // Inside the box nothing changes.
+    la[3] = 0.4;
+    lb[2] = 0.2;
+    const VecX inside = boxed.Pack(x, la, lb, lw);
+    EXPECT_EQ(boxed.Evaluate(inside, nullptr), free.Evaluate(inside, nullptr));
+  }
+}
+
 TEST(GpdmTest, TransitionsStayWithinSequences) {
   const MatX y = MatX::Random(9, 2);
   const GpdmObjective objective(y, {4, 2, 3}, 3, 1.0);
