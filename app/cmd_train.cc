@@ -4,7 +4,10 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -38,6 +41,8 @@ struct TrainArgs {
   uint64_t seed = 1;
   bool quiet = false;
   bool resume = false;
+  int inducing = -1;            // -1: the sparse default of ModelSetOptions
+  double max_noise_precision = 1e4;  // 0: no bound
   std::string json;  // summary file; empty: none
 };
 
@@ -54,6 +59,14 @@ int RunTrain(const TrainArgs& a) {
   o.full_gpdm.seed = o.view_gpdm.seed = o.lift.seed = a.seed;
   o.view_init = a.view_init == "pca" ? ViewLatentInit::kPca : ViewLatentInit::kFullLatent;
   o.max_threads = a.threads;
+  if (a.inducing >= 0) {
+    o.full_gpdm.inducing_points = o.view_gpdm.inducing_points = o.lift.inducing_points = a.inducing;
+    o.sparse_above_frames = 0;
+  }
+  const double max_log_precision =
+      a.max_noise_precision > 0.0 ? std::log(a.max_noise_precision) : std::numeric_limits<double>::infinity();
+  o.full_gpdm.max_log_alpha4 = o.full_gpdm.max_log_beta3 = max_log_precision;
+  o.view_gpdm.max_log_alpha4 = o.view_gpdm.max_log_beta3 = max_log_precision;
 
   const std::vector<TrainingTrial> trials = LoadTrials(a.asf, a.motions);
   ProgressBar bar(a.quiet);
@@ -90,15 +103,33 @@ int RunTrain(const TrainArgs& a) {
   std::printf("full-body GPDM       D=%d, objective %.6g -> %.6g, %d iterations, %.2f s, smoothness %.4f\n",
               set.full.DataDim(), f.initial_objective, f.objective, f.iterations, f.time_s,
               set.full.LatentSmoothness());
-  double view_obj = 0.0, view_it = 0.0, view_smooth = 0.0;
+  {
+    const VecX a = set.full.dynamics_kernel().log_params().array().exp();
+    const VecX b = set.full.observation_kernel().log_params().array().exp();
+    std::printf("                     stop %s, |grad| %.3g, alpha %.3g %.3g %.3g %.3g, beta %.3g %.3g %.3g\n",
+                StopReasonName(f.reason).c_str(), f.gradient_norm, a[0], a[1], a[2], a[3], b[0], b[1], b[2]);
+  }
+  double view_obj = 0.0, view_it = 0.0, view_smooth = 0.0, view_la4 = 0.0, view_lb3 = 0.0;
+  int view_at_limit = 0;
+  double view_time = 0.0;  // GPDM + lift fitting, thread-seconds
   for (const ViewModel& v : set.views) {
     view_obj += v.gpdm.training().objective;
     view_it += v.gpdm.training().iterations;
     view_smooth += v.gpdm.LatentSmoothness();
+    view_la4 += v.gpdm.dynamics_kernel().log_params()[3];
+    view_lb3 += v.gpdm.observation_kernel().log_params()[2];
+    view_at_limit += v.gpdm.training().reason == StopReason::kMaxIterations;
+    view_time += v.gpdm.training().time_s;
+    for (const auto& [k, val] : v.lift.training())
+      if (k == "time_s") view_time += std::strtod(val.c_str(), nullptr);
   }
   const double nv = std::max<double>(1.0, set.views.size());
   std::printf("view models          %zu, mean objective %.6g, mean %.1f iterations, mean smoothness %.4f\n",
               set.views.size(), view_obj / nv, view_it / nv, view_smooth / nv);
+  std::printf("                     %d at the iteration limit, mean ln alpha4 %.3g, mean ln beta3 %.3g, "
+              "%.3f thread-s per view (GPDM + lift), inducing points %d\n",
+              view_at_limit, view_la4 / nv, view_lb3 / nv, view_time / nv,
+              set.views.empty() ? 0 : static_cast<int>(set.views.front().gpdm.inducing_y().size()));
   if (!partial.empty()) {
     const GpdmTrainingSummary& p = partial.gpdm.training();
     std::printf("extremity-angle GPDM D=%d, objective %.6g -> %.6g, %d iterations, %.2f s, smoothness %.4f (record %s)\n",
@@ -117,7 +148,9 @@ int RunTrain(const TrainArgs& a) {
                             {"evaluations", t.evaluations},
                             {"stop", StopReasonName(t.reason)},
                             {"time_s", t.time_s},
-                            {"smoothness", m.LatentSmoothness()}};
+                            {"smoothness", m.LatentSmoothness()},
+                            {"gradient_norm", t.gradient_norm},
+                            {"inducing_points", static_cast<int>(m.inducing_y().size())}};
     };
     nlohmann::json doc;
     doc["format"] = "hgptrack-train";
@@ -138,7 +171,8 @@ int RunTrain(const TrainArgs& a) {
                     {"mean_objective", view_obj / nv},
                     {"mean_iterations", view_it / nv},
                     {"mean_smoothness", view_smooth / nv},
-                    {"stopped_at_iteration_limit", stopped_at_limit}};
+                    {"stopped_at_iteration_limit", stopped_at_limit},
+                    {"mean_fit_time_s", view_time / nv}};
     if (!partial.empty()) doc["partial_angles_gpdm"] = gpdm_json(partial.gpdm);
     doc["time_s"] = seconds;
     doc["model_set"] = {{"path", a.output}, {"bytes", std::filesystem::file_size(a.output)}};
@@ -181,6 +215,14 @@ void RegisterTrainCommand(CLI::App& app, CommandRunner* run) {
   cmd->add_option("--seed", args->seed, "seed of every random choice")->capture_default_str();
   cmd->add_flag("--resume", args->resume,
                 "continue an interrupted training: keep the views already in --output (same trials and settings)");
+  cmd->add_option("--inducing", args->inducing,
+                  "inducing points of every GPDM and lift (sparse DTC, docs/method.md: Sparse approximation); 0: exact; "
+                  "default: exact up to 400 training frames, else 64")
+      ->check(CLI::Range(-1, 1 << 20));
+  cmd->add_option("--max-noise-precision", args->max_noise_precision,
+                  "soft upper bound on the GPDM noise precisions alpha4 and beta3 (docs/method.md: Convergence); 0: none")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--json", args->json, "also write the summary as JSON (docs/formats.md: Training summary)");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress bar (as --log-level warning)");
   cmd->callback([run, args] { *run = [args] { return RunTrain(*args); }; });

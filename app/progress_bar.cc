@@ -31,6 +31,7 @@ void ProgressBar::Update(const ProgressEvent& e) {
     line_open_ = false;
     start_ = now;
     last_stage_ = e.stage;
+    stage_first_done_ = static_cast<long long>(e.done);
   }
   last_print_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
@@ -55,6 +56,18 @@ void ProgressBar::Update(const ProgressEvent& e) {
   }
   std::snprintf(buf, sizeof buf, "  %.1fs", elapsed);
   line += buf;
+  // Time left at the stage's rate so far (for an optimiser's iterations, an
+  // upper bound: it may stop before its limit).
+  const long long done_here = static_cast<long long>(e.done) - stage_first_done_;
+  if (e.total > 0 && done_here > 0 && e.done < e.total && elapsed >= 1.0) {
+    const double left = elapsed * static_cast<double>(e.total - e.done) / static_cast<double>(done_here);
+    if (left >= 120.0) {
+      std::snprintf(buf, sizeof buf, "  ~%.0f min left", left / 60.0);
+    } else {
+      std::snprintf(buf, sizeof buf, "  ~%.0fs left", left);
+    }
+    line += buf;
+  }
   if (tty_) {
     std::fprintf(stderr, "\r\033[K%s", line.c_str());
     line_open_ = true;

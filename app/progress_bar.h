@@ -27,6 +27,7 @@ class ProgressBar {
   bool tty_;
   bool line_open_ = false;
   std::string last_stage_;
+  long long stage_first_done_ = 0;  // done of the stage's first event (resumed work)
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_print_;
   std::mutex mutex_;
