@@ -71,7 +71,9 @@ ModelRecord GpdmToRecord(const GpdmModel& m, const std::string& name) {
   r.SetSetting("evaluations", std::to_string(t.evaluations));
   r.SetSetting("time_s", FormatSettingDouble(t.time_s));
   r.SetSetting("stop_reason", StopReasonName(t.reason));
-  r.SetSetting("gradient_norm", FormatSettingDouble(t.gradient_norm));
+  // Absent from files written before it existed (loaded as 0): an old file
+  // resaves to the same bytes.
+  if (t.gradient_norm > 0.0) r.SetSetting("gradient_norm", FormatSettingDouble(t.gradient_norm));
   for (const auto& [k, v] : t.options) r.SetSetting("train." + k, v);
   r.AddMatrix("X", m.latent());
   r.AddInts("sequence_lengths", m.sequence_lengths());
