@@ -6,10 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
 #include "core/gp/gp_regression.h"
+#include "core/common/error.h"
 #include "core/gp/gpdm.h"
 #include "core/gp/model_io.h"
 #include "tests/core/gp/gp_test_util.h"
@@ -230,6 +232,48 @@ TEST(SparseTest, TrainedSparseModelsRoundTripThroughTheFile) {
   const GpRegression rb = LoadGpRegression(rpath);
   EXPECT_EQ(rb.inducing(), r.inducing());
   EXPECT_EQ(r.PredictMean(x), rb.PredictMean(x));
+}
+
+// A tiny sparse GPDM is a seed of fuzz_model (HGPT_WRITE_FUZZ_CORPUS=1
+// rewrites it), and damaged sparse records are InputErrors.
+TEST(SparseTest, FuzzSeedAndDamagedSparseRecords) {
+  const std::string path = std::string(HGPT_SOURCE_DIR) + "/tests/fuzz/corpus/model/tiny_sparse_gpdm.hgm";
+  if (std::getenv("HGPT_WRITE_FUZZ_CORPUS")) {
+    MatX y(8, 2);
+    for (int i = 0; i < 8; ++i) y.row(i) << std::cos(0.8 * i), std::sin(0.8 * i);
+    GpdmOptions options;
+    options.minimize.max_iterations = 3;
+    options.inducing_points = 3;
+    SaveGpdm(TrainGpdm(y, options), path);
+  }
+  ASSERT_TRUE(std::filesystem::exists(path)) << path;
+  const GpdmModel m = LoadGpdm(path);
+  ASSERT_TRUE(m.sparse());
+  EXPECT_EQ(m.inducing_y(), (std::vector<int>{1, 4, 6}));
+  EXPECT_EQ(m.a_y().rows(), 3);
+
+  const ModelRecord good = GpdmToRecord(m, "gpdm");
+  const auto expect_bad = [&](const std::function<void(ModelRecord*)>& damage, const std::string& what) {
+    ModelRecord r = good;
+    damage(&r);
+    try {
+      GpdmFromRecord(r, "f.hgpm");
+      ADD_FAILURE() << "accepted: " << what;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("f.hgpm"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  expect_bad([](ModelRecord* r) { r->SetSetting("approximation", "fitc"); }, "approximation");
+  expect_bad([](ModelRecord* r) {
+    for (ModelBlock& b : r->blocks)
+      if (b.name == "inducing_y") b.i64[2] = 8;
+  }, "inducing_y");
+  expect_bad([](ModelRecord* r) {
+    for (ModelBlock& b : r->blocks)
+      if (b.name == "inducing_x") b.i64 = {2, 1, 3};
+  }, "strictly increasing");
+  expect_bad([](ModelRecord* r) { r->SetSetting("approximation", "exact"); }, "inducing");
 }
 
 }  // namespace
