@@ -19,6 +19,7 @@
 #include "core/common/version.h"
 #include "core/tracking/model_set.h"
 #include "core/tracking/model_set_io.h"
+#include "render/osmesa_context.h"
 
 namespace hgpt::app {
 namespace {
@@ -47,6 +48,10 @@ struct TrainArgs {
 };
 
 int RunTrain(const TrainArgs& a) {
+  // A program-level choice (render/osmesa_context.h): each sparse GP
+  // evaluation allocates and frees M x N temporaries; with glibc's default
+  // thresholds the heap is returned to the OS and faulted back in each time.
+  ConfigureMallocForSoftwareRendering();
   ModelSetOptions o;
   o.fps = a.fps;
   o.grid.theta_step_deg = a.grid_step;
