@@ -4,7 +4,10 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -18,6 +21,7 @@
 #include "core/common/version.h"
 #include "core/tracking/model_set.h"
 #include "core/tracking/model_set_io.h"
+#include "render/osmesa_context.h"
 
 namespace hgpt::app {
 namespace {
@@ -43,10 +47,16 @@ struct TrainArgs {
   uint64_t seed = 1;
   bool quiet = false;
   bool resume = false;
+  int inducing = -1;            // -1: the sparse default of ModelSetOptions
+  double max_noise_precision = 1e4;  // 0: no bound
   std::string json;  // summary file; empty: none
 };
 
 int RunTrain(const TrainArgs& a) {
+  // A program-level choice (render/osmesa_context.h): each sparse GP
+  // evaluation allocates and frees M x N temporaries; with glibc's default
+  // thresholds the heap is returned to the OS and faulted back in each time.
+  ConfigureMallocForSoftwareRendering();
   ModelSetOptions o;
   o.fps = a.fps;
   o.grid.theta_step_deg = a.grid_step;
@@ -59,6 +69,14 @@ int RunTrain(const TrainArgs& a) {
   o.full_gpdm.seed = o.view_gpdm.seed = o.lift.seed = a.seed;
   o.view_init = a.view_init == "pca" ? ViewLatentInit::kPca : ViewLatentInit::kFullLatent;
   o.max_threads = a.threads;
+  if (a.inducing >= 0) {
+    o.full_gpdm.inducing_points = o.view_gpdm.inducing_points = o.lift.inducing_points = a.inducing;
+    o.sparse_above_frames = 0;
+  }
+  const double max_log_precision =
+      a.max_noise_precision > 0.0 ? std::log(a.max_noise_precision) : std::numeric_limits<double>::infinity();
+  o.full_gpdm.max_log_alpha4 = o.full_gpdm.max_log_beta3 = max_log_precision;
+  o.view_gpdm.max_log_alpha4 = o.view_gpdm.max_log_beta3 = max_log_precision;
 
   // One unlabelled list of trials, labelled groups, or a manifest.
   const int forms = !a.amc.empty() + !a.motions.empty() + !a.manifest.empty();
@@ -123,7 +141,9 @@ int RunTrain(const TrainArgs& a) {
                           {"evaluations", t.evaluations},
                           {"stop", StopReasonName(t.reason)},
                           {"time_s", t.time_s},
-                          {"smoothness", m.LatentSmoothness()}};
+                          {"smoothness", m.LatentSmoothness()},
+                          {"gradient_norm", t.gradient_norm},
+                          {"inducing_points", static_cast<int>(m.inducing_y().size())}};
   };
   nlohmann::json motions = nlohmann::json::array();
   for (int m = 0; m < set.NumMotions(); ++m) {
@@ -135,17 +155,33 @@ int RunTrain(const TrainArgs& a) {
     std::printf("full-body GPDM       D=%d, objective %.6g -> %.6g, %d iterations (%s), %.2f s, smoothness %.4f\n",
                 motion.full.DataDim(), f.initial_objective, f.objective, f.iterations, StopReasonName(f.reason).c_str(),
                 f.time_s, motion.full.LatentSmoothness());
-    double view_obj = 0.0, view_it = 0.0, view_smooth = 0.0;
+    {
+      const VecX al = motion.full.dynamics_kernel().log_params().array().exp();
+      const VecX be = motion.full.observation_kernel().log_params().array().exp();
+      std::printf("                     |grad| %.3g, alpha %.3g %.3g %.3g %.3g, beta %.3g %.3g %.3g\n", f.gradient_norm,
+                  al[0], al[1], al[2], al[3], be[0], be[1], be[2]);
+    }
+    double view_obj = 0.0, view_it = 0.0, view_smooth = 0.0, view_la4 = 0.0, view_lb3 = 0.0;
+    double view_time = 0.0;  // GPDM + lift fitting, thread-seconds
     int stopped_at_limit = 0;
     for (const ViewModel& v : motion.views) {
       view_obj += v.gpdm.training().objective;
       view_it += v.gpdm.training().iterations;
       view_smooth += v.gpdm.LatentSmoothness();
+      view_la4 += v.gpdm.dynamics_kernel().log_params()[3];
+      view_lb3 += v.gpdm.observation_kernel().log_params()[2];
       stopped_at_limit += v.gpdm.training().reason == StopReason::kMaxIterations;
+      view_time += v.gpdm.training().time_s;
+      for (const auto& [k, val] : v.lift.training())
+        if (k == "time_s") view_time += std::strtod(val.c_str(), nullptr);
     }
     const double nv = std::max<double>(1.0, motion.views.size());
     std::printf("view models          %zu, mean objective %.6g, mean %.1f iterations (%d at the limit), mean smoothness %.4f\n",
                 motion.views.size(), view_obj / nv, view_it / nv, stopped_at_limit, view_smooth / nv);
+    std::printf("                     mean ln alpha4 %.3g, mean ln beta3 %.3g, %.3f thread-s per view (GPDM + lift), "
+                "inducing points %d\n",
+                view_la4 / nv, view_lb3 / nv, view_time / nv,
+                motion.views.empty() ? 0 : static_cast<int>(motion.views.front().gpdm.inducing_y().size()));
     nlohmann::json jt = nlohmann::json::array();
     for (size_t i = 0; i < motion.trial_names.size(); ++i)
       jt.push_back({{"name", motion.trial_names[i]},
@@ -159,7 +195,8 @@ int RunTrain(const TrainArgs& a) {
                          {"mean_objective", view_obj / nv},
                          {"mean_iterations", view_it / nv},
                          {"mean_smoothness", view_smooth / nv},
-                         {"stopped_at_iteration_limit", stopped_at_limit}}}});
+                         {"stopped_at_iteration_limit", stopped_at_limit},
+                         {"mean_fit_time_s", view_time / nv}}}});
   }
   if (!partial.empty()) {
     const GpdmTrainingSummary& p = partial.gpdm.training();
@@ -230,6 +267,14 @@ void RegisterTrainCommand(CLI::App& app, CommandRunner* run) {
   cmd->add_option("--seed", args->seed, "seed of every random choice")->capture_default_str();
   cmd->add_flag("--resume", args->resume,
                 "continue an interrupted training: keep the views already in --output (same trials and settings)");
+  cmd->add_option("--inducing", args->inducing,
+                  "inducing points of every GPDM and lift (sparse DTC, docs/method.md: Sparse approximation); 0: exact; "
+                  "default: exact up to 400 training frames, else 64")
+      ->check(CLI::Range(-1, 1 << 20));
+  cmd->add_option("--max-noise-precision", args->max_noise_precision,
+                  "soft upper bound on the GPDM noise precisions alpha4 and beta3 (docs/method.md: Convergence); 0: none")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--json", args->json, "also write the summary as JSON (docs/formats.md: Training summary)");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress bar (as --log-level warning)");
   cmd->callback([run, args] { *run = [args] { return RunTrain(*args); }; });
