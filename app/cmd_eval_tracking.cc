@@ -287,6 +287,12 @@ int RunEvalMotions(EvalMotionsArgs a) {
   add(e3, "E3 held-out jog " + a.jog, jog, jog_m);
   add(e4, "E4 held-out jog " + a.jog, jog, jog_m);
   add(e3, "E3 held-out subject " + a.subject, subject, walk_m);
+  // The same with the estimate on the subject's own bone lengths (the
+  // model's angles and axes): what a user who passes their ASF gets.
+  const Skeleton subject_bones = WithBoneLengthsOf(models.skeleton, sk_subject, a.subject);
+  TrackingScenario bones = e3;
+  bones.output_skeleton = &subject_bones;
+  add(bones, "E3 held-out subject " + a.subject + ", its bones", subject, walk_m);
   TrackingScenario side = e3;
   side.observations.view = {90.0, 10.0};
   side.tracker.initial_view = side.observations.view;

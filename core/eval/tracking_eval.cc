@@ -49,7 +49,8 @@ Eigen::Matrix3Xd JointTipsRelativeToPelvis(const Skeleton& skeleton, const Featu
 }
 
 TrackingRun RunTracker(const HierarchicalModelSet& models, const SyntheticClip& clip, TrackerKind kind,
-                       const TrackerOptions& options) {
+                       const TrackerOptions& options, const Skeleton* output_skeleton) {
+  const Skeleton& out_skeleton = output_skeleton != nullptr ? *output_skeleton : models.skeleton;
   if (clip.y_all_truth.cols() != models.y_all.cols())
     throw std::invalid_argument("RunTracker: the test motion's features do not match the model set's layout");
   std::unique_ptr<Tracker> tracker = MakeTracker(kind, models, options);
@@ -73,7 +74,7 @@ TrackingRun RunTracker(const HierarchicalModelSet& models, const SyntheticClip& 
   double pos = 0.0, pa = 0.0;
   run.angles_comparable = SameBones(models.skeleton, clip.motion.skeleton);
   for (int i = 0; i < n; ++i) {
-    const Eigen::Matrix3Xd e = JointTipsRelativeToPelvis(models.skeleton, models.layout, est.row(i).transpose());
+    const Eigen::Matrix3Xd e = JointTipsRelativeToPelvis(out_skeleton, models.layout, est.row(i).transpose());
     const Eigen::Matrix3Xd t =
         JointTipsRelativeToPelvis(clip.motion.skeleton, truth_layout, clip.y_all_truth.row(i).transpose());
     if (e.cols() != t.cols()) throw std::invalid_argument("RunTracker: skeletons differ in joint count");
@@ -102,7 +103,7 @@ std::vector<TrackingRow> RunTrackingScenario(const HierarchicalModelSet& models,
       const SyntheticClip clip = MakeSyntheticClip(*scenario.test_motion, scenario.first_frame, scenario.num_frames, so);
       TrackerOptions to = scenario.tracker;
       to.seed = scenario.tracker.seed + static_cast<uint64_t>(t);
-      const TrackingRun run = RunTracker(models, clip, kind, to);
+      const TrackingRun run = RunTracker(models, clip, kind, to, scenario.output_skeleton);
       angle.push_back(run.angle_rms_deg);
       view.push_back(run.view_error_deg);
       position.push_back(run.position_error_m);

@@ -230,6 +230,24 @@ void Skeleton::ForwardKinematics(const VecX& frame, SkeletonPose* pose) const {
   }
 }
 
+Skeleton WithBoneLengthsOf(const Skeleton& model, const Skeleton& body, const std::string& body_source) {
+  std::vector<Joint> joints = model.joints();
+  for (Joint& j : joints) {
+    const Joint* other = nullptr;
+    for (const Joint& b : body.joints())
+      if (b.name == j.name) other = &b;
+    if (other == nullptr)
+      throw InputError(body_source, "the skeleton has no joint '" + j.name + "' (the model's skeleton has it)");
+    const auto rescale = [](const Vec3& direction, double length) {
+      const double n = direction.norm();
+      return n > 1e-12 ? Vec3(direction * (length / n)) : direction;
+    };
+    j.offset_m = rescale(j.offset_m, other->offset_m.norm());
+    j.tip_offset_m = rescale(j.tip_offset_m, other->tip_offset_m.norm());
+  }
+  return Skeleton(std::move(joints), model.name() + " with the bone lengths of " + body.name());
+}
+
 Motion Subsample(const Motion& motion, double target_fps, std::vector<int>* kept) {
   if (!(target_fps > 0.0) || !std::isfinite(target_fps)) {
     throw OptionsError("target_fps must be > 0 (got " + std::to_string(target_fps) + ")");

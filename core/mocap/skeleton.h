@@ -134,6 +134,15 @@ struct Motion {
   double DurationS() const { return NumFrames() / fps; }
 };
 
+// The model's skeleton with another body's bone lengths (docs/method.md:
+// Several motions, "Errors that compare across subjects"): every joint of
+// `model` keeps its hierarchy, channels, axes and offset direction, and takes
+// the length of the offset (and of the bone tip) of the joint of the same
+// name in `body`. Joint angles of the model then drive a body of the user's
+// proportions. Throws InputError (naming `body_source`) when `body` lacks one
+// of the model's joints.
+Skeleton WithBoneLengthsOf(const Skeleton& model, const Skeleton& body, const std::string& body_source);
+
 // Keeps every k-th frame so that the rate is close to target_fps (k =
 // round(fps / target_fps), at least 1). Returns the new motion; `kept`, when
 // given, receives the source index of each kept frame. Throws OptionsError
