@@ -6,5 +6,7 @@ target_sources(hgpt_core PRIVATE
   resampling.cc
   tracker.cc
   tracker_fields.cc
+  view_modes.cc
+  view_prior.cc
   view_transition.cc
 )

@@ -40,6 +40,7 @@ enum class RandomStream : uint32_t {
   kResample = 4,
   kInit = 5,
   kExperiment = 6,
+  kViewJump = 7,
 };
 
 // A random stream keyed by (seed, frame, particle, stream). Cheap to build:

@@ -4,6 +4,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -43,6 +44,9 @@ bool TrackerOptions::Check(std::string* error) const {
   if (max_threads < 0) return fail("max_threads must be >= 0 (got " + std::to_string(max_threads) + ")");
   std::string sub;
   if (!likelihood.Check(&sub)) return fail("likelihood." + sub);
+  if (!auto_view.Check(&sub)) return fail("auto_view." + sub);
+  if (!motion_cue.Check(&sub)) return fail("motion_cue." + sub);
+  if (!view_modes.Check(&sub)) return fail("view_modes." + sub);
   return true;
 }
 
@@ -100,7 +104,8 @@ class ParticleTracker : public Tracker {
         options_(options),
         grid_(models.grid_options),
         joints_(FindExtremityJoints(models.skeleton)),
-        arena_(options.max_threads > 0 ? options.max_threads : tbb::task_arena::automatic) {
+        arena_(options.max_threads > 0 ? options.max_threads : tbb::task_arena::automatic),
+        motion_(options.motion_cue, MeanTrainingStep(models), options.focal_px) {
     ThrowIfInvalid(options_);
     if (models_.full.empty()) throw std::invalid_argument("tracker: the model set has no full-body model");
     if (kind_ == TrackerKind::kHierarchical && !models_.Complete())
@@ -128,6 +133,7 @@ class ParticleTracker : public Tracker {
     step_ = 0;
     initialized_ = false;
     have_previous_ = false;
+    motion_.Reset();
   }
 
   ParticleSnapshot Snapshot() const override {
@@ -157,6 +163,12 @@ class ParticleTracker : public Tracker {
     RootMotion step_motion;
     const bool move_view = initialized_ && !options_.fixed_view && options_.view_dynamics && have_previous_;
     if (move_view) step_motion = models_.NextStep(previous_nearest_);
+    // docs/method.md 4.6: the grid search seeds an automatic start; the
+    // motion cue sees every frame the filter runs on.
+    if (!initialized_ && AutoStart())
+      search_ = SearchGridViews(models_, obs, pelvis_known, options_.likelihood, options_.auto_view,
+                                options_.max_threads);
+    if (UseMotionCue()) motion_.AddPelvis(static_cast<int64_t>(step_), obs);
 
     arena_.execute([&] {
       ParallelFor(0, n, [&](int i) {
@@ -182,18 +194,20 @@ class ParticleTracker : public Tracker {
     // is lifted by its own view's r_V (eq. 24), never averaged across views.
     arena_.execute([&] { ParallelFor(0, n, [&](int i) { x_all_[i] = LiftToFull(i); }); });
     LatentPoint mean_x = LatentPoint::Zero();
-    Vec3 mean_dir = Vec3::Zero();
     double mean_log_s = 0.0;
     for (int i = 0; i < n; ++i) {
       mean_x += w_[i] * x_all_[i];
-      mean_dir += w_[i] * ViewDirection(view_[i]);
       mean_log_s += w_[i] * log_scale_[i];
     }
     est.x_all = mean_x;
     est.y_all.resize(models_.full.DataDim());
     models_.full.MeanObservation(mean_x, est.y_all);
-    est.view = ViewFromDirection(mean_dir);
+    // A posterior split between mirror views has its mean between them: the
+    // estimate is the heaviest mode's mean (docs/method.md 4.6).
+    est.view_modes = ClusterViewModes(view_, w_, options_.view_modes);
+    est.view = est.view_modes.front().view;
     est.scale_px_per_m = std::exp(mean_log_s);
+    if (UseMotionCue()) motion_.AddScale(static_cast<int64_t>(step_), est.scale_px_per_m);
     est.nearest_training_frame = models_.NearestTrainingFrameY(est.y_all);
     previous_nearest_ = est.nearest_training_frame;
     have_previous_ = true;
@@ -246,9 +260,40 @@ class ParticleTracker : public Tracker {
     return ProjectionRows(view_[i]) * rel;
   }
 
+  bool AutoStart() const { return options_.auto_view.enabled && !options_.fixed_view; }
+  bool UseMotionCue() const { return options_.motion_cue.enabled && !options_.fixed_view; }
+  // docs/method.md 4.6: after an automatic start eq. 23 is tempered, from
+  // 1 / search_sigma_factor^2 at the first frame up to 1 after hold_frames,
+  // so that the first frames do not settle on one of two look-alike views.
+  double ShapeTemper() const {
+    if (!AutoStart() || options_.auto_view.hold_frames == 0) return 1.0;
+    const double f = options_.auto_view.search_sigma_factor;
+    const double start = 1.0 / (f * f);
+    const double progress = std::min(1.0, static_cast<double>(step_) / options_.auto_view.hold_frames);
+    return start + (1.0 - start) * progress;
+  }
+
+  // A view drawn from the grid search's start distribution, spread over its
+  // grid cell; `frame` receives the training frame that explained it best.
+  ViewAngles DrawSearchedView(CounterRng& rng, int* frame) const {
+    const double u = rng.Uniform();
+    const int v = std::min<int>(static_cast<int>(search_.cdf.size()) - 1,
+                                static_cast<int>(std::lower_bound(search_.cdf.begin(), search_.cdf.end(), u) -
+                                                 search_.cdf.begin()));
+    *frame = search_.best_frame[v];
+    const ViewAngles g = grid_.View(v);
+    const ViewGridOptions& go = grid_.options();
+    const double theta = g.theta_deg + go.theta_step_deg * (rng.Uniform() - 0.5);
+    const double phi = std::clamp(g.phi_deg + go.phi_step_deg * (rng.Uniform() - 0.5), go.phi_min_deg, go.phi_max_deg);
+    return NormalizeView(theta, phi);
+  }
+
   void InitParticle(int i, const FrameObservation& obs, bool pelvis_known) {
     CounterRng rng(options_.seed, step_, i, RandomStream::kInit);
-    if (options_.fixed_view) {
+    int searched_frame = -1;
+    if (AutoStart()) {
+      view_[i] = DrawSearchedView(rng, &searched_frame);
+    } else if (options_.fixed_view) {
       view_[i] = options_.initial_view;
     } else {
       const double s = options_.initial_view_spread_deg;
@@ -257,7 +302,9 @@ class ParticleTracker : public Tracker {
     }
     view_index_[i] = kind_ == TrackerKind::kHierarchical ? grid_.Nearest(view_[i]) : 0;
     const GpdmModel& model = TrackedModel(view_index_[i]);
-    const int frame = std::min(model.NumFrames() - 1, static_cast<int>(rng.Uniform() * model.NumFrames()));
+    const int frame = searched_frame >= 0 && searched_frame < model.NumFrames()
+                          ? searched_frame
+                          : std::min(model.NumFrames() - 1, static_cast<int>(rng.Uniform() * model.NumFrames()));
     const double sx = options_.initial_latent_noise * MeanStep(view_index_[i]);
     x_[i] = model.TrainingLatent(frame) + sx * LatentPoint(rng.Normal(), rng.Normal(), rng.Normal());
     // S from the observed body extent against this particle's shape.
@@ -284,6 +331,18 @@ class ParticleTracker : public Tracker {
       }
       const double s = options_.view_noise_deg;
       v = NormalizeView(v.theta_deg + s * rv.Normal(), v.phi_deg + s * rv.Normal());
+      if (AutoStart() && step_ < static_cast<uint64_t>(options_.auto_view.hold_frames)) {
+        // docs/method.md 4.6: keep both mirrors alive until the motion cue decides.
+        CounterRng rj(options_.seed, step_, i, RandomStream::kViewJump);
+        if (rj.Uniform() < options_.auto_view.mirror_jump_probability) v = LeftRightMirror(v);
+      }
+      if (AutoStart()) {
+        // No prior holds phi: keep it within the grid's range (half a step
+        // beyond), where the view models give it a meaning.
+        const ViewGridOptions& go = grid_.options();
+        v.phi_deg = std::clamp(v.phi_deg, std::max(-90.0, go.phi_min_deg - 0.5 * go.phi_step_deg),
+                               std::min(90.0, go.phi_max_deg + 0.5 * go.phi_step_deg));
+      }
       view_[i] = v;
       if (kind_ == TrackerKind::kHierarchical) {
         const int new_index = grid_.Nearest(v);
@@ -306,7 +365,8 @@ class ParticleTracker : public Tracker {
     const Extremities2D pred = std::exp(log_scale_[i]) * PredictShape(i);
     const LikelihoodTerm t = pelvis_known ? EvaluateLikelihood(pred, obs, pelvis, options_.likelihood)
                                           : EvaluateLikelihoodFreePelvis(pred, obs, options_.likelihood);
-    return t.log_likelihood;
+    return ShapeTemper() * t.log_likelihood +
+           (UseMotionCue() ? motion_.LogFactor(view_[i], std::exp(log_scale_[i])) : 0.0);
   }
 
   LatentPoint LiftToFull(int i) const {
@@ -355,6 +415,8 @@ class ParticleTracker : public Tracker {
   std::vector<double> log_w_;
   std::vector<double> w_;
   std::vector<int> indices_;
+  ViewSearchResult search_;  // the automatic start's grid search (first frame)
+  MotionCue motion_;
 };
 
 }  // namespace

@@ -20,6 +20,8 @@
 #include "core/tracking/likelihood.h"
 #include "core/tracking/model_set.h"
 #include "core/tracking/observation.h"
+#include "core/tracking/view_modes.h"
+#include "core/tracking/view_prior.h"
 
 namespace hgpt {
 
@@ -63,6 +65,14 @@ struct TrackerOptions {
   ViewAngles initial_view{0.0, 0.0};
   // Std of that prior, degrees.
   double initial_view_spread_deg = 10.0;
+  // Start without a view prior, from a search over the grid (docs/method.md
+  // 4.6); initial_view is then unused.
+  AutoViewOptions auto_view;
+  // The pelvis's and the scale's image motion as a view cue (static camera;
+  // docs/method.md 4.6). Ignored with fixed_view.
+  MotionCueOptions motion_cue;
+  // How PoseEstimate::view_modes are found.
+  ViewModeOptions view_modes;
   // The filter starts at the first frame showing at least this many points
   // (extremities and pelvis), in [1, 6]: one point fixes neither the scale
   // nor, with a free pelvis, anything at all. Frames before it wait.
@@ -80,7 +90,8 @@ struct PoseEstimate {
   int64_t time_ns = 0;
   VecX y_all;                   // joint angles, the feature layout of the model set (degrees)
   LatentPoint x_all = LatentPoint::Zero();  // full-body latent estimate (eq. 16 mean, lifted by eq. 24)
-  ViewAngles view;              // relative view estimate
+  ViewAngles view;              // relative view estimate: the mean of the heaviest view mode
+  std::vector<ViewMode> view_modes;  // the view posterior's main modes, heaviest first (docs/method.md 4.6)
   double scale_px_per_m = 0.0;  // S estimate
   double ess = 0.0;             // effective sample size before resampling
   bool resampled = false;

@@ -55,6 +55,46 @@ OptionTable<TrackerOptions> BuildTrackerFields() {
                          [](auto& o) -> auto& { return o.initial_view.phi_deg; }, {-90.0, 90.0}));
   add(MakeOptionField<O>(vp, "spread_deg", "view-spread", "std of the initial view prior, degrees",
                          [](auto& o) -> auto& { return o.initial_view_spread_deg; }, {0.0, 90.0}));
+  // docs/method.md 4.6: the automatic start, the motion cue, the view modes.
+  add(MakeOptionField<O>(vp, "automatic", "auto-view",
+                         "no view prior: start from a search over the model set's view grid (track without --view)",
+                         [](auto& o) -> auto& { return o.auto_view.enabled; }, {0, 1}));
+  add(MakeOptionField<O>(vp, "search_sigma_factor", "view-search-sigma",
+                         "the start search tempers eq. 23 by this factor on sigma",
+                         [](auto& o) -> auto& { return o.auto_view.search_sigma_factor; }, {1.0, 10.0}));
+  add(MakeOptionField<O>(vp, "uniform_fraction", "view-uniform-fraction",
+                         "share of the automatic start drawn uniformly over the view grid",
+                         [](auto& o) -> auto& { return o.auto_view.uniform_fraction; }, {0.0, 1.0}));
+  add(MakeOptionField<O>(vp, "hold_frames", "view-hold-frames",
+                         "frames after an automatic start during which particles may jump to their mirror views",
+                         [](auto& o) -> auto& { return o.auto_view.hold_frames; }, {0, 300}));
+  add(MakeOptionField<O>(vp, "mirror_jump_probability", "view-mirror-jump",
+                         "per-frame probability of that jump to the left/right mirror (360 - theta)",
+                         [](auto& o) -> auto& { return o.auto_view.mirror_jump_probability; }, {0.0, 0.5}));
+  add(MakeOptionField<O>(vp, "motion_cue", "motion-cue",
+                         "weigh views by the pelvis's image motion and the change of scale (static camera only)",
+                         [](auto& o) -> auto& { return o.motion_cue.enabled; }, {0, 1}));
+  add(MakeOptionField<O>(vp, "motion_window_frames", "motion-window",
+                         "frames of the motion cue's velocity window",
+                         [](auto& o) -> auto& { return o.motion_cue.window_frames; }, {3, 120}));
+  add(MakeOptionField<O>(vp, "motion_lateral_sigma", "motion-lateral-sigma",
+                         "std of the lateral image rate, in units of the training walking speed",
+                         [](auto& o) -> auto& { return o.motion_cue.lateral_sigma; }, {0.05, 3.0}));
+  add(MakeOptionField<O>(vp, "motion_depth_sigma", "motion-depth-sigma",
+                         "std of the depth rate (from d ln S), in units of the training walking speed",
+                         [](auto& o) -> auto& { return o.motion_cue.depth_sigma; }, {0.05, 3.0}));
+  add(MakeOptionField<O>(vp, "motion_nominal_distance_m", "motion-distance",
+                         "camera distance for the depth rate when --focal is 0, metres",
+                         [](auto& o) -> auto& { return o.motion_cue.nominal_distance_m; }, {0.5, 50.0}));
+  add(MakeOptionField<O>(vp, "motion_speed_ratio_max", "motion-speed-ratio",
+                         "the walker may be this many times faster or slower than the training walk",
+                         [](auto& o) -> auto& { return o.motion_cue.speed_ratio_max; }, {1.0, 4.0}));
+  add(MakeOptionField<O>(vp, "motion_min_speed", "motion-min-speed",
+                         "image motion slower than this share of the training speed gives no cue",
+                         [](auto& o) -> auto& { return o.motion_cue.min_speed; }, {0.0, 0.95}));
+  add(MakeOptionField<O>(vp, "mode_radius_deg", "view-mode-radius",
+                         "radius of a view mode (the view posterior's clusters), degrees",
+                         [](auto& o) -> auto& { return o.view_modes.radius_deg; }, {1.0, 90.0}));
   return t;
 }
 

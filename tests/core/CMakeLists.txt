@@ -23,6 +23,7 @@ target_sources(core_test PRIVATE
   tracking/partial_angles_test.cc
   tracking/resampling_test.cc
   tracking/tracker_test.cc
+  tracking/view_modes_test.cc
   tracking/view_transition_test.cc
   eval/metrics_test.cc
   eval/regression_eval_test.cc

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include "core/common/error.h"
@@ -253,6 +254,109 @@ TEST(ModelSetTraining, InterruptedTrainingResumesToTheSameModels) {
   ModelSetOptions other = o;
   other.grid.theta_step_deg = 90.0;
   EXPECT_THROW(TrainModelSet(trials, other, {}, {}, &partial), InputError);
+}
+
+// docs/method.md 4.6: no view given. A static camera 5 m away (focal 1000 px)
+// sees the training walk; the filter starts from the grid search, keeps the
+// mirror views alive and lets the motion cue choose.
+TrackerOptions AutoViewOptionsForTest() {
+  TrackerOptions o;
+  o.num_particles = 200;
+  o.seed = 5;
+  o.auto_view.enabled = true;
+  o.motion_cue.enabled = true;
+  o.focal_px = 1000.0;
+  return o;
+}
+
+// A ring of 24 views (15 deg) at phi = 0, trained once for the automatic-start
+// tests: on the 30 deg ring of the fixture the views between two models
+// (45, 135, ...) fit the points worse than a wrong view at another gait phase.
+const HierarchicalModelSet& FineRing() {
+  static const HierarchicalModelSet set = [] {
+    const Skeleton sk = ReadAsf(testing::DataPath("mocap/cmu/35.asf"));
+    const Motion walk = ReadAmc(testing::DataPath("mocap/cmu/35_01.amc"), sk);
+    ModelSetOptions o;
+    o.grid.theta_step_deg = 15.0;
+    o.grid.phi_min_deg = o.grid.phi_max_deg = 0.0;
+    o.full_gpdm.minimize.max_iterations = 80;
+    o.view_gpdm.minimize.max_iterations = 40;
+    o.lift.num_restarts = 1;
+    o.lift.minimize.max_iterations = 80;
+    return TrainModelSet({{"35_01", walk}}, o);
+  }();
+  return set;
+}
+
+SyntheticClip StaticCameraClip(const Motion& motion, double theta, int count) {
+  SyntheticOptions so;
+  so.camera = SyntheticCameraKind::kStaticCamera;
+  so.view = {theta, 0.0};
+  so.noise_px = 1.0;
+  return MakeSyntheticClip(motion, 0, count, so);
+}
+
+TEST_F(TrackerTest, GridSearchScoresTheTrueViewBest) {
+  // A training frame seen exactly from a grid view fits it with zero residual.
+  const SyntheticClip clip = Clip(120.0, 10, 1);
+  const ViewSearchResult r = SearchGridViews(*models_, clip.observations.frames[0], true, LikelihoodOptions{},
+                                             AutoViewOptions{}, 1);
+  const int truth = models_->grid().Nearest({120.0, 0.0});
+  EXPECT_NEAR(r.log_score[truth], 0.0, 1e-6);
+  EXPECT_NEAR(r.best_frame[truth], 10, 0);
+  EXPECT_NEAR(r.best_scale[truth], 200.0, 1e-6);
+  for (double s : r.log_score) EXPECT_LE(s, r.log_score[truth] + 1e-9);
+  EXPECT_DOUBLE_EQ(r.cdf.back(), 1.0);
+}
+
+TEST_F(TrackerTest, AutomaticStartFindsTheViewAtEightAzimuths) {
+  // Bound: 20 deg on the mean error of the last 10 frames (measured: at most
+  // 8.4 deg over these 8 azimuths with seed 5, 12.6 with seed 6, 3.6 with 7;
+  // the front view, seen by a camera the walker approaches, is the worst).
+  for (double theta = 0.0; theta < 360.0; theta += 45.0) {
+    const SyntheticClip clip = StaticCameraClip(*motion_, theta, 60);
+    const TrackingRun run = RunTracker(FineRing(), clip, TrackerKind::kHierarchical, AutoViewOptionsForTest());
+    double last = 0.0;
+    for (int i = 50; i < 60; ++i) last += ViewDistanceDeg(run.estimates[i].view, clip.true_views[i]) / 10.0;
+    std::printf("theta %5.1f: mean view error of the last 10 frames %.1f deg\n", theta, last);
+    EXPECT_LT(last, 20.0) << "theta " << theta << ": the view at the end " << run.estimates.back().view.theta_deg
+                          << ", true " << clip.true_views.back().theta_deg;
+    ASSERT_FALSE(run.estimates.back().view_modes.empty());
+    EXPECT_NEAR(run.estimates.back().view.theta_deg, run.estimates.back().view_modes[0].view.theta_deg, 1e-12);
+  }
+}
+
+TEST_F(TrackerTest, MotionCueTellsLeftWalkingFromRightWalkingSideViews) {
+  // From theta = 90 the walker crosses to the image left, from 270 to the
+  // right; with the cue both are found, and its log factor at the end favours
+  // the true side over its mirror.
+  for (double theta : {90.0, 270.0}) {
+    const SyntheticClip clip = StaticCameraClip(*motion_, theta, 60);
+    const TrackingRun run = RunTracker(FineRing(), clip, TrackerKind::kHierarchical, AutoViewOptionsForTest());
+    const ViewAngles end = run.estimates.back().view;
+    EXPECT_LT(ViewDistanceDeg(end, clip.true_views.back()), 30.0) << "theta " << theta << ": " << end.theta_deg;
+    EXPECT_GT(ViewDistanceDeg(end, LeftRightMirror(clip.true_views.back())), 90.0) << "theta " << theta;
+  }
+}
+
+TEST_F(TrackerTest, AutomaticStartIsTheSameFor1_2And8Threads) {
+  const SyntheticClip clip = StaticCameraClip(*motion_, 135.0, 20);
+  std::vector<std::vector<PoseEstimate>> runs;
+  for (int threads : {1, 2, 8}) {
+    TrackerOptions o = AutoViewOptionsForTest();
+    o.max_threads = threads;
+    runs.push_back(RunTracker(FineRing(), clip, TrackerKind::kHierarchical, o).estimates);
+  }
+  for (size_t r = 1; r < runs.size(); ++r) {
+    ASSERT_EQ(runs[r].size(), runs[0].size());
+    for (size_t i = 0; i < runs[0].size(); ++i) {
+      EXPECT_EQ(runs[r][i].y_all, runs[0][i].y_all) << "frame " << i;
+      EXPECT_EQ(runs[r][i].view.theta_deg, runs[0][i].view.theta_deg);
+      ASSERT_EQ(runs[r][i].view_modes.size(), runs[0][i].view_modes.size());
+      for (size_t m = 0; m < runs[0][i].view_modes.size(); ++m)
+        EXPECT_EQ(runs[r][i].view_modes[m].weight, runs[0][i].view_modes[m].weight);
+    }
+  }
 }
 
 TEST_F(TrackerTest, OptionsAreChecked) {

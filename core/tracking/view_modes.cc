@@ -1,0 +1,84 @@
+#include "core/tracking/view_modes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include "core/common/check_option.h"
+
+namespace hgpt {
+
+bool ViewModeOptions::Check(std::string* error) const {
+  const OptionFailure fail(error);
+  if (!(radius_deg > 0.0 && radius_deg <= 180.0))
+    return fail("radius_deg must be in (0, 180] (got " + std::to_string(radius_deg) + ")");
+  if (max_modes < 1) return fail("max_modes must be >= 1 (got " + std::to_string(max_modes) + ")");
+  if (!(min_weight >= 0.0 && min_weight < 1.0))
+    return fail("min_weight must be in [0, 1) (got " + std::to_string(min_weight) + ")");
+  return true;
+}
+
+std::vector<ViewMode> ClusterViewModes(const std::vector<ViewAngles>& views, const std::vector<double>& weights,
+                                       const ViewModeOptions& options) {
+  if (views.size() != weights.size())
+    throw std::invalid_argument("ClusterViewModes: " + std::to_string(views.size()) + " views but " +
+                                std::to_string(weights.size()) + " weights");
+  double total = 0.0;
+  for (double w : weights) {
+    if (!(w >= 0.0) || !std::isfinite(w)) throw std::invalid_argument("ClusterViewModes: a weight is negative or not finite");
+    total += w;
+  }
+  if (!(total > 0.0)) throw std::invalid_argument("ClusterViewModes: the weights sum to zero");
+  const int n = static_cast<int>(views.size());
+  std::vector<Vec3> dir(n);
+  for (int i = 0; i < n; ++i) dir[i] = ViewDirection(views[i]);
+  // Heaviest first; a stable sort keeps the particle order for equal weights,
+  // so the result does not depend on anything but the input.
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return weights[a] > weights[b]; });
+  const double cos_radius = std::cos(options.radius_deg * M_PI / 180.0);
+  std::vector<bool> assigned(n, false);
+  std::vector<ViewMode> modes;
+  std::vector<int> members;
+  for (int seed : order) {
+    if (assigned[seed]) continue;
+    members.clear();
+    for (int i = 0; i < n; ++i) {
+      if (!assigned[i] && dir[i].dot(dir[seed]) >= cos_radius) {
+        assigned[i] = true;
+        members.push_back(i);
+      }
+    }
+    double w = 0.0;
+    Vec3 mean = Vec3::Zero();
+    for (int i : members) {
+      w += weights[i];
+      mean += weights[i] * dir[i];
+    }
+    ViewMode m;
+    m.num_particles = static_cast<int>(members.size());
+    m.weight = w / total;
+    // Zero-weight members only: the seed's own view.
+    m.view = mean.norm() > 0.0 ? ViewFromDirection(mean) : views[seed];
+    const Vec3 centre = ViewDirection(m.view);
+    double ss = 0.0;
+    for (int i : members) {
+      const double a = std::acos(std::clamp(dir[i].dot(centre), -1.0, 1.0)) * 180.0 / M_PI;
+      ss += weights[i] * a * a;
+    }
+    m.spread_deg = w > 0.0 ? std::sqrt(ss / w) : 0.0;
+    modes.push_back(m);
+  }
+  std::stable_sort(modes.begin(), modes.end(), [](const ViewMode& a, const ViewMode& b) { return a.weight > b.weight; });
+  std::vector<ViewMode> out;
+  for (const ViewMode& m : modes) {
+    if (static_cast<int>(out.size()) >= options.max_modes) break;
+    if (m.weight < options.min_weight && !out.empty()) break;
+    out.push_back(m);
+  }
+  return out;
+}
+
+}  // namespace hgpt

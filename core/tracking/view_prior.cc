@@ -1,0 +1,225 @@
+#include "core/tracking/view_prior.h"
+
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/common/check_option.h"
+#include "core/common/parallel_for.h"
+#include "core/mocap/features.h"
+
+namespace hgpt {
+
+bool AutoViewOptions::Check(std::string* error) const {
+  const OptionFailure fail(error);
+  if (!(search_sigma_factor >= 1.0))
+    return fail("search_sigma_factor must be >= 1 (got " + std::to_string(search_sigma_factor) + ")");
+  if (!(uniform_fraction >= 0.0 && uniform_fraction <= 1.0))
+    return fail("uniform_fraction must be in [0, 1] (got " + std::to_string(uniform_fraction) + ")");
+  if (hold_frames < 0) return fail("hold_frames must be >= 0 (got " + std::to_string(hold_frames) + ")");
+  if (!(mirror_jump_probability >= 0.0 && mirror_jump_probability <= 1.0))
+    return fail("mirror_jump_probability must be in [0, 1] (got " + std::to_string(mirror_jump_probability) + ")");
+  return true;
+}
+
+bool MotionCueOptions::Check(std::string* error) const {
+  const OptionFailure fail(error);
+  if (window_frames < 3) return fail("window_frames must be >= 3 (got " + std::to_string(window_frames) + ")");
+  if (!(lateral_sigma > 0.0)) return fail("lateral_sigma must be > 0 (got " + std::to_string(lateral_sigma) + ")");
+  if (!(depth_sigma > 0.0)) return fail("depth_sigma must be > 0 (got " + std::to_string(depth_sigma) + ")");
+  if (!(nominal_distance_m > 0.0))
+    return fail("nominal_distance_m must be > 0 (got " + std::to_string(nominal_distance_m) + ")");
+  if (!(speed_ratio_max >= 1.0))
+    return fail("speed_ratio_max must be >= 1 (got " + std::to_string(speed_ratio_max) + ")");
+  if (!(min_speed >= 0.0 && min_speed < 1.0))
+    return fail("min_speed must be in [0, 1) (got " + std::to_string(min_speed) + ")");
+  return true;
+}
+
+namespace {
+
+// The least-squares scale of `shape` onto the observed points (relative to
+// the pelvis when it is known, else both centred on their visible mean).
+double FitScale(const Extremities2D& shape, const FrameObservation& obs, bool pelvis_known) {
+  Vec2 obs_mean = Vec2::Zero(), shape_mean = Vec2::Zero();
+  int n = 0;
+  for (int j = 0; j < kNumExtremities; ++j) {
+    if (!obs.visible[j]) continue;
+    obs_mean += obs.points_px[j];
+    shape_mean += shape.col(j);
+    ++n;
+  }
+  if (n == 0) return 0.0;
+  if (pelvis_known) {
+    obs_mean = obs.points_px[kPelvisIndex];
+    shape_mean = Vec2::Zero();
+  } else {
+    obs_mean /= n;
+    shape_mean /= n;
+  }
+  double num = 0.0, den = 0.0;
+  for (int j = 0; j < kNumExtremities; ++j) {
+    if (!obs.visible[j]) continue;
+    const Vec2 a = obs.points_px[j] - obs_mean, b = shape.col(j) - shape_mean;
+    num += a.dot(b);
+    den += b.squaredNorm();
+  }
+  return den > 1e-12 ? num / den : 0.0;
+}
+
+}  // namespace
+
+ViewSearchResult SearchGridViews(const HierarchicalModelSet& models, const FrameObservation& obs, bool pelvis_known,
+                                 const LikelihoodOptions& likelihood, const AutoViewOptions& options,
+                                 int max_threads) {
+  const ViewGrid grid = models.grid();
+  const int nv = grid.Size();
+  ViewSearchResult r;
+  r.log_score.assign(nv, 0.0);
+  r.best_frame.assign(nv, 0);
+  r.best_scale.assign(nv, 0.0);
+  LikelihoodOptions tempered = likelihood;
+  tempered.sigma_px *= options.search_sigma_factor;
+  if (obs.NumVisibleExtremities() >= 2) {
+    tbb::task_arena arena(max_threads > 0 ? max_threads : tbb::task_arena::automatic);
+    arena.execute([&] {
+      ParallelFor(0, nv, [&](int v) {
+        const MatX proj = ProjectExtremities(models.extremities, grid.View(v), 1.0);
+        double best = -std::numeric_limits<double>::infinity();
+        for (int k = 0; k < proj.rows(); ++k) {
+          Extremities2D shape;
+          for (int j = 0; j < kNumExtremities; ++j) shape.col(j) = Vec2(proj(k, 2 * j), proj(k, 2 * j + 1));
+          const double s = FitScale(shape, obs, pelvis_known);
+          if (!(s > 0.0)) continue;
+          const Extremities2D pred = s * shape;
+          const LikelihoodTerm t = pelvis_known
+                                       ? EvaluateLikelihood(pred, obs, obs.points_px[kPelvisIndex], tempered)
+                                       : EvaluateLikelihoodFreePelvis(pred, obs, tempered);
+          if (t.log_likelihood > best) {
+            best = t.log_likelihood;
+            r.best_frame[v] = k;
+            r.best_scale[v] = s;
+          }
+        }
+        // No positive scale anywhere (degenerate points): the view scores as badly as it can.
+        r.log_score[v] = std::isfinite(best) ? best : -1e300;
+      });
+    });
+  }
+  // The start distribution, computed serially (docs/style.md: TBB and determinism).
+  const double top = *std::max_element(r.log_score.begin(), r.log_score.end());
+  std::vector<double> p(nv);
+  double sum = 0.0;
+  for (int v = 0; v < nv; ++v) sum += (p[v] = std::exp(r.log_score[v] - top));
+  r.cdf.resize(nv);
+  double acc = 0.0;
+  for (int v = 0; v < nv; ++v) {
+    acc += (1.0 - options.uniform_fraction) * p[v] / sum + options.uniform_fraction / nv;
+    r.cdf[v] = acc;
+  }
+  for (double& c : r.cdf) c /= acc;
+  r.cdf.back() = 1.0;
+  return r;
+}
+
+ViewAngles FrontBackMirror(const ViewAngles& view) {
+  return {WrapDeg360(180.0 - view.theta_deg), view.phi_deg};
+}
+
+ViewAngles LeftRightMirror(const ViewAngles& view) { return {WrapDeg360(360.0 - view.theta_deg), view.phi_deg}; }
+
+Vec3 MeanTrainingStep(const HierarchicalModelSet& models) {
+  std::vector<bool> start(models.root.size(), false);
+  for (int s : models.SequenceStarts())
+    if (s >= 0 && s < static_cast<int>(start.size())) start[s] = true;
+  Vec3 sum = Vec3::Zero();
+  int n = 0;
+  for (size_t k = 0; k < models.root.size(); ++k) {
+    if (start[k]) continue;  // its step is 0 by definition
+    sum += Vec3(models.root[k].d_ground_m.x(), 0.0, models.root[k].d_ground_m.y());
+    ++n;
+  }
+  return n > 0 ? Vec3(sum / n) : Vec3::Zero();
+}
+
+double LeastSquaresSlope(const std::vector<Vec2>& samples) {
+  if (samples.size() < 2) return 0.0;
+  double mx = 0.0, my = 0.0;
+  for (const Vec2& s : samples) {
+    mx += s.x();
+    my += s.y();
+  }
+  mx /= samples.size();
+  my /= samples.size();
+  double sxy = 0.0, sxx = 0.0;
+  for (const Vec2& s : samples) {
+    sxy += (s.x() - mx) * (s.y() - my);
+    sxx += (s.x() - mx) * (s.x() - mx);
+  }
+  return sxx > 0.0 ? sxy / sxx : 0.0;
+}
+
+MotionCue::MotionCue(const MotionCueOptions& options, const Vec3& mean_step_m, double focal_px)
+    : options_(options), step_m_(mean_step_m), speed_m_(mean_step_m.norm()), focal_px_(focal_px) {}
+
+void MotionCue::Reset() {
+  pelvis_.clear();
+  log_s_.clear();
+  u_rate_ = log_s_rate_ = 0.0;
+  active_ = false;
+}
+
+void MotionCue::AddPelvis(int64_t t, const FrameObservation& obs) {
+  if (obs.visible[kPelvisIndex]) pelvis_.emplace_back(static_cast<double>(t), obs.points_px[kPelvisIndex].x());
+  Update();
+}
+
+void MotionCue::AddScale(int64_t t, double scale_px_per_m) {
+  if (scale_px_per_m > 0.0) log_s_.emplace_back(static_cast<double>(t), std::log(scale_px_per_m));
+  Update();
+}
+
+void MotionCue::Update() {
+  // Keep only the samples inside the window that ends at the newest one.
+  auto trim = [this](std::vector<Vec2>* s) {
+    if (s->empty()) return;
+    const double newest = s->back().x();
+    s->erase(std::remove_if(s->begin(), s->end(),
+                            [&](const Vec2& p) { return p.x() <= newest - options_.window_frames; }),
+             s->end());
+  };
+  trim(&pelvis_);
+  trim(&log_s_);
+  const size_t need = static_cast<size_t>((options_.window_frames + 1) / 2);
+  active_ = false;
+  if (pelvis_.size() < need || log_s_.size() < need || !(speed_m_ > 0.0)) return;
+  u_rate_ = LeastSquaresSlope(pelvis_);
+  log_s_rate_ = LeastSquaresSlope(log_s_);
+  // Observed speed against the training speed at the current scale.
+  const double s = std::exp(log_s_.back().y());
+  const double distance = focal_px_ > 0.0 ? focal_px_ / s : options_.nominal_distance_m;
+  const double lateral = u_rate_ / (s * speed_m_), depth = log_s_rate_ * distance / speed_m_;
+  active_ = std::hypot(lateral, depth) >= options_.min_speed;
+}
+
+double MotionCue::LogFactor(const ViewAngles& view, double scale_px_per_m) const {
+  if (!active_ || !(scale_px_per_m > 0.0)) return 0.0;
+  const Mat23 rows = ProjectionRows(view);
+  // Normalised by the training speed: the prediction is (-sin theta, cos theta cos phi) for a straight walk.
+  const double pred_lateral = rows.row(0).dot(step_m_) / speed_m_;
+  const double pred_depth = ViewDirection(view).dot(step_m_) / speed_m_;
+  const double distance = focal_px_ > 0.0 ? focal_px_ / scale_px_per_m : options_.nominal_distance_m;
+  const double obs_lateral = u_rate_ / (scale_px_per_m * speed_m_);
+  const double obs_depth = log_s_rate_ * distance / speed_m_;
+  const double wl = 1.0 / (options_.lateral_sigma * options_.lateral_sigma);
+  const double wd = 1.0 / (options_.depth_sigma * options_.depth_sigma);
+  // The walker's own speed: the best ratio to the training speed, within bounds.
+  const double den = wl * pred_lateral * pred_lateral + wd * pred_depth * pred_depth;
+  double a = den > 1e-12 ? (wl * obs_lateral * pred_lateral + wd * obs_depth * pred_depth) / den : 1.0;
+  a = std::clamp(a, 1.0 / options_.speed_ratio_max, options_.speed_ratio_max);
+  const double el = obs_lateral - a * pred_lateral, ed = obs_depth - a * pred_depth;
+  return -0.5 * (wl * el * el + wd * ed * ed);
+}
+
+}  // namespace hgpt

@@ -1,0 +1,135 @@
+#pragma once
+// Starting the tracker without a typed-in view, and the motion cue that tells
+// mirror views apart (docs/method.md 4.6, paper Fig. 9).
+//
+// Automatic start: at the filter's first frame every grid view is scored by
+// the best eq. 23 likelihood over the set's training frames (the shape the
+// view model was trained on, with the scale fitted), and the particles are
+// drawn from a tempered softmax of those scores mixed with a uniform share
+// over the grid's range. Mirror views score alike (a silhouette or six points
+// from theta and from 180 - theta are the same picture up to the left/right
+// labels), so both stay populated until the motion cue separates them.
+//
+// Motion cue: with a static camera a walker's pelvis moves across the image at
+// S * (r_V . v) px per frame and the scale changes at d ln S = (d_V . v) / R per
+// frame, where v is the mean training step in the heading frame, r_V the
+// camera's right axis, d_V the direction to the camera and R = focal / S the
+// camera distance. A view whose predicted image motion disagrees with the
+// observed one (a walker to the image left is seen from the left side,
+// theta = 90; an approaching one from the front) is down-weighted.
+
+#include <string>
+#include <vector>
+
+#include "core/common/eigen_types.h"
+#include "core/geometry/view_sphere.h"
+#include "core/tracking/likelihood.h"
+#include "core/tracking/model_set.h"
+#include "core/tracking/observation.h"
+
+namespace hgpt {
+
+struct AutoViewOptions {
+  // true: no view prior; the first frame's grid search seeds the particles
+  // (initial_view and initial_view_spread_deg are then unused).
+  bool enabled = false;
+  // The search's softmax uses eq. 23 with sigma multiplied by this, >= 1, so
+  // that one frame does not settle the view.
+  double search_sigma_factor = 3.0;
+  // Share of the particles drawn uniformly over the grid's range, in [0, 1].
+  double uniform_fraction = 0.25;
+  // During the first hold_frames frames (>= 0) of the filter ...
+  int hold_frames = 45;
+  // ... each particle jumps to its left/right mirror (360 - theta) with this
+  // probability per frame, in [0, 1], so that the side the search liked less
+  // is not lost before the motion cue has spoken. The front/back mirror
+  // (180 - theta) scores exactly as well in the search, so both are seeded;
+  // jumping there too let a walker seen at 252 deg flip to 288 deg once the
+  // hold had let the weak depth cue be outvoted (synthetic 35_01, 60 frames).
+  double mirror_jump_probability = 0.05;
+  bool Check(std::string* error) const;
+};
+
+struct MotionCueOptions {
+  // Weigh particles by the image motion of the pelvis and of the scale
+  // (a static camera only; off for a camera that follows the person).
+  bool enabled = false;
+  // Frames of the least-squares window for the pelvis velocity and d ln S, >= 3.
+  int window_frames = 15;
+  // Std of the lateral rate in units of the training walking speed, > 0.
+  double lateral_sigma = 0.35;
+  // Std of the depth rate, same units, > 0 (larger: R is often a guess).
+  double depth_sigma = 0.6;
+  // Camera distance used when TrackerOptions::focal_px is 0, metres, > 0.
+  double nominal_distance_m = 5.0;
+  // The walker's speed may differ from the training speed by this factor
+  // either way (>= 1): the prediction is rescaled by the best ratio within it.
+  double speed_ratio_max = 1.6;
+  // Frames whose observed image motion is slower than this share of the
+  // training speed give no cue (standing, turning on the spot), in [0, 1).
+  double min_speed = 0.3;
+  bool Check(std::string* error) const;
+};
+
+// Per-view scores of one frame for the automatic start.
+struct ViewSearchResult {
+  std::vector<double> log_score;   // per grid view: best tempered eq. 23 log-likelihood
+  std::vector<int> best_frame;     // per grid view: the training frame that gave it
+  std::vector<double> best_scale;  // per grid view: its fitted S, px per m
+  std::vector<double> cdf;         // cumulative start distribution over the grid views (last = 1)
+};
+
+// Scores every view of the set's grid on `obs` (at least two extremities
+// seen, else every score is 0) and builds the start distribution.
+// `pelvis_known` as in the tracker (eq. 23 anchored on the pelvis, or the
+// free-pelvis form). Deterministic; `max_threads` as TrackerOptions.
+ViewSearchResult SearchGridViews(const HierarchicalModelSet& models, const FrameObservation& obs, bool pelvis_known,
+                                 const LikelihoodOptions& likelihood, const AutoViewOptions& options,
+                                 int max_threads);
+
+// The mirror views of a view that look alike in a silhouette: 180 - theta
+// (front/back) and 360 - theta (left/right side), same phi.
+ViewAngles FrontBackMirror(const ViewAngles& view);
+ViewAngles LeftRightMirror(const ViewAngles& view);
+
+// The observed image motion of the pelvis and of the scale over a sliding
+// window, and the per-particle factor it gives.
+class MotionCue {
+ public:
+  // `mean_step_m`: the mean training root step per frame in the heading
+  // frame (x left, z forward); `focal_px` 0 uses nominal_distance_m.
+  MotionCue(const MotionCueOptions& options, const Vec3& mean_step_m, double focal_px);
+  void Reset();
+  // Adds a frame's observed pelvis (ignored when not seen) at frame count `t`.
+  void AddPelvis(int64_t t, const FrameObservation& obs);
+  // Adds the filter's scale estimate of frame `t`.
+  void AddScale(int64_t t, double scale_px_per_m);
+  // True when both windows hold enough samples and the motion is fast enough.
+  bool Active() const { return active_; }
+  // Observed rates over the windows: pelvis u in px per frame, ln S per frame.
+  double LateralRatePx() const { return u_rate_; }
+  double LogScaleRate() const { return log_s_rate_; }
+  // log factor of a particle at `view` and scale S (0 when not Active()).
+  double LogFactor(const ViewAngles& view, double scale_px_per_m) const;
+
+ private:
+  void Update();
+  MotionCueOptions options_;
+  Vec3 step_m_;
+  double speed_m_ = 0.0;
+  double focal_px_ = 0.0;
+  std::vector<Vec2> pelvis_;   // (t, u)
+  std::vector<Vec2> log_s_;    // (t, ln S)
+  double u_rate_ = 0.0;
+  double log_s_rate_ = 0.0;
+  bool active_ = false;
+};
+
+// The mean training root step per frame in the heading frame (x left, z forward).
+Vec3 MeanTrainingStep(const HierarchicalModelSet& models);
+
+// Least-squares slope of y over x of the samples (x, y); 0 with fewer than two
+// distinct x.
+double LeastSquaresSlope(const std::vector<Vec2>& samples);
+
+}  // namespace hgpt

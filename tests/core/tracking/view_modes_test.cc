@@ -1,0 +1,150 @@
+// The view posterior's modes and the motion cue (docs/method.md 4.6), each
+// against values worked out by hand.
+#include "core/tracking/view_modes.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "core/common/error.h"
+#include "core/tracking/view_prior.h"
+
+namespace hgpt {
+namespace {
+
+TEST(ViewModes, TwoClustersGiveTheirWeightsMeansAndSpreads) {
+  // A heavy particle at 270; two at 80 and 100 (mean 90, each 10 deg from
+  // it); a crumb at 0 below min_weight.
+  const std::vector<ViewAngles> views{{80.0, 0.0}, {270.0, 0.0}, {100.0, 0.0}, {0.0, 0.0}};
+  const std::vector<double> w{0.2, 0.6, 0.2, 0.001};
+  ViewModeOptions o;
+  o.radius_deg = 25.0;
+  const std::vector<ViewMode> m = ClusterViewModes(views, w, o);
+  ASSERT_EQ(m.size(), 2u);
+  const double total = 1.001;
+  EXPECT_NEAR(m[0].view.theta_deg, 270.0, 1e-9);
+  EXPECT_NEAR(m[0].weight, 0.6 / total, 1e-12);
+  EXPECT_NEAR(m[0].spread_deg, 0.0, 1e-6);
+  EXPECT_EQ(m[0].num_particles, 1);
+  EXPECT_NEAR(m[1].view.theta_deg, 90.0, 1e-9);
+  EXPECT_NEAR(m[1].view.phi_deg, 0.0, 1e-9);
+  EXPECT_NEAR(m[1].weight, 0.4 / total, 1e-12);
+  EXPECT_NEAR(m[1].spread_deg, 10.0, 1e-9);
+  EXPECT_EQ(m[1].num_particles, 2);
+  // A radius under the 20 deg between 80 and 100 splits them.
+  o.radius_deg = 15.0;
+  const std::vector<ViewMode> split = ClusterViewModes(views, w, o);
+  ASSERT_EQ(split.size(), 3u);
+  EXPECT_NEAR(split[1].view.theta_deg, 80.0, 1e-9);  // the earlier of the equal weights seeds first
+  EXPECT_NEAR(split[2].view.theta_deg, 100.0, 1e-9);
+  o.max_modes = 1;
+  EXPECT_EQ(ClusterViewModes(views, w, o).size(), 1u);
+}
+
+TEST(ViewModes, ElevationSpreadAndWrapAroundZero) {
+  // 350 and 10 deg are 20 deg apart across the seam; the mean is 0 there.
+  const std::vector<ViewAngles> views{{350.0, 0.0}, {10.0, 0.0}, {0.0, 30.0}};
+  const std::vector<double> w{1.0, 1.0, 0.0};
+  ViewModeOptions o;
+  const std::vector<ViewMode> m = ClusterViewModes(views, w, o);
+  // The zero-weight particle, 30 deg away, is a mode of its own, below min_weight: not reported.
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_NEAR(WrapDeg180(m[0].view.theta_deg), 0.0, 1e-9);
+  EXPECT_NEAR(m[0].spread_deg, 10.0, 1e-9);
+}
+
+TEST(ViewModes, BadInputThrows) {
+  ViewModeOptions o;
+  EXPECT_THROW(ClusterViewModes({{0.0, 0.0}}, {1.0, 2.0}, o), std::invalid_argument);
+  EXPECT_THROW(ClusterViewModes({{0.0, 0.0}}, {-1.0}, o), std::invalid_argument);
+  EXPECT_THROW(ClusterViewModes({{0.0, 0.0}}, {0.0}, o), std::invalid_argument);
+  o.radius_deg = 0.0;
+  std::string error;
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_NE(error.find("radius_deg"), std::string::npos) << error;
+}
+
+TEST(ViewPrior, MirrorsAreTheViewsThatLookAlike) {
+  EXPECT_NEAR(FrontBackMirror({30.0, 10.0}).theta_deg, 150.0, 1e-12);
+  EXPECT_NEAR(FrontBackMirror({0.0, 10.0}).theta_deg, 180.0, 1e-12);
+  EXPECT_NEAR(FrontBackMirror({90.0, 10.0}).theta_deg, 90.0, 1e-12);
+  EXPECT_NEAR(LeftRightMirror({90.0, 10.0}).theta_deg, 270.0, 1e-12);
+  EXPECT_NEAR(LeftRightMirror({30.0, -5.0}).theta_deg, 330.0, 1e-12);
+  EXPECT_NEAR(LeftRightMirror({30.0, -5.0}).phi_deg, -5.0, 1e-12);
+  // From theta and 180 - theta the projection of a point differs only by the
+  // sign of its forward (z) component in the image: the same picture of a
+  // body that is mirrored front to back.
+  const Mat23 a = ProjectionRows({30.0, 0.0}), b = ProjectionRows({150.0, 0.0});
+  EXPECT_NEAR(a(0, 0), -b(0, 0), 1e-12);  // u of the left axis flips ...
+  EXPECT_NEAR(a(0, 2), b(0, 2), 1e-12);   // ... u of the forward axis stays
+}
+
+TEST(ViewPrior, LeastSquaresSlopeOfALine) {
+  EXPECT_NEAR(LeastSquaresSlope({{0.0, 3.0}, {1.0, 5.0}, {2.0, 7.0}, {4.0, 11.0}}), 2.0, 1e-12);
+  EXPECT_EQ(LeastSquaresSlope({{1.0, 3.0}}), 0.0);
+  EXPECT_EQ(LeastSquaresSlope({{1.0, 3.0}, {1.0, 4.0}}), 0.0);
+}
+
+TEST(ViewPrior, MotionCueTellsALeftWalkerFromARightWalker) {
+  // Training walk 0.045 m per frame forward; a walker at S = 200 px/m whose
+  // pelvis moves 9 px per frame to the image left (u decreasing) at a
+  // constant scale: exactly the prediction of theta = 90 (the left side),
+  // -S |v| sin(theta).
+  MotionCueOptions o;
+  o.enabled = true;
+  o.window_frames = 10;
+  MotionCue cue(o, Vec3(0.0, 0.0, 0.045), 1000.0);
+  for (int t = 0; t < 10; ++t) {
+    FrameObservation obs;
+    obs.visible[kPelvisIndex] = true;
+    obs.points_px[kPelvisIndex] = Vec2(400.0 - 9.0 * t, 240.0);
+    cue.AddPelvis(t, obs);
+    cue.AddScale(t, 200.0);
+  }
+  ASSERT_TRUE(cue.Active());
+  EXPECT_NEAR(cue.LateralRatePx(), -9.0, 1e-9);
+  EXPECT_NEAR(cue.LogScaleRate(), 0.0, 1e-12);
+  EXPECT_NEAR(cue.LogFactor({90.0, 0.0}, 200.0), 0.0, 1e-9);
+  // theta = 270 predicts +1; the speed ratio is clamped at 1 / 1.6, so the
+  // residual is -1 - 0.625.
+  const double r = -1.0 - 1.0 / 1.6;
+  EXPECT_NEAR(cue.LogFactor({270.0, 0.0}, 200.0), -0.5 * r * r / (0.35 * 0.35), 1e-9);
+  // Front (0) predicts no lateral motion and an approach: d ln S = v / R =
+  // 0.045 / 5 per frame; the best speed ratio is clamped at 1/1.6 again.
+  const double lateral = -1.0, depth = -1.0 / 1.6;
+  EXPECT_NEAR(cue.LogFactor({0.0, 0.0}, 200.0),
+              -0.5 * (lateral * lateral / (0.35 * 0.35) + depth * depth / (0.6 * 0.6)), 1e-9);
+  // A walker standing still gives no cue.
+  MotionCue still(o, Vec3(0.0, 0.0, 0.045), 1000.0);
+  for (int t = 0; t < 10; ++t) {
+    FrameObservation obs;
+    obs.visible[kPelvisIndex] = true;
+    obs.points_px[kPelvisIndex] = Vec2(400.0, 240.0);
+    still.AddPelvis(t, obs);
+    still.AddScale(t, 200.0);
+  }
+  EXPECT_FALSE(still.Active());
+  EXPECT_EQ(still.LogFactor({270.0, 0.0}, 200.0), 0.0);
+}
+
+TEST(ViewPrior, MotionCueTellsAnApproachingWalkerFromAReceding) {
+  // S grows by 1 % per frame at R = focal / S = 5 m: 0.05 m per frame toward
+  // the camera, no lateral motion: the front view.
+  MotionCueOptions o;
+  o.enabled = true;
+  MotionCue cue(o, Vec3(0.0, 0.0, 0.05), 1000.0);
+  for (int t = 0; t < 15; ++t) {
+    FrameObservation obs;
+    obs.visible[kPelvisIndex] = true;
+    obs.points_px[kPelvisIndex] = Vec2(320.0, 240.0);
+    cue.AddPelvis(t, obs);
+    cue.AddScale(t, 200.0 * std::exp(0.01 * t));
+  }
+  ASSERT_TRUE(cue.Active());
+  const double s = 200.0 * std::exp(0.01 * 14);
+  EXPECT_GT(cue.LogFactor({0.0, 0.0}, s), cue.LogFactor({180.0, 0.0}, s) + 2.0);
+}
+
+}  // namespace
+}  // namespace hgpt
