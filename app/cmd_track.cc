@@ -96,9 +96,14 @@ int RunTrack(const TrackArgs& a) {
   if (a.cmd->count("--view") > 0) {
     given.Set("view_prior.theta_deg", a.view[0]);
     given.Set("view_prior.phi_deg", a.view[1]);
+    given.Set("view_prior.automatic", false);  // the view given is the prior
   }
-  const AppSettings settings =
-      ResolveSettings(detected ? DetectorInputDefaults() : AppSettings{}, a.settings, given);
+  // No view typed in: track starts from the grid search and weighs views by
+  // the image motion (docs/method.md 4.6); --view or a settings file change it.
+  AppSettings defaults = detected ? DetectorInputDefaults() : AppSettings{};
+  defaults.tracker.auto_view.enabled = true;
+  defaults.tracker.motion_cue.enabled = true;
+  const AppSettings settings = ResolveSettings(defaults, a.settings, given);
 
   const HierarchicalModelSet models = LoadModelSet(a.model);
   const std::string input = a.video.empty() ? a.points : a.video;
@@ -249,7 +254,7 @@ void RegisterTrackCommand(CLI::App& app, CommandRunner* run) {
   cmd->add_option("--tracker", args->tracker, "hierarchical (the paper's) or baseline (conventional GPDM)")
       ->check(CLI::IsMember({"hierarchical", "baseline"}))
       ->capture_default_str();
-  cmd->add_option("--view", args->view, "initial view THETA PHI in degrees (0 = front, 180 = back)")
+  cmd->add_option("--view", args->view, "view prior THETA PHI in degrees (0 = front, 180 = back); without it the view is found (--auto-view)")
       ->expected(2)
       ->capture_default_str();
   // The defaults shown are those of --points; a VIDEO alone starts from the
@@ -260,6 +265,10 @@ void RegisterTrackCommand(CLI::App& app, CommandRunner* run) {
   sigma->description(sigma->get_description() + " (VIDEO: " + FormatNumber(video.likelihood.sigma_px) + ")");
   CLI::Option* anchor = args->flags->OptionOf("tracker.pelvis_anchor");
   anchor->description(anchor->get_description() + " (VIDEO: " + (video.pelvis_anchor ? "true" : "false") + ")");
+  for (const char* key : {"view_prior.automatic", "view_prior.motion_cue"}) {
+    CLI::Option* o = args->flags->OptionOf(key);
+    o->description(o->get_description() + " (track: true; --view turns the automatic start off)");
+  }
   cmd->add_flag("--no-overlay", args->no_overlay, "do not write the overlay video PREFIX.mp4");
   cmd->add_option("--png", args->png, "save the overlay of --frame as a PNG");
   cmd->add_option("--frame", args->png_frame, "frame index for --png")->capture_default_str();

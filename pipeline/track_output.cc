@@ -124,6 +124,14 @@ nlohmann::json TrackJsonFrame(const HierarchicalModelSet& models, const TrackOut
   o["frame"] = e.frame_index;
   o["time_ns"] = e.time_ns;
   o["view"] = {{"theta_deg", e.view.theta_deg}, {"phi_deg", e.view.phi_deg}};
+  // docs/formats.md: Track JSON, "view_modes" (the view posterior, heaviest first).
+  json modes = json::array();
+  for (const ViewMode& m : e.view_modes)
+    modes.push_back({{"theta_deg", m.view.theta_deg},
+                     {"phi_deg", m.view.phi_deg},
+                     {"weight", m.weight},
+                     {"spread_deg", m.spread_deg}});
+  o["view_modes"] = modes;
   o["scale_px_per_m"] = e.scale_px_per_m;
   o["ess"] = e.ess;
   o["resampled"] = e.resampled;
@@ -176,6 +184,10 @@ std::string TrackCsvHeader(const HierarchicalModelSet& models, const TrackFileOp
     out += "," + n + "_u_px," + n + "_v_px," + n + "_visible," + n + "_confidence";
   }
   for (const Joint& j : models.skeleton.joints()) out += "," + j.name + "_x_m," + j.name + "_y_m," + j.name + "_z_m";
+  for (int m = 1; m <= kCsvViewModes; ++m) {
+    const std::string p = ",view_mode" + std::to_string(m) + "_";
+    out += p + "theta_deg" + p + "phi_deg" + p + "weight" + p + "spread_deg";
+  }
   out += "\n";
   return out;
 }
@@ -193,6 +205,15 @@ std::string TrackCsvRow(const HierarchicalModelSet& models, const TrackOutputFra
     out << "," << o.points_px[j].x() << "," << o.points_px[j].y() << "," << (o.visible[j] ? 1 : 0) << ","
         << o.confidence[j];
   for (const Vec3& p : JointsOf(models, f)) out << "," << p.x() << "," << p.y() << "," << p.z();
+  // Empty fields where the posterior has fewer modes: every row keeps the header's field count.
+  for (int m = 0; m < kCsvViewModes; ++m) {
+    if (m < static_cast<int>(e.view_modes.size())) {
+      const ViewMode& v = e.view_modes[m];
+      out << "," << v.view.theta_deg << "," << v.view.phi_deg << "," << v.weight << "," << v.spread_deg;
+    } else {
+      out << ",,,,";
+    }
+  }
   out << "\n";
   return out.str();
 }

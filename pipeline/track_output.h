@@ -77,6 +77,9 @@ class TrackBvhMotion {
   double heading_deg_ = 0.0;
 };
 
+// View modes written per CSV row (the JSON holds them all): docs/formats.md: Track CSV.
+inline constexpr int kCsvViewModes = 2;
+
 // The track file contents, a piece at a time (the sinks stream them).
 nlohmann::json TrackJsonHeader(const HierarchicalModelSet& models, double fps, const std::string& tracker_name,
                                const TrackFileOptions& options);

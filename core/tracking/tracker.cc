@@ -168,7 +168,7 @@ class ParticleTracker : public Tracker {
     if (!initialized_ && AutoStart())
       search_ = SearchGridViews(models_, obs, pelvis_known, options_.likelihood, options_.auto_view,
                                 options_.max_threads);
-    if (UseMotionCue()) motion_.AddPelvis(static_cast<int64_t>(step_), obs);
+    if (UseMotionCue()) motion_.AddObservation(static_cast<int64_t>(step_), obs);
 
     arena_.execute([&] {
       ParallelFor(0, n, [&](int i) {
@@ -207,7 +207,7 @@ class ParticleTracker : public Tracker {
     est.view_modes = ClusterViewModes(view_, w_, options_.view_modes);
     est.view = est.view_modes.front().view;
     est.scale_px_per_m = std::exp(mean_log_s);
-    if (UseMotionCue()) motion_.AddScale(static_cast<int64_t>(step_), est.scale_px_per_m);
+    if (UseMotionCue()) motion_.AddScale(est.scale_px_per_m);
     est.nearest_training_frame = models_.NearestTrainingFrameY(est.y_all);
     previous_nearest_ = est.nearest_training_frame;
     have_previous_ = true;

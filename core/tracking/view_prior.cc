@@ -124,7 +124,7 @@ ViewSearchResult SearchGridViews(const HierarchicalModelSet& models, const Frame
 }
 
 ViewAngles FrontBackMirror(const ViewAngles& view) {
-  return {WrapDeg360(180.0 - view.theta_deg), view.phi_deg};
+  return {WrapDeg360(180.0 - view.theta_deg), -view.phi_deg};
 }
 
 ViewAngles LeftRightMirror(const ViewAngles& view) { return {WrapDeg360(360.0 - view.theta_deg), view.phi_deg}; }
@@ -167,16 +167,26 @@ void MotionCue::Reset() {
   pelvis_.clear();
   log_s_.clear();
   u_rate_ = log_s_rate_ = 0.0;
+  scale_px_per_m_ = 0.0;
   active_ = false;
 }
 
-void MotionCue::AddPelvis(int64_t t, const FrameObservation& obs) {
-  if (obs.visible[kPelvisIndex]) pelvis_.emplace_back(static_cast<double>(t), obs.points_px[kPelvisIndex].x());
+void MotionCue::AddObservation(int64_t t, const FrameObservation& obs) {
+  if (obs.visible[kPelvisIndex]) {
+    pelvis_.emplace_back(static_cast<double>(t), obs.points_px[kPelvisIndex].x());
+    // The head-to-pelvis distance follows S and hardly moves with the gait.
+    // The filter's own S does not serve: while its posterior is split between
+    // views, its mean jumps as the weights shift (a walker approaching a
+    // camera at phi = 30 deg had S fall 91 -> 86 px/m over 12 frames while
+    // the body grew).
+    const double torso_px = (obs.points_px[kHeadIndex] - obs.points_px[kPelvisIndex]).norm();
+    if (obs.visible[kHeadIndex] && torso_px > 1.0) log_s_.emplace_back(static_cast<double>(t), std::log(torso_px));
+  }
   Update();
 }
 
-void MotionCue::AddScale(int64_t t, double scale_px_per_m) {
-  if (scale_px_per_m > 0.0) log_s_.emplace_back(static_cast<double>(t), std::log(scale_px_per_m));
+void MotionCue::AddScale(double scale_px_per_m) {
+  if (scale_px_per_m > 0.0) scale_px_per_m_ = scale_px_per_m;
   Update();
 }
 
@@ -197,7 +207,8 @@ void MotionCue::Update() {
   u_rate_ = LeastSquaresSlope(pelvis_);
   log_s_rate_ = LeastSquaresSlope(log_s_);
   // Observed speed against the training speed at the current scale.
-  const double s = std::exp(log_s_.back().y());
+  if (!(scale_px_per_m_ > 0.0)) return;
+  const double s = scale_px_per_m_;
   const double distance = focal_px_ > 0.0 ? focal_px_ / s : options_.nominal_distance_m;
   const double lateral = u_rate_ / (s * speed_m_), depth = log_s_rate_ * distance / speed_m_;
   active_ = std::hypot(lateral, depth) >= options_.min_speed;

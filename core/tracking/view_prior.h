@@ -87,8 +87,11 @@ ViewSearchResult SearchGridViews(const HierarchicalModelSet& models, const Frame
                                  const LikelihoodOptions& likelihood, const AutoViewOptions& options,
                                  int max_threads);
 
-// The mirror views of a view that look alike in a silhouette: 180 - theta
-// (front/back) and 360 - theta (left/right side), same phi.
+// The mirror views of a view. Orthographic projections from (theta, phi) and
+// from (180 - theta, -phi) are the same picture of a body mirrored left to
+// right, which a walker is up to its labels and half a gait cycle
+// (front/back mirror); from (360 - theta, phi) the picture is mirrored in u
+// (left/right mirror), which only the gait's direction gives away.
 ViewAngles FrontBackMirror(const ViewAngles& view);
 ViewAngles LeftRightMirror(const ViewAngles& view);
 
@@ -100,10 +103,11 @@ class MotionCue {
   // frame (x left, z forward); `focal_px` 0 uses nominal_distance_m.
   MotionCue(const MotionCueOptions& options, const Vec3& mean_step_m, double focal_px);
   void Reset();
-  // Adds a frame's observed pelvis (ignored when not seen) at frame count `t`.
-  void AddPelvis(int64_t t, const FrameObservation& obs);
-  // Adds the filter's scale estimate of frame `t`.
-  void AddScale(int64_t t, double scale_px_per_m);
+  // Adds a frame's observed pelvis u and head-to-pelvis distance (the scale
+  // signal) at frame count `t`; a frame without the pelvis adds nothing.
+  void AddObservation(int64_t t, const FrameObservation& obs);
+  // The filter's latest scale estimate, for the speed check of Active().
+  void AddScale(double scale_px_per_m);
   // True when both windows hold enough samples and the motion is fast enough.
   bool Active() const { return active_; }
   // Observed rates over the windows: pelvis u in px per frame, ln S per frame.
@@ -119,7 +123,8 @@ class MotionCue {
   double speed_m_ = 0.0;
   double focal_px_ = 0.0;
   std::vector<Vec2> pelvis_;   // (t, u)
-  std::vector<Vec2> log_s_;    // (t, ln S)
+  std::vector<Vec2> log_s_;    // (t, ln head-to-pelvis distance)
+  double scale_px_per_m_ = 0.0;
   double u_rate_ = 0.0;
   double log_s_rate_ = 0.0;
   bool active_ = false;

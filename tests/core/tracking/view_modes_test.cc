@@ -67,6 +67,7 @@ TEST(ViewModes, BadInputThrows) {
 
 TEST(ViewPrior, MirrorsAreTheViewsThatLookAlike) {
   EXPECT_NEAR(FrontBackMirror({30.0, 10.0}).theta_deg, 150.0, 1e-12);
+  EXPECT_NEAR(FrontBackMirror({30.0, 10.0}).phi_deg, -10.0, 1e-12);
   EXPECT_NEAR(FrontBackMirror({0.0, 10.0}).theta_deg, 180.0, 1e-12);
   EXPECT_NEAR(FrontBackMirror({90.0, 10.0}).theta_deg, 90.0, 1e-12);
   EXPECT_NEAR(LeftRightMirror({90.0, 10.0}).theta_deg, 270.0, 1e-12);
@@ -99,8 +100,10 @@ TEST(ViewPrior, MotionCueTellsALeftWalkerFromARightWalker) {
     FrameObservation obs;
     obs.visible[kPelvisIndex] = true;
     obs.points_px[kPelvisIndex] = Vec2(400.0 - 9.0 * t, 240.0);
-    cue.AddPelvis(t, obs);
-    cue.AddScale(t, 200.0);
+    obs.visible[kHeadIndex] = true;
+    obs.points_px[kHeadIndex] = Vec2(400.0 - 9.0 * t, 120.0);
+    cue.AddObservation(t, obs);
+    cue.AddScale(200.0);
   }
   ASSERT_TRUE(cue.Active());
   EXPECT_NEAR(cue.LateralRatePx(), -9.0, 1e-9);
@@ -121,16 +124,19 @@ TEST(ViewPrior, MotionCueTellsALeftWalkerFromARightWalker) {
     FrameObservation obs;
     obs.visible[kPelvisIndex] = true;
     obs.points_px[kPelvisIndex] = Vec2(400.0, 240.0);
-    still.AddPelvis(t, obs);
-    still.AddScale(t, 200.0);
+    obs.visible[kHeadIndex] = true;
+    obs.points_px[kHeadIndex] = Vec2(400.0, 120.0);
+    still.AddObservation(t, obs);
+    still.AddScale(200.0);
   }
   EXPECT_FALSE(still.Active());
   EXPECT_EQ(still.LogFactor({270.0, 0.0}, 200.0), 0.0);
 }
 
 TEST(ViewPrior, MotionCueTellsAnApproachingWalkerFromAReceding) {
-  // S grows by 1 % per frame at R = focal / S = 5 m: 0.05 m per frame toward
-  // the camera, no lateral motion: the front view.
+  // S (and the head-to-pelvis distance, 0.6 m) grows by 1 % per frame at
+  // R = focal / S = 5 m: 0.05 m per frame toward the camera, no lateral
+  // motion: the front view.
   MotionCueOptions o;
   o.enabled = true;
   MotionCue cue(o, Vec3(0.0, 0.0, 0.05), 1000.0);
@@ -138,8 +144,10 @@ TEST(ViewPrior, MotionCueTellsAnApproachingWalkerFromAReceding) {
     FrameObservation obs;
     obs.visible[kPelvisIndex] = true;
     obs.points_px[kPelvisIndex] = Vec2(320.0, 240.0);
-    cue.AddPelvis(t, obs);
-    cue.AddScale(t, 200.0 * std::exp(0.01 * t));
+    obs.visible[kHeadIndex] = true;
+    obs.points_px[kHeadIndex] = Vec2(320.0, 240.0 - 0.6 * 200.0 * std::exp(0.01 * t));
+    cue.AddObservation(t, obs);
+    cue.AddScale(200.0 * std::exp(0.01 * t));
   }
   ASSERT_TRUE(cue.Active());
   const double s = 200.0 * std::exp(0.01 * 14);
