@@ -105,7 +105,7 @@ class ParticleTracker : public Tracker {
         grid_(models.grid_options),
         joints_(FindExtremityJoints(models.skeleton)),
         arena_(options.max_threads > 0 ? options.max_threads : tbb::task_arena::automatic),
-        motion_(options.motion_cue, MeanTrainingStep(models), options.focal_px) {
+        motion_(options.motion_cue, models.fps * MeanTrainingStep(models), options.focal_px) {
     ThrowIfInvalid(options_);
     if (models_.full.empty()) throw std::invalid_argument("tracker: the model set has no full-body model");
     if (kind_ == TrackerKind::kHierarchical && !models_.Complete())
@@ -163,12 +163,12 @@ class ParticleTracker : public Tracker {
     RootMotion step_motion;
     const bool move_view = initialized_ && !options_.fixed_view && options_.view_dynamics && have_previous_;
     if (move_view) step_motion = models_.NextStep(previous_nearest_);
-    // docs/method.md 4.6: the grid search seeds an automatic start; the
+    // docs/method.md 4.1: the grid search seeds an automatic start; the
     // motion cue sees every frame the filter runs on.
     if (!initialized_ && AutoStart())
       search_ = SearchGridViews(models_, obs, pelvis_known, options_.likelihood, options_.auto_view,
                                 options_.max_threads);
-    if (UseMotionCue()) motion_.AddObservation(static_cast<int64_t>(step_), obs);
+    if (UseMotionCue()) motion_.AddObservation(obs);
 
     arena_.execute([&] {
       ParallelFor(0, n, [&](int i) {
@@ -203,7 +203,7 @@ class ParticleTracker : public Tracker {
     est.y_all.resize(models_.full.DataDim());
     models_.full.MeanObservation(mean_x, est.y_all);
     // A posterior split between mirror views has its mean between them: the
-    // estimate is the heaviest mode's mean (docs/method.md 4.6).
+    // estimate is the heaviest mode's mean (docs/method.md 4.1).
     est.view_modes = ClusterViewModes(view_, w_, options_.view_modes);
     est.view = est.view_modes.front().view;
     est.scale_px_per_m = std::exp(mean_log_s);
@@ -262,7 +262,7 @@ class ParticleTracker : public Tracker {
 
   bool AutoStart() const { return options_.auto_view.enabled && !options_.fixed_view; }
   bool UseMotionCue() const { return options_.motion_cue.enabled && !options_.fixed_view; }
-  // docs/method.md 4.6: after an automatic start eq. 23 is tempered, from
+  // docs/method.md 4.1: after an automatic start eq. 23 is tempered, from
   // 1 / search_sigma_factor^2 at the first frame up to 1 after hold_frames,
   // so that the first frames do not settle on one of two look-alike views.
   double ShapeTemper() const {
@@ -332,7 +332,7 @@ class ParticleTracker : public Tracker {
       const double s = options_.view_noise_deg;
       v = NormalizeView(v.theta_deg + s * rv.Normal(), v.phi_deg + s * rv.Normal());
       if (AutoStart() && step_ < static_cast<uint64_t>(options_.auto_view.hold_frames)) {
-        // docs/method.md 4.6: keep both mirrors alive until the motion cue decides.
+        // docs/method.md 4.1: keep both mirrors alive until the motion cue decides.
         CounterRng rj(options_.seed, step_, i, RandomStream::kViewJump);
         if (rj.Uniform() < options_.auto_view.mirror_jump_probability) v = LeftRightMirror(v);
       }

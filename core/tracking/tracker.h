@@ -69,7 +69,7 @@ struct TrackerOptions {
   // 4.6); initial_view is then unused.
   AutoViewOptions auto_view;
   // The pelvis's and the scale's image motion as a view cue (static camera;
-  // docs/method.md 4.6). Ignored with fixed_view.
+  // docs/method.md 4.1). Ignored with fixed_view.
   MotionCueOptions motion_cue;
   // How PoseEstimate::view_modes are found.
   ViewModeOptions view_modes;
@@ -91,7 +91,7 @@ struct PoseEstimate {
   VecX y_all;                   // joint angles, the feature layout of the model set (degrees)
   LatentPoint x_all = LatentPoint::Zero();  // full-body latent estimate (eq. 16 mean, lifted by eq. 24)
   ViewAngles view;              // relative view estimate: the mean of the heaviest view mode
-  std::vector<ViewMode> view_modes;  // the view posterior's main modes, heaviest first (docs/method.md 4.6)
+  std::vector<ViewMode> view_modes;  // the view posterior's main modes, heaviest first (docs/method.md 4.1)
   double scale_px_per_m = 0.0;  // S estimate
   double ess = 0.0;             // effective sample size before resampling
   bool resampled = false;

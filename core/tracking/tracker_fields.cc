@@ -55,7 +55,7 @@ OptionTable<TrackerOptions> BuildTrackerFields() {
                          [](auto& o) -> auto& { return o.initial_view.phi_deg; }, {-90.0, 90.0}));
   add(MakeOptionField<O>(vp, "spread_deg", "view-spread", "std of the initial view prior, degrees",
                          [](auto& o) -> auto& { return o.initial_view_spread_deg; }, {0.0, 90.0}));
-  // docs/method.md 4.6: the automatic start, the motion cue, the view modes.
+  // docs/method.md 4.1: the automatic start, the motion cue, the view modes.
   add(MakeOptionField<O>(vp, "automatic", "auto-view",
                          "no view prior: start from a search over the model set's view grid (track without --view)",
                          [](auto& o) -> auto& { return o.auto_view.enabled; }, {0, 1}));
@@ -74,9 +74,9 @@ OptionTable<TrackerOptions> BuildTrackerFields() {
   add(MakeOptionField<O>(vp, "motion_cue", "motion-cue",
                          "weigh views by the pelvis's image motion and the change of scale (static camera only)",
                          [](auto& o) -> auto& { return o.motion_cue.enabled; }, {0, 1}));
-  add(MakeOptionField<O>(vp, "motion_window_frames", "motion-window",
-                         "frames of the motion cue's velocity window",
-                         [](auto& o) -> auto& { return o.motion_cue.window_frames; }, {3, 120}));
+  add(MakeOptionField<O>(vp, "motion_window_s", "motion-window",
+                         "seconds of the motion cue's velocity window",
+                         [](auto& o) -> auto& { return o.motion_cue.window_s; }, {0.1, 5.0}));
   add(MakeOptionField<O>(vp, "motion_lateral_sigma", "motion-lateral-sigma",
                          "std of the lateral image rate, in units of the training walking speed",
                          [](auto& o) -> auto& { return o.motion_cue.lateral_sigma; }, {0.05, 3.0}));

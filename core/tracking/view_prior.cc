@@ -25,7 +25,7 @@ bool AutoViewOptions::Check(std::string* error) const {
 
 bool MotionCueOptions::Check(std::string* error) const {
   const OptionFailure fail(error);
-  if (window_frames < 3) return fail("window_frames must be >= 3 (got " + std::to_string(window_frames) + ")");
+  if (!(window_s > 0.0)) return fail("window_s must be > 0 (got " + std::to_string(window_s) + ")");
   if (!(lateral_sigma > 0.0)) return fail("lateral_sigma must be > 0 (got " + std::to_string(lateral_sigma) + ")");
   if (!(depth_sigma > 0.0)) return fail("depth_sigma must be > 0 (got " + std::to_string(depth_sigma) + ")");
   if (!(nominal_distance_m > 0.0))
@@ -160,8 +160,8 @@ double LeastSquaresSlope(const std::vector<Vec2>& samples) {
   return sxx > 0.0 ? sxy / sxx : 0.0;
 }
 
-MotionCue::MotionCue(const MotionCueOptions& options, const Vec3& mean_step_m, double focal_px)
-    : options_(options), step_m_(mean_step_m), speed_m_(mean_step_m.norm()), focal_px_(focal_px) {}
+MotionCue::MotionCue(const MotionCueOptions& options, const Vec3& velocity_m_per_s, double focal_px)
+    : options_(options), step_m_(velocity_m_per_s), speed_m_(velocity_m_per_s.norm()), focal_px_(focal_px) {}
 
 void MotionCue::Reset() {
   pelvis_.clear();
@@ -171,16 +171,17 @@ void MotionCue::Reset() {
   active_ = false;
 }
 
-void MotionCue::AddObservation(int64_t t, const FrameObservation& obs) {
+void MotionCue::AddObservation(const FrameObservation& obs) {
+  const double t = static_cast<double>(obs.time_ns) * 1e-9;
   if (obs.visible[kPelvisIndex]) {
-    pelvis_.emplace_back(static_cast<double>(t), obs.points_px[kPelvisIndex].x());
+    pelvis_.emplace_back(t, obs.points_px[kPelvisIndex].x());
     // The head-to-pelvis distance follows S and hardly moves with the gait.
     // The filter's own S does not serve: while its posterior is split between
     // views, its mean jumps as the weights shift (a walker approaching a
     // camera at phi = 30 deg had S fall 91 -> 86 px/m over 12 frames while
     // the body grew).
     const double torso_px = (obs.points_px[kHeadIndex] - obs.points_px[kPelvisIndex]).norm();
-    if (obs.visible[kHeadIndex] && torso_px > 1.0) log_s_.emplace_back(static_cast<double>(t), std::log(torso_px));
+    if (obs.visible[kHeadIndex] && torso_px > 1.0) log_s_.emplace_back(t, std::log(torso_px));
   }
   Update();
 }
@@ -196,12 +197,12 @@ void MotionCue::Update() {
     if (s->empty()) return;
     const double newest = s->back().x();
     s->erase(std::remove_if(s->begin(), s->end(),
-                            [&](const Vec2& p) { return p.x() <= newest - options_.window_frames; }),
+                            [&](const Vec2& p) { return p.x() <= newest - options_.window_s - 1e-9; }),
              s->end());
   };
   trim(&pelvis_);
   trim(&log_s_);
-  const size_t need = static_cast<size_t>((options_.window_frames + 1) / 2);
+  const size_t need = 4;
   active_ = false;
   if (pelvis_.size() < need || log_s_.size() < need || !(speed_m_ > 0.0)) return;
   u_rate_ = LeastSquaresSlope(pelvis_);

@@ -1,6 +1,6 @@
 #pragma once
 // Starting the tracker without a typed-in view, and the motion cue that tells
-// mirror views apart (docs/method.md 4.6, paper Fig. 9).
+// mirror views apart (docs/method.md 4.1, paper Fig. 9).
 //
 // Automatic start: at the filter's first frame every grid view is scored by
 // the best eq. 23 likelihood over the set's training frames (the shape the
@@ -54,8 +54,9 @@ struct MotionCueOptions {
   // Weigh particles by the image motion of the pelvis and of the scale
   // (a static camera only; off for a camera that follows the person).
   bool enabled = false;
-  // Frames of the least-squares window for the pelvis velocity and d ln S, >= 3.
-  int window_frames = 15;
+  // Length of the least-squares window for the pelvis velocity and d ln S,
+  // seconds of the frames' time_ns, > 0 (at least 4 frames must fall in it).
+  double window_s = 0.5;
   // Std of the lateral rate in units of the training walking speed, > 0.
   double lateral_sigma = 0.35;
   // Std of the depth rate, same units, > 0 (larger: R is often a guess).
@@ -99,18 +100,20 @@ ViewAngles LeftRightMirror(const ViewAngles& view);
 // window, and the per-particle factor it gives.
 class MotionCue {
  public:
-  // `mean_step_m`: the mean training root step per frame in the heading
-  // frame (x left, z forward); `focal_px` 0 uses nominal_distance_m.
-  MotionCue(const MotionCueOptions& options, const Vec3& mean_step_m, double focal_px);
+  // `velocity_m_per_s`: the mean training root velocity in the heading
+  // frame (x left, z forward; MeanTrainingStep x the set's fps); `focal_px`
+  // 0 uses nominal_distance_m.
+  MotionCue(const MotionCueOptions& options, const Vec3& velocity_m_per_s, double focal_px);
   void Reset();
   // Adds a frame's observed pelvis u and head-to-pelvis distance (the scale
-  // signal) at frame count `t`; a frame without the pelvis adds nothing.
-  void AddObservation(int64_t t, const FrameObservation& obs);
+  // signal) at its time_ns; a frame without the pelvis adds nothing. Rates
+  // are per second, so a video at another rate than the models' is fine.
+  void AddObservation(const FrameObservation& obs);
   // The filter's latest scale estimate, for the speed check of Active().
   void AddScale(double scale_px_per_m);
   // True when both windows hold enough samples and the motion is fast enough.
   bool Active() const { return active_; }
-  // Observed rates over the windows: pelvis u in px per frame, ln S per frame.
+  // Observed rates over the windows: pelvis u in px per s, ln S per s.
   double LateralRatePx() const { return u_rate_; }
   double LogScaleRate() const { return log_s_rate_; }
   // log factor of a particle at `view` and scale S (0 when not Active()).
@@ -122,7 +125,7 @@ class MotionCue {
   Vec3 step_m_;
   double speed_m_ = 0.0;
   double focal_px_ = 0.0;
-  std::vector<Vec2> pelvis_;   // (t, u)
+  std::vector<Vec2> pelvis_;   // (t in s, u)
   std::vector<Vec2> log_s_;    // (t, ln head-to-pelvis distance)
   double scale_px_per_m_ = 0.0;
   double u_rate_ = 0.0;

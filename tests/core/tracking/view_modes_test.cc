@@ -1,4 +1,4 @@
-// The view posterior's modes and the motion cue (docs/method.md 4.6), each
+// The view posterior's modes and the motion cue (docs/method.md 4.1), each
 // against values worked out by hand.
 #include "core/tracking/view_modes.h"
 
@@ -88,45 +88,47 @@ TEST(ViewPrior, LeastSquaresSlopeOfALine) {
 }
 
 TEST(ViewPrior, MotionCueTellsALeftWalkerFromARightWalker) {
-  // Training walk 0.045 m per frame forward; a walker at S = 200 px/m whose
+  // Training walk 0.045 m per frame forward at 30 fps; a walker at S = 200 px/m whose
   // pelvis moves 9 px per frame to the image left (u decreasing) at a
   // constant scale: exactly the prediction of theta = 90 (the left side),
   // -S |v| sin(theta).
   MotionCueOptions o;
   o.enabled = true;
-  o.window_frames = 10;
-  MotionCue cue(o, Vec3(0.0, 0.0, 0.045), 1000.0);
+  o.window_s = 10.0 / 30.0;
+  MotionCue cue(o, Vec3(0.0, 0.0, 0.045 * 30.0), 1000.0);
   for (int t = 0; t < 10; ++t) {
     FrameObservation obs;
     obs.visible[kPelvisIndex] = true;
     obs.points_px[kPelvisIndex] = Vec2(400.0 - 9.0 * t, 240.0);
     obs.visible[kHeadIndex] = true;
     obs.points_px[kHeadIndex] = Vec2(400.0 - 9.0 * t, 120.0);
-    cue.AddObservation(t, obs);
+    obs.time_ns = static_cast<int64_t>(t * 1e9 / 30.0);
+    cue.AddObservation(obs);
     cue.AddScale(200.0);
   }
   ASSERT_TRUE(cue.Active());
-  EXPECT_NEAR(cue.LateralRatePx(), -9.0, 1e-9);
+  EXPECT_NEAR(cue.LateralRatePx(), -9.0 * 30.0, 1e-3);
   EXPECT_NEAR(cue.LogScaleRate(), 0.0, 1e-12);
-  EXPECT_NEAR(cue.LogFactor({90.0, 0.0}, 200.0), 0.0, 1e-9);
+  EXPECT_NEAR(cue.LogFactor({90.0, 0.0}, 200.0), 0.0, 1e-6);
   // theta = 270 predicts +1; the speed ratio is clamped at 1 / 1.6, so the
   // residual is -1 - 0.625.
   const double r = -1.0 - 1.0 / 1.6;
-  EXPECT_NEAR(cue.LogFactor({270.0, 0.0}, 200.0), -0.5 * r * r / (0.35 * 0.35), 1e-9);
+  EXPECT_NEAR(cue.LogFactor({270.0, 0.0}, 200.0), -0.5 * r * r / (0.35 * 0.35), 1e-6);
   // Front (0) predicts no lateral motion and an approach: d ln S = v / R =
   // 0.045 / 5 per frame; the best speed ratio is clamped at 1/1.6 again.
   const double lateral = -1.0, depth = -1.0 / 1.6;
   EXPECT_NEAR(cue.LogFactor({0.0, 0.0}, 200.0),
-              -0.5 * (lateral * lateral / (0.35 * 0.35) + depth * depth / (0.6 * 0.6)), 1e-9);
+              -0.5 * (lateral * lateral / (0.35 * 0.35) + depth * depth / (0.6 * 0.6)), 1e-6);
   // A walker standing still gives no cue.
-  MotionCue still(o, Vec3(0.0, 0.0, 0.045), 1000.0);
+  MotionCue still(o, Vec3(0.0, 0.0, 0.045 * 30.0), 1000.0);
   for (int t = 0; t < 10; ++t) {
     FrameObservation obs;
     obs.visible[kPelvisIndex] = true;
     obs.points_px[kPelvisIndex] = Vec2(400.0, 240.0);
     obs.visible[kHeadIndex] = true;
     obs.points_px[kHeadIndex] = Vec2(400.0, 120.0);
-    still.AddObservation(t, obs);
+    obs.time_ns = static_cast<int64_t>(t * 1e9 / 30.0);
+    still.AddObservation(obs);
     still.AddScale(200.0);
   }
   EXPECT_FALSE(still.Active());
@@ -139,14 +141,15 @@ TEST(ViewPrior, MotionCueTellsAnApproachingWalkerFromAReceding) {
   // motion: the front view.
   MotionCueOptions o;
   o.enabled = true;
-  MotionCue cue(o, Vec3(0.0, 0.0, 0.05), 1000.0);
+  MotionCue cue(o, Vec3(0.0, 0.0, 0.05 * 30.0), 1000.0);
   for (int t = 0; t < 15; ++t) {
     FrameObservation obs;
     obs.visible[kPelvisIndex] = true;
     obs.points_px[kPelvisIndex] = Vec2(320.0, 240.0);
     obs.visible[kHeadIndex] = true;
     obs.points_px[kHeadIndex] = Vec2(320.0, 240.0 - 0.6 * 200.0 * std::exp(0.01 * t));
-    cue.AddObservation(t, obs);
+    obs.time_ns = static_cast<int64_t>(t * 1e9 / 30.0);
+    cue.AddObservation(obs);
     cue.AddScale(200.0 * std::exp(0.01 * t));
   }
   ASSERT_TRUE(cue.Active());
