@@ -266,13 +266,14 @@ void RunGuiApp(const HierarchicalModelSet& models, GuiWorker* worker, const GuiA
 
         PlaceWindow(controls_w + std::floor(rest_w * 0.5f), top_h, rest_w - std::floor(rest_w * 0.5f), display.y - top_h);
         ImGui::Begin("View sphere: theta (x) / phi (y) of the particles", nullptr, kPanelFlags);
-        ImGui::TextDisabled("grey: views with models  orange: particles  red: estimate  green: truth");
+        ImGui::TextDisabled("grey: views with models  orange: particles  red: estimate  cyan: view modes  green: truth");
         gui::ViewMapInput views;
         views.model_views = &model_views;
         if (last && last->tracked) {
           views.particles = &last->particles.view;
           views.weights = &last->particles.weight;
           views.estimate = last->estimate.view;
+          views.modes = &last->estimate.view_modes;
         }
         if (last) views.truth = last->true_view;
         gui::DrawViewMap(views, Available());

@@ -18,6 +18,7 @@ constexpr ImU32 kLabelColor = IM_COL32(150, 155, 165, 255);
 constexpr ImU32 kTrainingColor = IM_COL32(140, 145, 155, 200);
 constexpr ImU32 kEstimateColor = IM_COL32(255, 60, 60, 255);
 constexpr ImU32 kTruthColor = IM_COL32(80, 230, 90, 255);
+constexpr ImU32 kModeColor = IM_COL32(70, 210, 230, 255);
 
 ImU32 ParticleColor(double relative_weight) {
   const double a = std::clamp(0.25 + 0.75 * relative_weight, 0.25, 1.0);
@@ -152,6 +153,17 @@ void DrawViewMap(const ViewMapInput& in, ImVec2 size) {
     }
   }
   if (in.truth) dl->AddCircle(to_screen(*in.truth), 8.0f, kTruthColor, 0, 2.0f);
+  if (in.modes != nullptr) {
+    // Spread in degrees as a circle at the map's theta scale (this Dear ImGui has no ellipse).
+    const float px_per_deg = (q1.x - q0.x) / 360.0f;
+    for (const ViewMode& m : *in.modes) {
+      const ImVec2 c = to_screen(m.view);
+      const float r = static_cast<float>(std::max(2.0, m.spread_deg));
+      dl->AddCircle(c, std::max(4.0f, r * px_per_deg), kModeColor, 0, 1.5f);
+      std::snprintf(label, sizeof(label), "%.0f%%", 100.0 * m.weight);
+      dl->AddText(ImVec2(c.x + 6.0f, c.y + 4.0f), kModeColor, label);
+    }
+  }
   if (in.estimate) {
     const ImVec2 c = to_screen(*in.estimate);
     Cross(dl, c, 7.0f, kEstimateColor, 2.5f);

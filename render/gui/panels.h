@@ -61,6 +61,9 @@ struct ViewMapInput {
   const std::vector<double>* weights = nullptr;          // their weights, may be null
   std::optional<ViewAngles> estimate;                    // the frame's estimate (red cross)
   std::optional<ViewAngles> truth;                       // the true view when known (green ring)
+  // The view posterior's modes (cyan ellipses of their spread, labelled with
+  // their weight; docs/method.md 4.1), may be null.
+  const std::vector<ViewMode>* modes = nullptr;
 };
 
 // An equirectangular map of the view sphere: theta 0..360 left to right,

@@ -244,6 +244,7 @@ TEST(VideoPipeline, EveryFrameOnceInOrderAndEqualToTheSingleThreadedRun) {
     std::vector<std::string> cells;
     std::stringstream ls(line);
     for (std::string cell; std::getline(ls, cell, ',');) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();  // getline drops a last empty field
     rows.push_back(cells);
   }
   ASSERT_EQ(rows.size(), static_cast<size_t>(kFrames + 1));
@@ -269,6 +270,24 @@ TEST(VideoPipeline, EveryFrameOnceInOrderAndEqualToTheSingleThreadedRun) {
       EXPECT_EQ(jf["detection"].get<std::string>(), "warming_up");
     }
     EXPECT_NEAR(std::stod(row[last_joint_y]), jf["joints_m"].back()[1].get<double>(), 1e-6);
+    // The two heaviest view modes (docs/formats.md: Track output CSV), empty where the JSON has none.
+    const nlohmann::json& modes = jf["view_modes"];
+    EXPECT_EQ(modes.empty(), !jf["started"].get<bool>());
+    for (size_t m = 0; m < 2; ++m) {
+      const std::string p = "view_mode" + std::to_string(m + 1) + "_";
+      if (m < modes.size()) {
+        EXPECT_NEAR(std::stod(row[column(p + "weight")]), modes[m]["weight"].get<double>(), 1e-6);
+        EXPECT_NEAR(std::stod(row[column(p + "theta_deg")]), modes[m]["theta_deg"].get<double>(), 1e-4);
+      } else {
+        EXPECT_EQ(row[column(p + "weight")], "");
+      }
+    }
+    if (!modes.empty()) {
+      EXPECT_NEAR(modes[0]["theta_deg"].get<double>(), jf["view"]["theta_deg"].get<double>(), 1e-9);
+      double total = 0.0;
+      for (const auto& m : modes) total += m["weight"].get<double>();
+      EXPECT_LE(total, 1.0 + 1e-9);
+    }
   }
 }
 
