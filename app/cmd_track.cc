@@ -99,7 +99,7 @@ int RunTrack(const TrackArgs& a) {
     given.Set("view_prior.automatic", false);  // the view given is the prior
   }
   // No view typed in: track starts from the grid search and weighs views by
-  // the image motion (docs/method.md 4.6); --view or a settings file change it.
+  // the image motion (docs/method.md 4.1); --view or a settings file change it.
   AppSettings defaults = detected ? DetectorInputDefaults() : AppSettings{};
   defaults.tracker.auto_view.enabled = true;
   defaults.tracker.motion_cue.enabled = true;
