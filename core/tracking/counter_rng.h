@@ -41,6 +41,7 @@ enum class RandomStream : uint32_t {
   kInit = 5,
   kExperiment = 6,
   kMotion = 7,
+  kViewJump = 8,
 };
 
 // A random stream keyed by (seed, frame, particle, stream). Cheap to build:
