@@ -263,13 +263,7 @@ int RunEvalMotions(EvalMotionsArgs a) {
   e3.tracker.initial_view = e3.observations.view;
   e3.trials = a.trials;
   TrackingScenario e4 = e3;
-  e4.observations.camera = SyntheticCameraKind::kStaticCamera;
-  e4.observations.view = {60.0, 10.0};
-  e4.observations.distance_m = 4.0;
-  e4.observations.focal_px = 800.0;
-  e4.observations.turn_rate_deg_per_s = 20.0;
-  e4.tracker.initial_view = e4.observations.view;
-  e4.tracker.focal_px = e4.observations.focal_px;
+  SetE4Scene(&e4);
   const auto add = [&](TrackingScenario s, const std::string& name, const Motion& motion, int label,
                        const std::vector<int>& truth = {}) {
     s.name = name;

@@ -147,6 +147,16 @@ std::vector<TrackingRow> RunTrackingScenario(const HierarchicalModelSet& models,
   return rows;
 }
 
+void SetE4Scene(TrackingScenario* s) {
+  s->observations.camera = SyntheticCameraKind::kStaticCamera;
+  s->observations.view = {60.0, 10.0};
+  s->observations.distance_m = 4.0;
+  s->observations.focal_px = 800.0;
+  s->observations.turn_rate_deg_per_s = 20.0;
+  s->tracker.initial_view = s->observations.view;
+  s->tracker.focal_px = s->observations.focal_px;
+}
+
 std::vector<TrackingTableEntry> PaperTrackingTable(const TrackingTableInputs& in) {
   std::vector<TrackingTableEntry> table;
   TrackingScenario base;
@@ -175,13 +185,7 @@ std::vector<TrackingTableEntry> PaperTrackingTable(const TrackingTableInputs& in
   TrackingScenario e4 = base;
   e4.name = "E4 static camera, turning walker";
   e4.paper_reference = "8.9 deg";
-  e4.observations.camera = SyntheticCameraKind::kStaticCamera;
-  e4.observations.view = {60.0, 10.0};
-  e4.observations.distance_m = 4.0;
-  e4.observations.focal_px = 800.0;
-  e4.observations.turn_rate_deg_per_s = 20.0;
-  e4.tracker.initial_view = e4.observations.view;
-  e4.tracker.focal_px = e4.observations.focal_px;
+  SetE4Scene(&e4);
   e4.trials = in.trials_other;
   table.push_back({in.models, e4});
 

@@ -86,6 +86,11 @@ struct TrackingTableEntry {
   TrackingScenario scenario;
 };
 
+// E4's scene (docs/method.md 5): a static camera 4 m away at view (60, 10),
+// focal 800 px, the walker turning 20 degrees/s; the tracker's prior and
+// focal follow it. Sets those fields of *s and leaves the rest.
+void SetE4Scene(TrackingScenario* s);
+
 // The rows of `hgptrack eval tracking` (docs/method.md 5): E2 (one known
 // view), E3 (theta = 180, phi = 0), E4 (static camera, turning walker), then
 // the held-out trial and subject, dropped points, pixel noise and E4 on the
