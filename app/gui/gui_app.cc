@@ -77,7 +77,8 @@ bool DrawField(const OptionField<AppSettings>& f, AppSettings* s) {
 }
 
 // The controls panel; returns true when the edited settings should be applied.
-bool DrawControls(GuiWorker* worker, const GuiWorkerState& state, const GuiFrameResult* last, ControlState* cs) {
+bool DrawControls(const HierarchicalModelSet& models, GuiWorker* worker, const GuiWorkerState& state,
+                  const GuiFrameResult* last, ControlState* cs) {
   bool apply = false;
   GuiControls controls = worker->Controls();
   ImGui::TextWrapped("%s", state.status.c_str());
@@ -165,6 +166,14 @@ bool DrawControls(GuiWorker* worker, const GuiWorkerState& state, const GuiFrame
         ImGui::Text("true view %.1f, %.1f (off by %.1f deg)", last->true_view->theta_deg, last->true_view->phi_deg,
                     ViewDistanceDeg(e.view, *last->true_view));
       ImGui::Text("log evidence %.2f  nearest training frame %d", e.log_evidence, e.nearest_training_frame);
+      if (models.NumMotions() > 1) {
+        // The motion posterior (docs/method.md: Several motions), with a bar per motion.
+        ImGui::Text("motion: %s", models.MotionModels(e.motion).motion_label.c_str());
+        for (int m = 0; m < models.NumMotions(); ++m) {
+          const double p = m < static_cast<int>(e.motion_posterior.size()) ? e.motion_posterior[m] : 0.0;
+          ImGui::ProgressBar(static_cast<float>(p), ImVec2(160.0f, 0.0f), models.MotionModels(m).motion_label.c_str());
+        }
+      }
     } else {
       ImGui::TextDisabled("tracker waits for two visible extremities");
     }
@@ -217,7 +226,7 @@ void RunGuiApp(const HierarchicalModelSet& models, GuiWorker* worker, const GuiA
 
         PlaceWindow(0, 0, controls_w, display.y);
         ImGui::Begin("Controls", nullptr, kPanelFlags);
-        if (DrawControls(worker, state, last ? &*last : nullptr, &cs)) {
+        if (DrawControls(models, worker, state, last ? &*last : nullptr, &cs)) {
           const AppSettings applied = cs.edit;
           worker->EditControls([&applied](GuiControls* c) {
             c->settings = applied;
