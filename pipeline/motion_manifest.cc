@@ -9,6 +9,7 @@
 #include "core/common/error.h"
 #include "core/common/input_limits.h"
 #include "pipeline/trials.h"
+#include "vision/io/text_fields.h"
 
 namespace hgpt::pipeline {
 namespace {
@@ -23,12 +24,6 @@ std::string Trim(const std::string& s) {
   if (a == std::string::npos) return "";
   const size_t b = s.find_last_not_of(" \t");
   return s.substr(a, b - a + 1);
-}
-
-int LineOfOffset(const std::string& text, size_t offset) {
-  int line = 1;
-  for (size_t i = 0; i < offset && i < text.size(); ++i) line += text[i] == '\n';
-  return line;
 }
 
 void CheckLabel(const std::string& label, const std::string& where) {
@@ -60,13 +55,9 @@ bool ParseMotionSpec(const std::string& value, const std::string& where, MotionS
 }
 
 MotionManifest ParseMotionManifest(const std::string& text, const std::string& source) {
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(source, LineOfOffset(text, e.byte == 0 ? 0 : e.byte - 1),
-                     std::string("not valid JSON: ") + e.what());
-  }
+  // A syntax error placed on its line, a number too large for a double
+  // refused (vision/io/text_fields.h).
+  const nlohmann::json doc = vision::ParseJsonText(text, source);
   const auto fail = [&](const std::string& what) { throw InputError(source, what); };
   if (!doc.is_object()) fail("a motion manifest is a JSON object");
   if (!doc.contains("format") || doc["format"] != "hgptrack-motions")

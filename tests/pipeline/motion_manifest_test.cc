@@ -49,6 +49,9 @@ TEST(MotionManifest, ReadsTheJsonFormAndRefusesBadOnes) {
   const auto error = [](const std::string& text) { return ErrorOf([&] { ParseMotionManifest(text, "m.json"); }); };
   EXPECT_NE(error("{\n\"format\": \"hgptrack-motions\",\n  oops}").find("m.json:3"), std::string::npos);
   EXPECT_NE(error(R"({"format": "other", "version": 1, "motions": []})").find("\"format\""), std::string::npos);
+  // A number no double holds (the JSON library's out_of_range, not a parse error).
+  EXPECT_NE(error(R"({"format": "hgptrack-motions", "version": 1e999, "motions": []})").find("malformed JSON"),
+            std::string::npos);
   EXPECT_NE(error(R"({"format": "hgptrack-motions", "version": 2, "motions": []})").find("\"version\""),
             std::string::npos);
   EXPECT_NE(error(R"({"format": "hgptrack-motions", "version": 1, "motions": []})").find("non-empty array"),
