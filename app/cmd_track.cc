@@ -6,10 +6,13 @@
 #include <csignal>
 #include <cstdio>
 #include <memory>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "app/commands.h"
+#include "core/mocap/bvh.h"
+#include "core/mocap/asf_amc.h"
 #include "app/log.h"
 #include "app/option_cli.h"
 #include "app/progress_bar.h"
@@ -47,6 +50,7 @@ struct TrackArgs {
   std::string points_correction = "measured";  // other tools' keypoints: measured or none
   std::string save_points;               // the detections in our points schema
   std::string background;                // a clean plate of the scene (docs/detector.md: Background)
+  std::string skeleton;                  // the user's ASF or BVH: the output's bone lengths
   bool no_overlay = false;
   std::string png;
   int64_t png_frame = 0;
@@ -112,7 +116,17 @@ int RunTrack(const TrackArgs& a) {
   defaults.tracker.motion_cue.enabled = true;
   const AppSettings settings = ResolveSettings(defaults, a.settings, given);
 
-  const HierarchicalModelSet models = LoadModelSet(a.model);
+  HierarchicalModelSet loaded = LoadModelSet(a.model);
+  if (!a.skeleton.empty()) {
+    // The user's bone lengths on the model's joints and axes (docs/method.md:
+    // Several motions, "Errors that compare across subjects"): the BVH, the
+    // JSON joints and the overlay show their body; the angles stay the model's.
+    const std::string ext = std::filesystem::path(a.skeleton).extension().string();
+    const Skeleton body = ext == ".bvh" || ext == ".BVH" ? ReadBvh(a.skeleton).skeleton : ReadAsf(a.skeleton);
+    loaded.skeleton = WithBoneLengthsOf(loaded.skeleton, body, a.skeleton);
+    for (HierarchicalModelSet& m : loaded.other_motions) m.skeleton = loaded.skeleton;
+  }
+  const HierarchicalModelSet& models = loaded;
   const std::string input = a.video.empty() ? a.points : a.video;
   std::unique_ptr<vision::FrameSource> source;
   std::unique_ptr<vision::Detector> detector;
@@ -268,6 +282,9 @@ void RegisterTrackCommand(CLI::App& app, CommandRunner* run) {
       ->expected(2)
       ->check(CLI::Range(0.0, 1e6));
   cmd->add_option("--model", args->model, "model set file from `hgptrack train`")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--skeleton", args->skeleton,
+                  "your subject's ASF or BVH: the output's bone lengths become theirs (the model's joint angles and axes)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->output,
                   "output prefix: writes PREFIX.bvh, PREFIX.json, PREFIX.jsonl, PREFIX.csv (as it goes; "
                   "`hgptrack recover PREFIX` finishes the files of a run that was killed) and PREFIX.mp4")

@@ -6,6 +6,8 @@
 #include <random>
 
 #include "core/common/error.h"
+#include "core/mocap/asf_amc.h"
+#include "tests/test_data.h"
 #include "tests/core/mocap/mocap_test_util.h"
 
 namespace hgpt {
@@ -120,6 +122,45 @@ TEST(Skeleton, RejectsJointsOutOfOrder) {
   c.name = "c";
   c.channels = {K::kRx};  // rotation channel missing from rotation_order
   EXPECT_THROW(Skeleton({c}), std::invalid_argument);
+}
+
+TEST(WithBoneLengthsOf, TakesTheBodysLengthsAndKeepsTheModelsDirections) {
+  const Skeleton model = ReadAsf(testing::DataPath("mocap/cmu/35.asf"));
+  const Skeleton body = ReadAsf(testing::DataPath("mocap/cmu/07.asf"));
+  const Skeleton out = WithBoneLengthsOf(model, body, "07.asf");
+  ASSERT_EQ(out.NumJoints(), model.NumJoints());
+  ASSERT_EQ(out.NumChannels(), model.NumChannels());
+  int differing = 0;
+  for (int j = 0; j < model.NumJoints(); ++j) {
+    const Joint& m = model.joint(j);
+    const Joint& o = out.joint(j);
+    const Joint* b = nullptr;
+    for (const Joint& c : body.joints())
+      if (c.name == m.name) b = &c;
+    ASSERT_NE(b, nullptr) << m.name;
+    EXPECT_EQ(o.parent, m.parent);
+    EXPECT_EQ(o.channels, m.channels);
+    EXPECT_TRUE(o.pre_rotation.isApprox(m.pre_rotation));
+    EXPECT_NEAR(o.offset_m.norm(), b->offset_m.norm(), 1e-12) << m.name;
+    EXPECT_NEAR(o.tip_offset_m.norm(), b->tip_offset_m.norm(), 1e-12) << m.name;
+    if (m.tip_offset_m.norm() > 1e-9)
+      EXPECT_NEAR(o.tip_offset_m.normalized().dot(m.tip_offset_m.normalized()), 1.0, 1e-12) << m.name;
+    differing += std::abs(o.tip_offset_m.norm() - m.tip_offset_m.norm()) > 1e-3;
+  }
+  EXPECT_GT(differing, 10);  // subjects 07 and 35 differ in most bones
+  // Its own lengths change nothing.
+  const Skeleton same = WithBoneLengthsOf(model, model, "35.asf");
+  for (int j = 0; j < model.NumJoints(); ++j)
+    EXPECT_LT((same.joint(j).tip_offset_m - model.joint(j).tip_offset_m).norm(), 1e-12);
+  // A body without one of the model's joints is refused by name.
+  std::vector<Joint> fewer = body.joints();
+  fewer.back().name = "not_a_joint";
+  try {
+    WithBoneLengthsOf(model, Skeleton(fewer, "x"), "x.bvh");
+    FAIL() << "a missing joint was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("x.bvh"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Subsample, KeepsEveryFourthFrameFrom120To30) {
