@@ -27,20 +27,6 @@ bool TrackingScenario::Check(std::string* error) const {
   return true;
 }
 
-namespace {
-
-// Same joints and bone offsets: joint angles then mean the same pose.
-bool SameBones(const Skeleton& a, const Skeleton& b) {
-  if (a.NumJoints() != b.NumJoints()) return false;
-  for (int j = 0; j < a.NumJoints(); ++j)
-    if (a.joint(j).name != b.joint(j).name || (a.joint(j).offset_m - b.joint(j).offset_m).norm() > 1e-9 ||
-        (a.joint(j).pre_rotation - b.joint(j).pre_rotation).norm() > 1e-9)
-      return false;
-  return true;
-}
-
-}  // namespace
-
 Eigen::Matrix3Xd JointTipsRelativeToPelvis(const Skeleton& skeleton, const FeatureSet& layout, const VecX& y_all) {
   const SkeletonPose pose = skeleton.ForwardKinematics(HeadingFrameFromFeatures(skeleton, layout, y_all));
   Eigen::Matrix3Xd out(3, pose.tip_m.size());
@@ -72,7 +58,7 @@ TrackingRun RunTracker(const HierarchicalModelSet& models, const SyntheticClip& 
   // test motion's own (a different subject adds its bone-length difference).
   const FeatureSet truth_layout = ExtractFeatures(clip.motion);
   double pos = 0.0, pa = 0.0;
-  run.angles_comparable = SameBones(models.skeleton, clip.motion.skeleton);
+  run.angles_comparable = SameSkeleton(models.skeleton, clip.motion.skeleton);
   for (int i = 0; i < n; ++i) {
     const Eigen::Matrix3Xd e = JointTipsRelativeToPelvis(out_skeleton, models.layout, est.row(i).transpose());
     const Eigen::Matrix3Xd t =

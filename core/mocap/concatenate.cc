@@ -25,12 +25,7 @@ ConcatenatedMotion ConcatenateMotions(const std::vector<Motion>& parts, int blen
   const Motion& first = parts.front();
   for (size_t p = 0; p < parts.size(); ++p) {
     const Motion& m = parts[p];
-    bool same = m.skeleton.NumChannels() == first.skeleton.NumChannels() &&
-                m.skeleton.NumJoints() == first.skeleton.NumJoints();
-    for (int j = 0; same && j < m.skeleton.NumJoints(); ++j)
-      same = m.skeleton.joint(j).name == first.skeleton.joint(j).name &&
-             (m.skeleton.joint(j).offset_m - first.skeleton.joint(j).offset_m).norm() < 1e-9;
-    if (!same) throw InputError(m.source, "cannot join motions of different skeletons (another subject?)");
+    if (!SameSkeleton(m.skeleton, first.skeleton)) throw InputError(m.source, "cannot join motions of different skeletons (another subject?)");
     if (std::abs(m.fps - first.fps) > 1e-9 * first.fps)
       throw InputError(m.source, "cannot join motions at different frame rates (" + std::to_string(m.fps) + " and " +
                                      std::to_string(first.fps) + " fps)");

@@ -230,6 +230,19 @@ void Skeleton::ForwardKinematics(const VecX& frame, SkeletonPose* pose) const {
   }
 }
 
+bool SameSkeleton(const Skeleton& a, const Skeleton& b) {
+  if (a.NumJoints() != b.NumJoints() || a.NumChannels() != b.NumChannels()) return false;
+  for (int j = 0; j < a.NumJoints(); ++j) {
+    const Joint& x = a.joint(j);
+    const Joint& y = b.joint(j);
+    if (x.name != y.name || x.parent != y.parent || x.channels != y.channels ||
+        x.rotation_order != y.rotation_order || (x.offset_m - y.offset_m).norm() > 1e-9 ||
+        (x.tip_offset_m - y.tip_offset_m).norm() > 1e-9 || (x.pre_rotation - y.pre_rotation).norm() > 1e-9)
+      return false;
+  }
+  return true;
+}
+
 Skeleton WithBoneLengthsOf(const Skeleton& model, const Skeleton& body, const std::string& body_source) {
   std::vector<Joint> joints = model.joints();
   for (Joint& j : joints) {

@@ -134,6 +134,11 @@ struct Motion {
   double DurationS() const { return NumFrames() / fps; }
 };
 
+// Same joints (names, parents), channels, rotation orders, offsets, bone
+// tips and axes (to 1e-9): frame vectors of one then mean the same pose on
+// the other.
+bool SameSkeleton(const Skeleton& a, const Skeleton& b);
+
 // The model's skeleton with another body's bone lengths (docs/method.md:
 // Several motions, "Errors that compare across subjects"): every joint of
 // `model` keeps its hierarchy, channels, axes and offset direction, and takes

@@ -44,25 +44,6 @@ bool ModelSetOptions::Check(std::string* error) const {
   return true;
 }
 
-namespace {
-
-// Same joints, hierarchy, offsets and channels (a motion of another subject
-// or another ASF cannot share the set's reconstruction).
-bool SameSkeleton(const Skeleton& a, const Skeleton& b) {
-  if (a.NumJoints() != b.NumJoints() || a.NumChannels() != b.NumChannels()) return false;
-  for (int j = 0; j < a.NumJoints(); ++j) {
-    const Joint& x = a.joint(j);
-    const Joint& y = b.joint(j);
-    if (x.name != y.name || x.parent != y.parent || x.channels != y.channels ||
-        x.rotation_order != y.rotation_order || (x.offset_m - y.offset_m).norm() > 1e-9 ||
-        (x.tip_offset_m - y.tip_offset_m).norm() > 1e-9 || (x.pre_rotation - y.pre_rotation).norm() > 1e-9)
-      return false;
-  }
-  return true;
-}
-
-}  // namespace
-
 const HierarchicalModelSet& HierarchicalModelSet::MotionModels(int m) const {
   if (m == 0) return *this;
   if (m < 0 || m > static_cast<int>(other_motions.size()))
