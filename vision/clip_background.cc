@@ -11,6 +11,7 @@
 #include <system_error>
 
 #include "core/common/error.h"
+#include "core/common/parallel_for.h"
 
 namespace hgpt::vision {
 namespace {
@@ -83,9 +84,12 @@ cv::Mat TemporalMedian(const std::vector<cv::Mat>& frames) {
   cv::Mat out(size, CV_8UC3);
   // A 256-bin count per value is slower than nth_element on a few dozen
   // values; the values of one pixel are gathered into a small buffer.
-  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+  // Rows go through ParallelFor (TBB, with the fork and join shown to
+  // ThreadSanitizer), not cv::parallel_for_: OpenCV's pool lives in an
+  // uninstrumented library and TSan reports its hand-over as a race.
+  ParallelFor(0, size.height, [&](int y) {
     std::vector<uchar> values(n);
-    for (int y = rows.start; y < rows.end; ++y) {
+    {
       uchar* dst = out.ptr<uchar>(y);
       for (int x = 0; x < size.width * 3; ++x) {
         for (size_t i = 0; i < n; ++i) values[i] = frames[i].ptr<uchar>(y)[x];
@@ -109,9 +113,9 @@ cv::Mat TemporalMode(const std::vector<cv::Mat>& frames, double tolerance_levels
   const size_t n = frames.size();
   const int tolerance = static_cast<int>(std::floor(tolerance_levels));
   cv::Mat out(size, CV_8UC3);
-  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+  ParallelFor(0, size.height, [&](int y) {  // see TemporalMedian
     std::vector<const cv::Vec3b*> row(n);
-    for (int y = rows.start; y < rows.end; ++y) {
+    {
       for (size_t i = 0; i < n; ++i) row[i] = frames[i].ptr<cv::Vec3b>(y);
       cv::Vec3b* dst = out.ptr<cv::Vec3b>(y);
       for (int x = 0; x < size.width; ++x) {
