@@ -27,6 +27,19 @@ if(NOT PROJECT_IS_TOP_LEVEL)
   set(HGPT_FUZZ OFF)
 endif()
 
+# A compiler cache when ccache is installed (scripts/install-deps.sh installs
+# it): a second tree of the same sources (CI's fresh copy, a worktree) then
+# compiles from the cache. The base directory is this source tree, so paths
+# are hashed relative to it and two copies share entries.
+option(HGPT_CCACHE "Compile through ccache when it is installed" ${PROJECT_IS_TOP_LEVEL})
+if(HGPT_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(HGPT_CCACHE_PROGRAM ccache)
+  if(HGPT_CCACHE_PROGRAM)
+    set(CMAKE_C_COMPILER_LAUNCHER "${CMAKE_COMMAND};-E;env;CCACHE_BASEDIR=${CMAKE_CURRENT_SOURCE_DIR};${HGPT_CCACHE_PROGRAM}")
+    set(CMAKE_CXX_COMPILER_LAUNCHER "${CMAKE_C_COMPILER_LAUNCHER}")
+  endif()
+endif()
+
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(HgptDependencies)
 include(HgptHelpers)

@@ -4,7 +4,7 @@
 set -euo pipefail
 
 PACKAGES=(
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git ccache
   libeigen3-dev libtbb-dev liblbfgspp-dev
   libopencv-dev libavformat-dev libavcodec-dev libavutil-dev libswscale-dev
   libglfw3-dev libimgui-dev libosmesa6-dev libgl-dev
