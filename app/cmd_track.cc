@@ -52,6 +52,7 @@ struct TrackArgs {
   std::string background;                // a clean plate of the scene (docs/detector.md: Background)
   std::string skeleton;                  // the user's ASF or BVH: the output's bone lengths
   bool no_overlay = false;
+  int overlay_height_px = VideoTrackOptions::kDefaultOverlayHeightPx;
   std::string png;
   int64_t png_frame = 0;
   bool live = false;
@@ -163,6 +164,7 @@ int RunTrack(const TrackArgs& a) {
   vo.live = a.live;
   vo.keep_frames = false;  // the sinks write as they go
   vo.snapshot_png = a.png;
+  vo.overlay_height_px = a.overlay_height_px;
   vo.snapshot_frame = a.png_frame;
   MakeParentDirectories(a.output);
   if (!a.no_overlay && !a.video.empty()) vo.overlay_mp4 = a.output + ".mp4";
@@ -309,6 +311,11 @@ void RegisterTrackCommand(CLI::App& app, CommandRunner* run) {
     o->description(o->get_description() + " (track: true; --view turns the automatic start off)");
   }
   cmd->add_flag("--no-overlay", args->no_overlay, "do not write the overlay video PREFIX.mp4");
+  cmd->add_option("--overlay-height", args->overlay_height_px,
+                  "height in pixels of the overlay video and --png for a taller input: its frame is downscaled and "
+                  "the 3-D panel drawn at this height (bounds their cost at HD sizes); 0: the input's own size")
+      ->check(CLI::Range(0, 100000))
+      ->capture_default_str();
   cmd->add_option("--png", args->png, "save the overlay of --frame as a PNG");
   cmd->add_option("--frame", args->png_frame, "frame index for --png")->capture_default_str();
   cmd->add_flag("--live", args->live, "drop stale frames instead of falling behind (cameras)");

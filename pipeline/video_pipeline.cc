@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <exception>
 #include <memory>
+#include <stdexcept>
+#include <string>
 
 #include "core/common/error.h"
 #include "pipeline/reprojection.h"
@@ -76,16 +78,89 @@ TrackedFrame TrackStage::Process(vision::Detection d) {
   return f;
 }
 
-OverlayStage::OverlayStage(const HierarchicalModelSet& models, bool enabled, StageTiming* timing)
-    : models_(models), enabled_(enabled), timing_(timing), topology_(TopologyFromSkeleton(models.skeleton)) {}
+cv::Size OverlayPanelSize(const cv::Size& frame, int max_height_px) {
+  if (max_height_px < 0)
+    throw std::invalid_argument("OverlayPanelSize: max_height_px must be >= 0 (got " + std::to_string(max_height_px) +
+                                ")");
+  if (max_height_px == 0 || frame.height <= max_height_px) return frame;
+  const double s = static_cast<double>(max_height_px) / frame.height;
+  return {std::max(1, static_cast<int>(std::lround(frame.width * s))), max_height_px};
+}
+
+vision::Detection ScaleDetectionForDrawing(const vision::Detection& d, const cv::Size& from, const cv::Size& to) {
+  if (from.width <= 0 || from.height <= 0 || to.width <= 0 || to.height <= 0)
+    throw std::invalid_argument("ScaleDetectionForDrawing: the sizes must be positive");
+  const double sx = static_cast<double>(to.width) / from.width;
+  const double sy = static_cast<double>(to.height) / from.height;
+  // Pixel centres are integers (docs/method.md 6: Rendering), so the centre
+  // u of the resized image's pixel is at (u + 0.5) / s - 0.5 in the source.
+  const auto map = [&](double x, double y) { return cv::Point2d((x + 0.5) * sx - 0.5, (y + 0.5) * sy - 0.5); };
+  vision::Detection out;
+  out.observation = d.observation;
+  for (int j = 0; j < kNumTrackedPoints; ++j) {
+    const cv::Point2d p = map(d.observation.points_px[j].x(), d.observation.points_px[j].y());
+    // An unseen point stays at zero (docs/architecture.md: A detector).
+    if (d.observation.visible[j]) out.observation.points_px[j] = Vec2(p.x, p.y);
+  }
+  const vision::DetectorReport& r = d.report;
+  vision::DetectorReport& o = out.report;
+  o.status = r.status;
+  o.num_blobs = r.num_blobs;
+  o.blob_area_px = r.blob_area_px * sx * sy;
+  o.target_reason = r.target_reason;
+  o.centroid_px = map(r.centroid_px.x, r.centroid_px.y);
+  // Box edges lie half a pixel from the centres: edge x maps to x * s.
+  const int x0 = static_cast<int>(std::lround(r.blob_box.x * sx));
+  const int y0 = static_cast<int>(std::lround(r.blob_box.y * sy));
+  o.blob_box = cv::Rect(x0, y0, static_cast<int>(std::lround(r.blob_box.br().x * sx)) - x0,
+                        static_cast<int>(std::lround(r.blob_box.br().y * sy)) - y0);
+  o.contour.reserve(r.contour.size());
+  for (const cv::Point& c : r.contour) {
+    const cv::Point2d p = map(c.x, c.y);
+    o.contour.emplace_back(cvRound(p.x), cvRound(p.y));
+  }
+  o.peaks = r.peaks;
+  for (vision::StarPeak& p : o.peaks) {
+    p.point_px = map(p.point_px.x, p.point_px.y);
+    p.distance_px *= sy;
+    p.prominence_px *= sy;
+  }
+  return out;
+}
+
+OverlayStage::OverlayStage(const HierarchicalModelSet& models, bool enabled, StageTiming* timing, int max_height_px)
+    : models_(models), enabled_(enabled), timing_(timing), max_height_px_(max_height_px),
+      topology_(TopologyFromSkeleton(models.skeleton)) {
+  if (max_height_px_ < 0)
+    throw std::invalid_argument("OverlayStage: max_height_px must be >= 0 (got " + std::to_string(max_height_px_) +
+                                ")");
+}
 
 OverlayStage::~OverlayStage() = default;
 
 TrackedFrame OverlayStage::Process(TrackedFrame f) {
   if (!enabled_ || f.detection.image.empty()) return f;
   const auto t0 = Clock::now();
-  cv::Mat left = f.detection.image.clone();
-  vision::DrawDetection(left, f.detection);
+  const cv::Size full = f.detection.image.size();
+  const cv::Size size = OverlayPanelSize(full, max_height_px_);
+  const bool scaled = size != full;
+  // The marks of a downscaled frame are drawn in its own coordinates: the
+  // detections mapped, and the estimate's scale S (paper eq. 23) by the same
+  // factor, so the reprojection lands where the full-size one would.
+  cv::Mat left;
+  vision::Detection scaled_detection;
+  PoseEstimate scaled_estimate;
+  if (scaled) {
+    cv::resize(f.detection.image, left, size, 0, 0, cv::INTER_AREA);
+    scaled_detection = ScaleDetectionForDrawing(f.detection, full, size);
+    scaled_estimate = f.estimate;
+    scaled_estimate.scale_px_per_m *= static_cast<double>(size.height) / full.height;
+  } else {
+    left = f.detection.image.clone();
+  }
+  const vision::Detection& drawn = scaled ? scaled_detection : f.detection;
+  const PoseEstimate& drawn_estimate = scaled ? scaled_estimate : f.estimate;
+  vision::DrawDetection(left, drawn);
   if (!renderer_) {
     BodyRendererOptions ro;
     ro.msaa_samples = 0;  // a preview panel: speed over smooth edges
@@ -105,7 +180,7 @@ TrackedFrame OverlayStage::Process(TrackedFrame f) {
     Count(timing_, t0);
     return f;
   }
-  DrawEstimate(f.detection, f.estimate, f.pose, &left);
+  DrawEstimate(drawn, drawn_estimate, f.pose, &left);
   SkeletonPose standing = f.pose;
   // The heading-frame pose has the pelvis at the origin: stand it on the
   // renderer's ground plane (y = 0) at the training pelvis height.
@@ -136,16 +211,12 @@ TrackedFrame OverlayStage::Process(TrackedFrame f) {
   return f;
 }
 
-void WriteStage::Process(TrackedFrame f) {
-  const auto t0 = Clock::now();
-  for (FrameSink* s : sinks_) s->Write(f);
-  Count(timing_, t0);
-  if (*progress_) (*progress_)({"tracking", timing_->frames, expected_, f.estimate.ess, "ess"});
-}
+namespace {
 
-void WriteStage::Finish() {
+// Closes every sink; rethrows the first error after all were closed.
+void CloseAll(const std::vector<FrameSink*>& sinks) {
   std::exception_ptr first;
-  for (FrameSink* s : sinks_) {
+  for (FrameSink* s : sinks) {
     try {
       s->Close();
     } catch (...) {
@@ -155,6 +226,26 @@ void WriteStage::Finish() {
   if (first) std::rethrow_exception(first);
 }
 
+}  // namespace
+
+TrackedFrame WriteStage::Process(TrackedFrame f) {
+  const auto t0 = Clock::now();
+  for (FrameSink* s : sinks_) s->Write(f);
+  Count(timing_, t0);
+  if (*progress_) (*progress_)({"tracking", timing_->frames, expected_, f.estimate.ess, "ess"});
+  return f;
+}
+
+void WriteStage::Finish() { CloseAll(sinks_); }
+
+void EncodeStage::Process(TrackedFrame f) {
+  const auto t0 = Clock::now();
+  for (FrameSink* s : sinks_) s->Write(f);
+  Count(timing_, t0);
+}
+
+void EncodeStage::Finish() { CloseAll(sinks_); }
+
 bool VideoTrackOptions::Check(std::string* error) const {
   std::string sub;
   if (!tracker.Check(&sub)) {
@@ -163,6 +254,10 @@ bool VideoTrackOptions::Check(std::string* error) const {
   }
   if (!detector.Check(&sub)) {
     if (error) *error = "detector." + sub;
+    return false;
+  }
+  if (overlay_height_px < 0) {
+    if (error) *error = "overlay_height_px must be >= 0 (got " + std::to_string(overlay_height_px) + ")";
     return false;
   }
   if (queue_capacity <= 0) {
@@ -179,7 +274,7 @@ void RunVideoTrackingInto(vision::FrameSource& source, vision::Detector* detecto
   VideoTrackResult& result = *result_out;
   result = VideoTrackResult{};
   ThrowIfInvalid(options);
-  result.stages = {{"detect"}, {"track"}, {"overlay"}, {"write"}};
+  result.stages = {{"detect"}, {"track"}, {"overlay"}, {"write"}, {"encode"}};
   const vision::FrameSourceInfo info = source.Info();
   const double fps = info.fps > 0 ? info.fps : models.fps;
   std::unique_ptr<vision::Detector> own_detector;
@@ -189,29 +284,39 @@ void RunVideoTrackingInto(vision::FrameSource& source, vision::Detector* detecto
   }
   const std::unique_ptr<Tracker> tracker = MakeTracker(options.kind, models, options.tracker);
 
-  // The sinks: the given ones, the overlay MP4 and PNG, and the result's record.
+  // The sinks: the given ones and the result's record on the write stage;
+  // the overlay MP4 and PNG on the encode stage after it.
   std::vector<std::unique_ptr<FrameSink>> owned;
+  std::vector<FrameSink*> images;
   if (!options.overlay_mp4.empty()) {
     auto video = std::make_unique<OverlayVideoSink>(options.overlay_mp4, fps, options.overlay_codec);
     result.overlay_codec = video->Codec();
+    images.push_back(video.get());
     owned.push_back(std::move(video));
   }
-  if (!options.snapshot_png.empty())
+  if (!options.snapshot_png.empty()) {
     owned.push_back(std::make_unique<SnapshotSink>(options.snapshot_png, options.snapshot_frame));
+    images.push_back(owned.back().get());
+  }
   owned.push_back(std::make_unique<ResultSink>(&result, options.keep_frames));
-  std::vector<FrameSink*> all = sinks;
-  for (const auto& s : owned) all.push_back(s.get());
+  std::vector<FrameSink*> files = sinks;
+  files.push_back(owned.back().get());
 
   DetectStage detect(detector, &result.stages[0]);
   TrackStage track(tracker.get(), models, &result.stages[1]);
-  OverlayStage overlay(models, !options.overlay_mp4.empty() || !options.snapshot_png.empty(), &result.stages[2]);
-  WriteStage write(all, &result.stages[3], &progress, info.frame_count);
+  OverlayStage overlay(models, !images.empty(), &result.stages[2], options.overlay_height_px);
+  WriteStage write(files, &result.stages[3], &progress, info.frame_count);
+  EncodeStage encode(images, &result.stages[4]);
 
   vision::PipelineOptions po;
   po.queue_capacity = options.queue_capacity;
   po.mode = options.live ? vision::PipelineMode::kLive : vision::PipelineMode::kOffline;
   vision::Pipeline pipeline(po);
-  pipeline.AddSink(write, pipeline.AddStage(overlay, pipeline.AddStage(track, pipeline.AddStage(detect, pipeline.AddSource(source)))));
+  auto tracked = pipeline.AddStage(overlay, pipeline.AddStage(track, pipeline.AddStage(detect, pipeline.AddSource(source))));
+  if (images.empty())
+    pipeline.AddSink(write, tracked);
+  else
+    pipeline.AddSink(encode, pipeline.AddStage(write, tracked));
   const auto t0 = Clock::now();
   result.stated_frame_count = info.frame_count;
   std::exception_ptr error;

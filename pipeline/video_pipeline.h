@@ -58,12 +58,32 @@ class TrackStage {
   StageTiming* timing_;
 };
 
+// The size the overlay draws a frame of `frame` pixels at: the frame's own
+// when it is at most `max_height_px` tall (or max_height_px is 0), else
+// max_height_px tall with the aspect kept (width rounded, at least 1).
+// Throws std::invalid_argument for a negative max_height_px.
+cv::Size OverlayPanelSize(const cv::Size& frame, int max_height_px);
+
+// A copy of `detection` for drawing on its image resized from `from` to `to`
+// pixels (cv::resize's geometry: a pixel centre u maps to (u + 0.5) * s - 0.5
+// per axis): the points, centroid, contour, star peaks and blob box mapped,
+// the images and masks left empty. Throws std::invalid_argument for an empty size.
+vision::Detection ScaleDetectionForDrawing(const vision::Detection& detection, const cv::Size& from,
+                                           const cv::Size& to);
+
 // The overlay stage: the frame with its detections and the reprojected
 // estimate, beside a 3-D view of the estimate from a fixed oblique camera.
+// A frame taller than max_height_px (> 0) is first downscaled (INTER_AREA) to
+// OverlayPanelSize, the marks drawn in the scaled coordinates and the 3-D
+// panel rendered at that size, so the cost of drawing, rendering and
+// encoding is bounded whatever the input's size (docs/method.md 6:
+// Throughput); a frame at or below the bound is drawn as it is.
 // Disabled: frames pass through untouched.
 class OverlayStage {
  public:
-  OverlayStage(const HierarchicalModelSet& models, bool enabled, StageTiming* timing);
+  // max_height_px >= 0 (0: every frame at its own size); throws
+  // std::invalid_argument for a negative one.
+  OverlayStage(const HierarchicalModelSet& models, bool enabled, StageTiming* timing, int max_height_px = 0);
   ~OverlayStage();
   TrackedFrame Process(TrackedFrame frame);
 
@@ -71,17 +91,18 @@ class OverlayStage {
   const HierarchicalModelSet& models_;
   bool enabled_;
   StageTiming* timing_;
+  int max_height_px_;
   BodyTopology topology_;
   std::unique_ptr<BodyRenderer> renderer_;  // made on the stage's own thread (GL context)
 };
 
-// The pipeline's sink: hands every frame to each FrameSink in order and
-// closes them all at the end, however the run ends.
+// The track files' stage: hands every frame to each FrameSink in order,
+// passes it on, and closes them all at the end, however the run ends.
 class WriteStage {
  public:
   WriteStage(std::vector<FrameSink*> sinks, StageTiming* timing, const ProgressCallback* progress, int64_t expected)
       : sinks_(std::move(sinks)), timing_(timing), progress_(progress), expected_(expected) {}
-  void Process(TrackedFrame frame);
+  TrackedFrame Process(TrackedFrame frame);
   // Closes every sink; rethrows the first error after all were closed.
   void Finish();
 
@@ -92,11 +113,32 @@ class WriteStage {
   int64_t expected_;
 };
 
+// The pipeline's last stage when the run writes images (the overlay MP4, the
+// PNG): its sinks get every frame in order on a thread of their own, so the
+// video encoding overlaps the drawing of the next frames and the track files
+// (docs/method.md 6). It comes after the write stage, so the track files
+// hold every frame the video holds, also when the video fails.
+class EncodeStage {
+ public:
+  EncodeStage(std::vector<FrameSink*> sinks, StageTiming* timing) : sinks_(std::move(sinks)), timing_(timing) {}
+  void Process(TrackedFrame frame);
+  // Closes every sink; rethrows the first error after all were closed.
+  void Finish();
+
+ private:
+  std::vector<FrameSink*> sinks_;
+  StageTiming* timing_;
+};
+
 struct VideoTrackOptions {
   TrackerKind kind = TrackerKind::kHierarchical;  // which tracker
   TrackerOptions tracker;                          // its options
   vision::DetectorOptions detector;                // the silhouette detector's (when no detector is given)
   std::string overlay_mp4;     // overlay video to write (detections + skeleton | 3-D view); empty: none
+  // Height in pixels the overlay (MP4 and PNG) draws a taller frame at, its
+  // panels downscaled (OverlayStage); 0: the frame's own size; >= 0.
+  int overlay_height_px = kDefaultOverlayHeightPx;
+  static constexpr int kDefaultOverlayHeightPx = 540;
   VideoCodec overlay_codec = VideoCodec::kAuto;  // its codec (pipeline/video_writer.h)
   std::string snapshot_png;    // PNG of one overlay frame; empty: none
   int64_t snapshot_frame = 0;  // which frame (frame_index) goes to snapshot_png
@@ -111,7 +153,7 @@ struct VideoTrackOptions {
 struct VideoTrackResult {
   std::vector<TrackOutputFrame> frames;            // in frame order (keep_frames)
   std::vector<vision::Detection> detections;       // the detector's output per frame, without images (keep_frames)
-  std::vector<StageTiming> stages;                 // detect, track, overlay, write
+  std::vector<StageTiming> stages;                 // detect, track, overlay, write, encode
   vision::PipelineStats pipeline;
   double wall_s = 0.0;
   int64_t frames_written = 0;                      // frames that reached the sinks

@@ -35,6 +35,7 @@ target_sources(pipeline_test PRIVATE
   pipeline/gui_worker_test.cc
   pipeline/harder_render_test.cc
   pipeline/output_files_test.cc
+  pipeline/overlay_stage_test.cc
   pipeline/points_sink_test.cc
   pipeline/render_trial_test.cc
   pipeline/settings_io_test.cc

@@ -165,6 +165,14 @@ std::string Truncate(const std::string& path, double fraction, const fs::path& d
   return out.string();
 }
 
+// The overlay image of every frame as the given sinks see it.
+class OverlayRecorder : public FrameSink {
+ public:
+  void Write(const TrackedFrame& f) override { images.push_back(f.composed.clone()); }
+  void Close() override {}
+  std::vector<cv::Mat> images;
+};
+
 TEST(VideoPipeline, EveryFrameOnceInOrderAndEqualToTheSingleThreadedRun) {
   const Scene& scene = TheScene();
   const fs::path dir = testing::TempDir("out");
@@ -174,7 +182,9 @@ TEST(VideoPipeline, EveryFrameOnceInOrderAndEqualToTheSingleThreadedRun) {
   o.snapshot_frame = kWarmup + 20;
   o.queue_capacity = 2;
   vision::VideoFileSource source(scene.mp4);
-  const VideoTrackResult r = RunVideoTracking(source, scene.models, o);
+  OverlayRecorder overlays;
+  VideoTrackResult r;
+  RunVideoTrackingInto(source, nullptr, scene.models, o, {&overlays}, &r);
   ASSERT_EQ(r.frames.size(), static_cast<size_t>(kFrames));
   ASSERT_EQ(r.detections.size(), r.frames.size());
   ExpectFramesInOrder(r);
@@ -223,6 +233,24 @@ TEST(VideoPipeline, EveryFrameOnceInOrderAndEqualToTheSingleThreadedRun) {
   cv::Size overlay_size;
   EXPECT_EQ(CountFrames(o.overlay_mp4, &overlay_size), kFrames);
   EXPECT_GE(overlay_size.width, 2 * 320);
+  // The video, encoded on its own stage, holds the overlay images in frame
+  // order: each decoded frame is nearer its own overlay than its neighbours'.
+  ASSERT_EQ(overlays.images.size(), static_cast<size_t>(kFrames));
+  {
+    vision::VideoFileSource video(o.overlay_mp4);
+    const auto distance = [](const cv::Mat& a, const cv::Mat& b) { return cv::norm(a, b, cv::NORM_L2SQR); };
+    for (int f = 0; f < kFrames; ++f) {
+      const std::optional<vision::VideoFrame> v = video.Next();
+      ASSERT_TRUE(v.has_value()) << f;
+      const double own = distance(v->image, overlays.images[f]);
+      if (f > 0) {
+        EXPECT_LT(own, distance(v->image, overlays.images[f - 1])) << "frame " << f;
+      }
+      if (f + 1 < kFrames) {
+        EXPECT_LT(own, distance(v->image, overlays.images[f + 1])) << "frame " << f;
+      }
+    }
+  }
   const cv::Mat png = cv::imread(o.snapshot_png);
   ASSERT_FALSE(png.empty());
   EXPECT_EQ(png.size(), overlay_size);
