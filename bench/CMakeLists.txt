@@ -31,3 +31,9 @@ target_compile_definitions(soak_pipeline PRIVATE HGPT_SOURCE_DIR="${PROJECT_SOUR
 # track --points MPJPE comparison (docs/formats.md: Mapping to our six points).
 add_executable(keypoint_offsets keypoint_offsets.cc)
 target_link_libraries(keypoint_offsets PRIVATE hgpt::pipeline hgpt_flags nlohmann_json::nlohmann_json)
+
+# The overlay stage and its MP4 encode at HD input sizes, at the input's size
+# and at the --overlay-height bound (issue 11).
+add_executable(overlay_bench overlay_bench.cc)
+target_link_libraries(overlay_bench PRIVATE hgpt::pipeline hgpt_flags benchmark::benchmark)
+target_compile_definitions(overlay_bench PRIVATE HGPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
