@@ -92,7 +92,7 @@ vision::Detection ScaleDetectionForDrawing(const vision::Detection& d, const cv:
     throw std::invalid_argument("ScaleDetectionForDrawing: the sizes must be positive");
   const double sx = static_cast<double>(to.width) / from.width;
   const double sy = static_cast<double>(to.height) / from.height;
-  // Pixel centres are integers (docs/method.md 6: Rendering), so the centre
+  // Pixel centres are integers (docs/method.md 6), so the centre
   // u of the resized image's pixel is at (u + 0.5) / s - 0.5 in the source.
   const auto map = [&](double x, double y) { return cv::Point2d((x + 0.5) * sx - 0.5, (y + 0.5) * sy - 0.5); };
   vision::Detection out;

@@ -76,8 +76,8 @@ vision::Detection ScaleDetectionForDrawing(const vision::Detection& detection, c
 // A frame taller than max_height_px (> 0) is first downscaled (INTER_AREA) to
 // OverlayPanelSize, the marks drawn in the scaled coordinates and the 3-D
 // panel rendered at that size, so the cost of drawing, rendering and
-// encoding is bounded whatever the input's size (docs/method.md 6:
-// Throughput); a frame at or below the bound is drawn as it is.
+// encoding is bounded whatever the input's size (docs/method.md 6, the
+// throughput at HD sizes); a frame at or below the bound is drawn as it is.
 // Disabled: frames pass through untouched.
 class OverlayStage {
  public:
