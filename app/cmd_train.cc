@@ -49,6 +49,9 @@ struct TrainArgs {
   bool resume = false;
   int inducing = -1;            // -1: the sparse default of ModelSetOptions
   double max_noise_precision = 1e4;  // 0: no bound
+  double max_inverse_width = 100.0;  // 0: no bound
+  double min_variance = 1e-3;        // 0: no bound
+  double objective_tolerance = GpdmOptions{}.minimize.objective_tolerance;
   std::string json;  // summary file; empty: none
 };
 
@@ -77,6 +80,12 @@ int RunTrain(const TrainArgs& a) {
       a.max_noise_precision > 0.0 ? std::log(a.max_noise_precision) : std::numeric_limits<double>::infinity();
   o.full_gpdm.max_log_alpha4 = o.full_gpdm.max_log_beta3 = max_log_precision;
   o.view_gpdm.max_log_alpha4 = o.view_gpdm.max_log_beta3 = max_log_precision;
+  for (GpdmOptions* g : {&o.full_gpdm, &o.view_gpdm}) {
+    g->max_log_inverse_width =
+        a.max_inverse_width > 0.0 ? std::log(a.max_inverse_width) : std::numeric_limits<double>::infinity();
+    g->min_log_variance = a.min_variance > 0.0 ? std::log(a.min_variance) : -std::numeric_limits<double>::infinity();
+    g->minimize.objective_tolerance = a.objective_tolerance;
+  }
 
   // One unlabelled list of trials, labelled groups, or a manifest.
   const int forms = !a.amc.empty() + !a.motions.empty() + !a.manifest.empty();
@@ -273,6 +282,20 @@ void RegisterTrainCommand(CLI::App& app, CommandRunner* run) {
       ->check(CLI::Range(-1, 1 << 20));
   cmd->add_option("--max-noise-precision", args->max_noise_precision,
                   "soft upper bound on the GPDM noise precisions alpha4 and beta3 (docs/method.md: Convergence); 0: none")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--max-inverse-width", args->max_inverse_width,
+                  "soft upper bound on the GPDM RBF inverse widths alpha2 and beta2, in X's unit scale "
+                  "(docs/method.md: Convergence); 0: none")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--min-variance", args->min_variance,
+                  "soft lower bound on the GPDM kernel variances alpha1, alpha3 and beta1 (docs/method.md: "
+                  "Convergence); 0: none")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--objective-tolerance", args->objective_tolerance,
+                  "L-BFGS stops when L changed by less than this fraction over 10 iterations")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--json", args->json, "also write the summary as JSON (docs/formats.md: Training summary)");

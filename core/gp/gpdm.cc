@@ -61,6 +61,8 @@ bool GpdmOptions::Check(std::string* error) const {
   }
   if (std::isnan(max_log_alpha4) || std::isnan(max_log_beta3))
     return fail("max_log_alpha4 and max_log_beta3 must be numbers (+inf: no bound)");
+  if (std::isnan(max_log_inverse_width) || std::isnan(min_log_variance))
+    return fail("max_log_inverse_width and min_log_variance must be numbers (+-inf: no bound)");
   if (inducing_points < 0)
     return fail("inducing_points must be >= 0 (got " + std::to_string(inducing_points) + ")");
   if (!(init_noise >= 0.0) || !std::isfinite(init_noise)) {
@@ -194,9 +196,18 @@ double GpdmObjective::Evaluate(const VecX& p, VecX* grad) const {
   value += log_alpha.sum() + log_beta.sum();
   // Soft box on the noise precisions (docs/method.md: Convergence).
   const double box_weight = static_cast<double>(n) * d;
-  const double over_a4 = std::max(0.0, log_alpha[3] - max_log_alpha4_);
-  const double over_b3 = std::max(0.0, log_beta[2] - max_log_beta3_);
-  value += 0.5 * box_weight * (over_a4 * over_a4 + over_b3 * over_b3);
+  // Excess of each log hyperparameter beyond its bounds (0 inside):
+  // alpha = (RBF variance, inverse width, linear variance, noise precision),
+  // beta = (RBF variance, inverse width, noise precision).
+  const auto excess = [](double v, double lo, double hi) { return v > hi ? v - hi : (v < lo ? v - lo : 0.0); };
+  const double free_lo = -std::numeric_limits<double>::infinity();
+  const double free_hi = std::numeric_limits<double>::infinity();
+  VecX out_alpha(kNumAlpha), out_beta(kNumBeta);
+  out_alpha << excess(log_alpha[0], min_log_variance_, free_hi), excess(log_alpha[1], free_lo, max_log_inverse_width_),
+      excess(log_alpha[2], min_log_variance_, free_hi), excess(log_alpha[3], free_lo, max_log_alpha4_);
+  out_beta << excess(log_beta[0], min_log_variance_, free_hi), excess(log_beta[1], free_lo, max_log_inverse_width_),
+      excess(log_beta[2], free_lo, max_log_beta3_);
+  value += 0.5 * box_weight * (out_alpha.squaredNorm() + out_beta.squaredNorm());
 
   if (!std::isfinite(value)) return fail();
   if (!grad) return value;
@@ -242,8 +253,8 @@ double GpdmObjective::Evaluate(const VecX& p, VecX* grad) const {
 
   g_alpha += VecX::Ones(kNumAlpha);
   g_beta += VecX::Ones(kNumBeta);
-  g_alpha[3] += box_weight * over_a4;
-  g_beta[2] += box_weight * over_b3;
+  g_alpha += box_weight * out_alpha;
+  g_beta += box_weight * out_beta;
   const VecX g_w = s - VecX::Constant(DataDim(), double(n));
   *grad = Pack(dx, g_alpha, g_beta, g_w);
   return value;
@@ -623,6 +634,7 @@ GpdmModel TrainGpdm(const std::vector<MatX>& sequences, const GpdmOptions& optio
   }
   GpdmObjective objective(y, lengths, q, weight, options.jitter, inducing_y, inducing_x);
   objective.SetNoiseBox(options.max_log_alpha4, options.max_log_beta3);
+  objective.SetShapeBox(options.max_log_inverse_width, options.min_log_variance);
   const VecX log_alpha = (VecX(4) << std::log(options.init_alpha1), std::log(options.init_alpha2),
                           std::log(options.init_alpha3), std::log(options.init_alpha4))
                              .finished();
@@ -652,6 +664,8 @@ GpdmModel TrainGpdm(const std::vector<MatX>& sequences, const GpdmOptions& optio
         {"seed", std::to_string(options.seed)},
         {"inducing_points", std::to_string(options.inducing_points)},
         {"max_log_noise_precision", num(options.max_log_alpha4) + "," + num(options.max_log_beta3)},
+        {"max_log_inverse_width", num(options.max_log_inverse_width)},
+        {"min_log_variance", num(options.min_log_variance)},
         {"max_iterations", std::to_string(options.minimize.max_iterations)},
         {"gradient_tolerance", num(options.minimize.gradient_tolerance)},
         {"objective_tolerance", num(options.minimize.objective_tolerance)},

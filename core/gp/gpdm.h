@@ -64,6 +64,14 @@ struct GpdmOptions {
   // iteration limit. +inf disables a bound.
   double max_log_alpha4 = std::numeric_limits<double>::infinity();
   double max_log_beta3 = std::numeric_limits<double>::infinity();
+  // The same soft box on the kernels' shape (docs/method.md: Convergence):
+  // an upper bound on the RBF inverse widths ln alpha2 and ln beta2, a lower
+  // bound on the variances ln alpha1, ln alpha3 and ln beta1. Without them
+  // beta2 grows without end (an ever narrower observation RBF) and a
+  // variance the data do not need falls forever under its 1/alpha prior,
+  // so L has no minimum. -inf / +inf disables a bound.
+  double max_log_inverse_width = std::numeric_limits<double>::infinity();
+  double min_log_variance = -std::numeric_limits<double>::infinity();
   // L-BFGS settings of the joint optimisation of X, hyperparameters and W.
   MinimizeOptions minimize{/*max_iterations=*/1000, /*gradient_tolerance=*/1e-6,
                            /*objective_tolerance=*/1e-10, /*objective_window=*/10,
@@ -110,6 +118,12 @@ class GpdmObjective {
     max_log_beta3_ = max_log_beta3;
   }
 
+  // The soft box of GpdmOptions::max_log_inverse_width / min_log_variance.
+  void SetShapeBox(double max_log_inverse_width, double min_log_variance) {
+    max_log_inverse_width_ = max_log_inverse_width;
+    min_log_variance_ = min_log_variance;
+  }
+
   // L(p); writes dL/dp when grad != nullptr. Returns +inf (gradient zero)
   // when K_X or K_Y cannot be factored even with jitter.
   double Evaluate(const VecX& p, VecX* grad) const;
@@ -123,6 +137,8 @@ class GpdmObjective {
   std::vector<int> inducing_y_, inducing_x_;
   double max_log_alpha4_ = std::numeric_limits<double>::infinity();
   double max_log_beta3_ = std::numeric_limits<double>::infinity();
+  double max_log_inverse_width_ = std::numeric_limits<double>::infinity();
+  double min_log_variance_ = -std::numeric_limits<double>::infinity();
 };
 
 struct GpdmTrainingSummary {

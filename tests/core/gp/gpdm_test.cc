@@ -162,6 +162,38 @@ TEST(GpdmTest, NoisePrecisionBoxAddsItsPenaltyAndGradient) {
   }
 }
 
+// The shape box (docs/method.md: Convergence): inverse widths ln alpha2,
+// ln beta2 bounded above, variances ln alpha1, ln alpha3, ln beta1 below,
+// the same N D/2 (excess)^2 as the noise box, with its gradient.
+TEST(GpdmTest, ShapeBoxAddsItsPenaltyAndGradient) {
+  GpRandom random = test::TestRandom(304);
+  const std::vector<int> lengths{9, 7};
+  const int n = 16, d = 4, q = 3;
+  const MatX y = random.NormalMatrix(n, d);
+  for (bool sparse : {false, true}) {
+    GpdmObjective free(y, lengths, q, 1.0, {}, sparse ? std::vector<int>{1, 5, 9, 13} : std::vector<int>{},
+                       sparse ? std::vector<int>{0, 4, 10, 12} : std::vector<int>{});
+    GpdmObjective boxed = free;
+    boxed.SetShapeBox(/*max_log_inverse_width=*/0.5, /*min_log_variance=*/-1.0);
+    const MatX x = random.NormalMatrix(n, q);
+    VecX la(4), lb(3), lw = VecX::Zero(d);
+    la << -1.5, 1.0, -1.25, 1.5;  // alpha1 0.5 under, alpha2 0.5 over, alpha3 0.25 under; alpha4 free
+    lb << -2.0, 0.75, 3.0;        // beta1 1 under, beta2 0.25 over; beta3 free
+    const VecX p = boxed.Pack(x, la, lb, lw);
+    VecX analytic;
+    const double value = boxed.Evaluate(p, &analytic);
+    const double squares = 0.25 + 0.25 + 0.0625 + 1.0 + 0.0625;
+    EXPECT_NEAR(value - free.Evaluate(p, nullptr), 0.5 * n * d * squares, 1e-9 * std::abs(value));
+    const VecX numeric = test::NumericGradient([&](const VecX& pp) { return boxed.Evaluate(pp, nullptr); }, p);
+    EXPECT_LT(test::RelativeError(analytic, numeric), 1e-6) << (sparse ? "sparse" : "exact");
+    EXPECT_LT(test::MaxEntryRelativeError(analytic, numeric), 1e-5) << (sparse ? "sparse" : "exact");
+    la << -0.5, 0.4, -0.9, 5.0;
+    lb << 0.0, 0.5, 5.0;
+    const VecX inside = boxed.Pack(x, la, lb, lw);
+    EXPECT_EQ(boxed.Evaluate(inside, nullptr), free.Evaluate(inside, nullptr));
+  }
+}
+
 TEST(GpdmTest, TransitionsStayWithinSequences) {
   const MatX y = MatX::Random(9, 2);
   const GpdmObjective objective(y, {4, 2, 3}, 3, 1.0);
