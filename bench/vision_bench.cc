@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <thread>
+#include <vector>
 
 #include "vision/bounded_queue.h"
 #include "vision/silhouette_detector.h"
@@ -67,6 +68,40 @@ void BM_DetectorFrame640x480(benchmark::State& state) {
   state.SetLabel(state.range(0) == 0 ? "MOG2" : "KNN");
 }
 BENCHMARK(BM_DetectorFrame640x480)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The same per 1920x1080 frame (the 640x480 scene scaled up, fresh noise),
+// at the working height of the argument (docs/detector.md: Working size;
+// 0: the full frame, as before the working size).
+void BM_DetectorFrame1080p(benchmark::State& state) {
+  cv::RNG rng(7);
+  cv::Mat background(480, 640, CV_8UC3);
+  rng.fill(background, cv::RNG::UNIFORM, cv::Scalar::all(60), cv::Scalar::all(200));
+  cv::GaussianBlur(background, background, cv::Size(0, 0), 3.0);
+  const cv::Size full(1920, 1080);
+  const auto upscaled = [&](const cv::Mat& frame) {
+    cv::Mat out, noise(full, CV_8UC3);
+    cv::resize(frame, out, full, 0, 0, cv::INTER_LINEAR);
+    rng.fill(noise, cv::RNG::UNIFORM, cv::Scalar::all(0), cv::Scalar::all(4));
+    return cv::Mat(out + noise);
+  };
+  std::vector<cv::Mat> frames;
+  for (int i = 0; i < 16; ++i) frames.push_back(upscaled(SceneFrame(background, 150 + 20 * i, 0.6 * i, rng)));
+  hgpt::vision::DetectorOptions options;
+  options.working_height_px = static_cast<int>(state.range(0));
+  hgpt::vision::SilhouetteDetector detector(options);
+  cv::Mat plate;
+  cv::resize(background, plate, full, 0, 0, cv::INTER_LINEAR);
+  detector.SeedBackground(plate);
+  size_t i = 0;
+  int found = 0;
+  for (auto _ : state) {
+    const hgpt::vision::Detection d = detector.Detect(frames[i++ % frames.size()]);
+    found += d.observation.visible[0] ? 1 : 0;
+    benchmark::DoNotOptimize(d.observation.points_px[0]);
+  }
+  state.counters["head_found"] = benchmark::Counter(found, benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_DetectorFrame1080p)->Arg(0)->Arg(480)->Unit(benchmark::kMillisecond);
 
 // The star skeleton and labelling alone, on a clean mask (DetectInMask).
 void BM_DetectInMask640x480(benchmark::State& state) {

@@ -183,9 +183,16 @@ std::string SeedBackgroundForSource(SilhouetteDetector* detector, const std::str
     return "background: learned from the first " + std::to_string(o.warmup_frames) +
            " frames (they should show the empty scene)";
   std::vector<cv::Mat> samples = SampleClipFrames(spec, o.clip_background_frames);
+  // The mode at the detector's working size (docs/detector.md: Working size):
+  // the plate the model sees, at a fraction of the cost for a large frame.
+  const cv::Size full = samples.front().size();
+  for (cv::Mat& sample : samples) sample = detector->ToWorkingSize(sample);
   const cv::Mat plate = TemporalMode(samples, o.clip_background_clean_threshold);
   detector->SeedBackground(plate, samples);
-  return "background: mode of " + std::to_string(samples.size()) + " frames sampled over the clip";
+  const std::string at = plate.size() == full ? std::string()
+                                               : " at the working size " + std::to_string(plate.cols) + "x" +
+                                                     std::to_string(plate.rows);
+  return "background: mode of " + std::to_string(samples.size()) + " frames sampled over the clip" + at;
 }
 
 }  // namespace hgpt::vision

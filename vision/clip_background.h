@@ -45,7 +45,8 @@ cv::Mat ReadBackgroundImage(const std::string& path);
 //    size differs from `frame_size`, unless that is 0 x 0); for a file or
 //    folder, sampled frames give the model the scene's noise;
 //  - else, for a file or folder with options().clip_background: the mode (TemporalMode) of
-//    options().clip_background_frames sampled frames;
+//    options().clip_background_frames sampled frames, taken at the detector's
+//    working size (SilhouetteDetector::ToWorkingSize);
 //  - else nothing is seeded and the detector warms up on the first frames
 //    (a camera, or clip_background off).
 std::string SeedBackgroundForSource(SilhouetteDetector* detector, const std::string& spec,

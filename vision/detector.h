@@ -48,6 +48,10 @@ struct DetectorReport {
   cv::Point2d centroid_px;         // centroid of the chosen blob
   cv::Mat foreground;              // CV_8UC1 0/255: cleaned foreground, every blob kept
   cv::Mat silhouette;              // CV_8UC1 0/255: the chosen blob, filled (empty when none)
+  // The two masks are at the detector's working size (docs/detector.md:
+  // Working size): frame pixels per mask pixel along x and y, (1, 1) when the
+  // frame was not scaled down. Every other field is in frame pixels.
+  cv::Point2d mask_scale{1.0, 1.0};
   std::vector<cv::Point> contour;  // outer contour of the chosen blob
   std::vector<StarPeak> peaks;     // every star-skeleton candidate
   // Which blob is the person, and why (docs/detector.md: One person,

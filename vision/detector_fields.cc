@@ -13,6 +13,9 @@ OptionTable<DetectorOptions> BuildDetectorFields() {
     for (char& c : flag) c = c == '_' ? '-' : c;
     t.fields.push_back(MakeOptionField<O>(s, key, flag, help, access, gui));
   };
+  add("working_height_px",
+      "frames taller than this are scaled down to it before detection, outputs mapped back (0: full size; else >= 120)",
+      [](auto& o) -> auto& { return o.working_height_px; }, {0, 2160});
   t.fields.push_back(MakeChoiceField<O>(s, "background_method", "detector-background-method",
                                         "background subtraction: mog2 or knn",
                                         [](auto& o) -> auto& { return o.background_method; },

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "core/common/error.h"
@@ -45,6 +46,43 @@ bool SegmentationOptions::Check(std::string* error) const {
   if (!(several_blobs_min_fraction > 0.0 && several_blobs_min_fraction <= 1.0))
     return Fail(error, "several_blobs_min_fraction", "in (0, 1]", several_blobs_min_fraction);
   return true;
+}
+
+cv::Rect WorkingScale::ToFrame(const cv::Rect& box, cv::Size frame) const {
+  if (IsIdentity()) return box;
+  const int x0 = static_cast<int>(std::floor(box.x * x)), y0 = static_cast<int>(std::floor(box.y * y));
+  const int x1 = static_cast<int>(std::ceil(box.br().x * x)), y1 = static_cast<int>(std::ceil(box.br().y * y));
+  return cv::Rect(cv::Point(x0, y0), cv::Point(x1, y1)) & cv::Rect(cv::Point(0, 0), frame);
+}
+
+cv::Size WorkingSize(cv::Size frame, int working_height_px) {
+  if (working_height_px < 0)
+    throw std::invalid_argument("WorkingSize: working_height_px must be >= 0 (got " +
+                                std::to_string(working_height_px) + ")");
+  if (working_height_px == 0 || frame.height <= working_height_px) return frame;
+  const double width = static_cast<double>(frame.width) * working_height_px / frame.height;
+  return {std::max(1, static_cast<int>(std::lround(width))), working_height_px};
+}
+
+WorkingScale ScaleOf(cv::Size frame, cv::Size working) {
+  if (frame == working) return {};
+  return {static_cast<double>(frame.width) / working.width, static_cast<double>(frame.height) / working.height};
+}
+
+SegmentationOptions InWorkingPixels(const SegmentationOptions& options, const WorkingScale& scale) {
+  if (scale.IsIdentity()) return options;
+  SegmentationOptions o = options;
+  o.min_blob_area_px = options.min_blob_area_px / (scale.x * scale.y);
+  // Odd kernels keep the elliptic element centred on its anchor, so the
+  // cleaning does not shift the silhouette by half a pixel.
+  const auto kernel = [&](int frame_px) {
+    if (frame_px == 0) return 0;
+    const double working_px = frame_px / scale.y;
+    return std::max(1, 2 * static_cast<int>(std::lround((working_px - 1.0) / 2.0)) + 1);
+  };
+  o.open_kernel_px = kernel(options.open_kernel_px);
+  o.close_kernel_px = kernel(options.close_kernel_px);
+  return o;
 }
 
 cv::Mat MaskToBinary(const cv::Mat& mask) {

@@ -85,6 +85,43 @@ struct SegmentationOptions {
   bool Check(std::string* error) const;
 };
 
+// How the silhouette detector's working image maps onto the frame
+// (docs/detector.md: Working size): the frame, scaled down by `x` and `y`
+// (frame pixels per working pixel, >= 1), is the working image, so working
+// pixel i covers frame pixels [i * x, (i + 1) * x). Integer coordinates are
+// pixel centres (docs/method.md 6: Rendering), hence the half pixels.
+struct WorkingScale {
+  double x = 1.0;
+  double y = 1.0;
+
+  // True when the frame is not scaled (x = y = 1).
+  bool IsIdentity() const { return x == 1.0 && y == 1.0; }
+  // A working-image point in frame pixels.
+  cv::Point2d ToFrame(const cv::Point2d& p) const { return {(p.x + 0.5) * x - 0.5, (p.y + 0.5) * y - 0.5}; }
+  // A frame point in working-image pixels.
+  cv::Point2d ToWorking(const cv::Point2d& p) const { return {(p.x + 0.5) / x - 0.5, (p.y + 0.5) / y - 0.5}; }
+  // The frame pixels covered by a box of working pixels, clipped to `frame`.
+  cv::Rect ToFrame(const cv::Rect& box, cv::Size frame) const;
+  // An area in working pixels as frame pixels (x * y frame pixels each).
+  double AreaToFrame(double area_px) const { return area_px * x * y; }
+};
+
+// The working size of a frame of `frame` size: `frame` itself when
+// working_height_px is 0 or the frame is at most that tall, else
+// working_height_px rows and the width that keeps the aspect (rounded, >= 1).
+// Throws std::invalid_argument for a negative height.
+cv::Size WorkingSize(cv::Size frame, int working_height_px);
+
+// The scale of `frame` onto `working` (frame over working size per axis).
+WorkingScale ScaleOf(cv::Size frame, cv::Size working);
+
+// `options` with its pixel lengths and areas, given in frame pixels, in
+// working pixels (docs/detector.md: Working size): min_blob_area_px divided
+// by x * y, the kernels (open_kernel_px, close_kernel_px) divided by y and
+// rounded to the nearest odd size, at least 1 (0 stays off). Unchanged for
+// an identity scale.
+SegmentationOptions InWorkingPixels(const SegmentationOptions& options, const WorkingScale& scale);
+
 // A foreground mask (CV_8UC1, 0/255) from a caller's mask: non-zero in any
 // channel is foreground. Any depth, 1 to 4 channels; throws
 // std::invalid_argument for an empty mask or more channels.

@@ -1,7 +1,11 @@
 #include "vision/silhouette_detector.h"
 
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
 #include <stdexcept>
 
+#include "core/common/check_option.h"
 #include "core/common/error.h"
 
 namespace hgpt::vision {
@@ -13,9 +17,51 @@ const DetectorOptions& Checked(const DetectorOptions& options) {
   return options;
 }
 
+// Below 120 rows a person is a few dozen pixels tall: the star skeleton's
+// peaks and the one-pixel kernels no longer resolve hands and feet.
+constexpr int kMinWorkingHeightPx = 120;
+
+bool HasBlob(DetectionStatus status) {
+  return status == DetectionStatus::kOk || status == DetectionStatus::kSeveralBlobs ||
+         status == DetectionStatus::kTargetMerged;
+}
+
+// Every output of a detection made at the working size in frame pixels
+// (docs/detector.md: Working size); the masks stay at the working size.
+void MapToFrame(const WorkingScale& scale, cv::Size frame_size, Detection* d) {
+  if (scale.IsIdentity()) return;
+  DetectorReport& r = d->report;
+  r.mask_scale = cv::Point2d(scale.x, scale.y);
+  if (HasBlob(r.status)) {
+    r.blob_area_px = scale.AreaToFrame(r.blob_area_px);
+    r.blob_box = scale.ToFrame(r.blob_box, frame_size);
+    r.centroid_px = scale.ToFrame(r.centroid_px);
+  }
+  for (cv::Point& p : r.contour) {
+    const cv::Point2d f = scale.ToFrame(cv::Point2d(p));
+    p = cv::Point(static_cast<int>(std::lround(f.x)), static_cast<int>(std::lround(f.y)));
+  }
+  // Prominences are lengths along the distance signal: the geometric mean of
+  // the two scales (they differ only by the rounding of the working width).
+  const double length_scale = std::sqrt(scale.x * scale.y);
+  for (StarPeak& p : r.peaks) {
+    p.point_px = scale.ToFrame(p.point_px);
+    p.distance_px = cv::norm(p.point_px - r.centroid_px);
+    p.prominence_px *= length_scale;
+  }
+  FrameObservation& o = d->observation;
+  for (int j = 0; j < kNumTrackedPoints; ++j) {
+    if (!o.visible[j]) continue;  // (0, 0) when not visible (core/tracking/observation.h)
+    const cv::Point2d f = scale.ToFrame(cv::Point2d(o.points_px[j].x(), o.points_px[j].y()));
+    o.points_px[j] = Vec2(f.x, f.y);
+  }
+}
+
 }  // namespace
 
 bool DetectorOptions::Check(std::string* error) const {
+  if (working_height_px != 0 && working_height_px < kMinWorkingHeightPx)
+    return FailField(error, "working_height_px", "0 (full size) or >= 120", working_height_px);
   if (!SegmentationOptions::Check(error)) return false;
   if (!TargetOptions::Check(error)) return false;
   if (!StarSkeletonOptions::Check(error)) return false;
@@ -31,6 +77,7 @@ SilhouetteDetector::SilhouetteDetector(SilhouetteDetector&&) noexcept = default;
 SilhouetteDetector& SilhouetteDetector::operator=(SilhouetteDetector&&) noexcept = default;
 
 void SilhouetteDetector::Reset() {
+  frame_size_ = cv::Size();
   background_.Reset();
   labeller_.Reset();
   target_.Reset();
@@ -40,16 +87,45 @@ bool SilhouetteDetector::IsWarmedUp() const { return background_.IsWarmedUp(); }
 
 std::string SilhouetteDetector::Name() const { return "silhouette"; }
 
+cv::Mat SilhouetteDetector::ToWorkingSize(const cv::Mat& image) const {
+  const cv::Size size = WorkingSize(image.size(), options_.working_height_px);
+  if (size == image.size()) return image;
+  cv::Mat out;
+  cv::resize(image, out, size, 0.0, 0.0, cv::INTER_AREA);
+  return out;
+}
+
+void SilhouetteDetector::NoteFrameSize(cv::Size frame_size) {
+  if (!frame_size_.empty() && frame_size != frame_size_) background_.Reset();
+  frame_size_ = frame_size;
+}
+
 void SilhouetteDetector::LearnBackground(const cv::Mat& image, double learning_rate) {
+  if (image.empty()) throw std::invalid_argument("BackgroundModel::Learn: empty image");
+  const cv::Mat bgr = ToBgr8(image);
+  NoteFrameSize(bgr.size());
   // A restarted model (first frame, new frame size) makes the label history stale.
-  if (background_.Learn(image, learning_rate)) {
+  if (background_.Learn(ToWorkingSize(bgr), learning_rate)) {
     labeller_.Reset();
     target_.Reset();
   }
 }
 
 void SilhouetteDetector::SeedBackground(const cv::Mat& plate, const std::vector<cv::Mat>& samples) {
-  background_.Seed(plate, samples);
+  if (plate.empty()) throw std::invalid_argument("BackgroundModel::Seed: empty plate");
+  const cv::Mat plate_bgr = ToBgr8(plate);
+  std::vector<cv::Mat> working_samples;
+  working_samples.reserve(samples.size());
+  for (const cv::Mat& sample : samples) {
+    if (sample.size() != plate.size())
+      throw std::invalid_argument("BackgroundModel::Seed: a sample of another size than the plate");
+    working_samples.push_back(ToWorkingSize(ToBgr8(sample)));
+  }
+  const cv::Mat working_plate = ToWorkingSize(plate_bgr);
+  background_.Seed(working_plate, working_samples);
+  // A plate that was scaled down is at the frame's size; one at its working
+  // size (ToWorkingSize) leaves the frame size to the first frame.
+  frame_size_ = working_plate.size() != plate_bgr.size() ? plate_bgr.size() : cv::Size();
   labeller_.Reset();
   target_.Reset();
 }
@@ -59,7 +135,9 @@ void SilhouetteDetector::LearnEmptyScene(const cv::Mat& image) { LearnBackground
 Detection SilhouetteDetector::Detect(const cv::Mat& image, uint64_t frame_index, int64_t time_ns) {
   if (image.empty()) throw std::invalid_argument("SilhouetteDetector::Detect: empty image");
   const cv::Mat bgr = ToBgr8(image);
-  const BackgroundResult background = background_.Apply(bgr);
+  NoteFrameSize(bgr.size());
+  const cv::Mat working = ToWorkingSize(bgr);
+  const BackgroundResult background = background_.Apply(working);
   if (background.restarted) {
     labeller_.Reset();
     target_.Reset();
@@ -73,7 +151,8 @@ Detection SilhouetteDetector::Detect(const cv::Mat& image, uint64_t frame_index,
     labeller_.SkipFrame();
     return d;
   }
-  Detection d = FromMask(background.raw_mask, bgr, frame_index, time_ns);
+  Detection d = FromMask(background.raw_mask, working, ScaleOf(bgr.size(), working.size()), bgr.size(), frame_index,
+                         time_ns);
   d.image = bgr;
   return d;
 }
@@ -92,21 +171,36 @@ Detection SilhouetteDetector::Process(VideoFrame frame) {
 }
 
 Detection SilhouetteDetector::DetectInMask(const cv::Mat& mask, uint64_t frame_index, int64_t time_ns) {
-  return FromMask(MaskToBinary(mask), cv::Mat(), frame_index, time_ns);
+  const cv::Mat binary = MaskToBinary(mask);
+  cv::Mat working = ToWorkingSize(binary);
+  // A working pixel is foreground when at least half of the frame pixels it
+  // covers are.
+  if (working.size() != binary.size()) cv::threshold(working, working, 127, 255, cv::THRESH_BINARY);
+  return FromMask(working, cv::Mat(), ScaleOf(binary.size(), working.size()), binary.size(), frame_index, time_ns);
 }
 
-Detection SilhouetteDetector::FromMask(const cv::Mat& raw_mask, const cv::Mat& bgr, uint64_t frame_index,
-                                       int64_t time_ns) {
+Detection SilhouetteDetector::FromMask(const cv::Mat& raw_mask, const cv::Mat& bgr, const WorkingScale& scale,
+                                       cv::Size frame_size, uint64_t frame_index, int64_t time_ns) {
+  Detection det = FromMaskAtWorkingSize(raw_mask, bgr, scale, frame_index, time_ns);
+  MapToFrame(scale, frame_size, &det);
+  return det;
+}
+
+Detection SilhouetteDetector::FromMaskAtWorkingSize(const cv::Mat& raw_mask, const cv::Mat& bgr,
+                                                    const WorkingScale& scale, uint64_t frame_index,
+                                                    int64_t time_ns) {
   Detection det;
   det.observation.frame_index = frame_index;
   det.observation.time_ns = time_ns;
-  const cv::Mat fg = CleanForeground(raw_mask, options_);
+  // The pixel options are in frame pixels; the mask is in working pixels.
+  const SegmentationOptions segmentation = InWorkingPixels(options_, scale);
+  const cv::Mat fg = CleanForeground(raw_mask, segmentation);
   cv::Mat kept;
-  std::vector<Blob> blobs = FindBlobs(fg, options_, &kept);
+  std::vector<Blob> blobs = FindBlobs(fg, segmentation, &kept);
   int chosen = -1;
   std::string reason;
   if (options_.follow_target) {
-    const TargetChoice choice = target_.Choose(bgr, blobs);
+    const TargetChoice choice = target_.Choose(bgr, blobs, scale);
     reason = choice.reason;
     if (choice.merged) {
       // The blob holds someone else too: its star skeleton would give their
@@ -127,7 +221,7 @@ Detection SilhouetteDetector::FromMask(const cv::Mat& raw_mask, const cv::Mat& b
     }
     reason = chosen >= 0 ? "the largest blob" : "no blob";
   }
-  det.report = ReportForBlob(fg, std::move(blobs), chosen, kept, options_);
+  det.report = ReportForBlob(fg, std::move(blobs), chosen, kept, segmentation);
   det.report.target_reason = reason;
   if (det.report.status == DetectionStatus::kNoPerson) {
     labeller_.SkipFrame();

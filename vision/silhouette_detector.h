@@ -1,6 +1,7 @@
 #pragma once
-// The silhouette detector of method.md 6: background subtraction (MOG2 or
-// KNN) -> cleaned silhouette -> largest person blob -> star skeleton
+// The silhouette detector of method.md 6: the frame scaled down to a
+// bounded working size (docs/detector.md: Working size) -> background
+// subtraction (MOG2 or KNN) -> cleaned silhouette -> largest person blob -> star skeleton
 // (Fujiyoshi & Lipton 1998: local maxima of the contour's distance from the
 // centroid) -> head, hands and feet labelled with a confidence, and the
 // pelvis from the silhouette; labels kept stable across frames by matching
@@ -31,6 +32,15 @@ namespace hgpt::vision {
 // takes its own slice and is tested alone, while the settings reader, the GUI
 // and the tests keep writing options.history, options.max_jump, ...
 struct DetectorOptions : SegmentationOptions, TargetOptions, StarSkeletonOptions, LabellingOptions {
+  // A frame taller than this many rows is scaled down to it (cv::resize
+  // INTER_AREA, aspect kept) before the background model, and everything
+  // after runs at that working size; the outputs are mapped back to frame
+  // pixels and the pixel options (min_blob_area_px, the kernels, the target
+  // point, the background plate) stay in frame pixels (docs/detector.md:
+  // Working size). A frame at most this tall is not scaled. 0: every frame at
+  // its full size; else >= 120 (480: the size the defaults were measured at).
+  int working_height_px = 480;
+
   // False (with the field and value in *error unless error is null) when a
   // field is out of range: every part's Check(), in the order above.
   bool Check(std::string* error) const;
@@ -59,7 +69,9 @@ class SilhouetteDetector : public Detector {
 
   // Skips background subtraction: `mask` is a foreground mask (non-zero =
   // person, any depth, 1-4 channels), e.g. from a renderer with a known
-  // background. Throws std::invalid_argument for an empty mask.
+  // background. A mask taller than working_height_px is scaled down like a
+  // frame (a working pixel is foreground when at least half of what it covers
+  // is). Throws std::invalid_argument for an empty mask.
   Detection DetectInMask(const cv::Mat& mask, uint64_t frame_index = 0, int64_t time_ns = 0);
 
   // Trains the background on a frame known to show the empty scene
@@ -67,9 +79,17 @@ class SilhouetteDetector : public Detector {
   void LearnBackground(const cv::Mat& image, double learning_rate = -1.0);
 
   // Starts the background model from a known background (a clean plate, or
-  // a clip's median) and `samples` of the scene (BackgroundModel::Seed): no
-  // warm-up follows. Forgets the label history.
+  // a clip's mode) and `samples` of the scene (BackgroundModel::Seed): no
+  // warm-up follows. Forgets the label history. The plate and the samples
+  // (of the plate's size) are at the frame's size, scaled down here, or
+  // already at its working size (ToWorkingSize). Throws
+  // std::invalid_argument for an empty plate or a sample of another size.
   void SeedBackground(const cv::Mat& plate, const std::vector<cv::Mat>& samples = {});
+
+  // `image` as the detector works on it: scaled down with cv::resize
+  // INTER_AREA to WorkingSize(image.size(), working_height_px), or `image`
+  // itself (not copied) when that is its size.
+  cv::Mat ToWorkingSize(const cv::Mat& image) const;
 
   // LearnBackground(image) at the automatic learning rate.
   void LearnEmptyScene(const cv::Mat& image) override;
@@ -87,11 +107,21 @@ class SilhouetteDetector : public Detector {
   const DetectorOptions& options() const { return options_; }
 
  private:
-  // Segmentation, star skeleton and labelling of a raw foreground mask.
-  // `bgr` (may be empty) gives the target tracker its colours.
-  Detection FromMask(const cv::Mat& raw_mask, const cv::Mat& bgr, uint64_t frame_index, int64_t time_ns);
+  // Segmentation, star skeleton and labelling of a raw foreground mask at
+  // the working size, then every output in frame pixels of `frame_size`
+  // (the working image scaled by `scale`). `bgr` (may be empty) is the
+  // working image; it gives the target tracker its colours.
+  Detection FromMask(const cv::Mat& raw_mask, const cv::Mat& bgr, const WorkingScale& scale, cv::Size frame_size,
+                     uint64_t frame_index, int64_t time_ns);
+  // The same in working pixels.
+  Detection FromMaskAtWorkingSize(const cv::Mat& raw_mask, const cv::Mat& bgr, const WorkingScale& scale,
+                                  uint64_t frame_index, int64_t time_ns);
+  // Restarts the background model when a frame of another size than the
+  // previous ones comes (two sizes may share a working size).
+  void NoteFrameSize(cv::Size frame_size);
 
   DetectorOptions options_;
+  cv::Size frame_size_;  // of the frames seen since the model started; empty: not known yet
   BackgroundModel background_;
   ExtremityLabeller labeller_;
   TargetTracker target_;

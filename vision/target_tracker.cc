@@ -80,8 +80,8 @@ void TargetTracker::SkipFrame() {
   if (active_ && ++missed_ > options_.target_max_missed_frames) active_ = false;
 }
 
-TargetChoice TargetTracker::Choose(const cv::Mat& bgr, const std::vector<Blob>& blobs) {
-  TargetChoice choice = ChooseTarget(bgr, blobs);
+TargetChoice TargetTracker::Choose(const cv::Mat& bgr, const std::vector<Blob>& blobs, const WorkingScale& scale) {
+  TargetChoice choice = ChooseTarget(bgr, blobs, scale);
   // Where the other blobs are, for the next frame's test of a merge; while
   // merged, the intruder is still beside the target.
   others_px_.clear();
@@ -92,7 +92,8 @@ TargetChoice TargetTracker::Choose(const cv::Mat& bgr, const std::vector<Blob>& 
   return choice;
 }
 
-TargetChoice TargetTracker::ChooseTarget(const cv::Mat& bgr, const std::vector<Blob>& blobs) {
+TargetChoice TargetTracker::ChooseTarget(const cv::Mat& bgr, const std::vector<Blob>& blobs,
+                                         const WorkingScale& scale) {
   TargetChoice choice;
   std::vector<cv::Mat> histograms(blobs.size());
   for (size_t i = 0; i < blobs.size(); ++i) histograms[i] = BlobColourHistogram(bgr, blobs[i]);
@@ -124,14 +125,16 @@ TargetChoice TargetTracker::ChooseTarget(const cv::Mat& bgr, const std::vector<B
     }
     const bool point = options_.target_x_px >= 0.0 && options_.target_y_px >= 0.0;
     if (point && !acquired_once_) {
-      const cv::Point2d p(options_.target_x_px, options_.target_y_px);
+      // The user gave the point in frame pixels; the blobs are in working pixels.
+      const cv::Point2d given(options_.target_x_px, options_.target_y_px);
+      const cv::Point2d p = scale.IsIdentity() ? given : scale.ToWorking(given);
       int nearest = 0;
       for (int i = 1; i < static_cast<int>(blobs.size()); ++i) {
         if (cv::norm(blobs[static_cast<size_t>(i)].centroid_px - p) <
             cv::norm(blobs[static_cast<size_t>(nearest)].centroid_px - p))
           nearest = i;
       }
-      return start(nearest, Fmt("the blob nearest the target point (%.0f, %.0f)", p.x, p.y));
+      return start(nearest, Fmt("the blob nearest the target point (%.0f, %.0f)", given.x, given.y));
     }
     if (!histogram_.empty()) {
       // A target lost before: the blob that looks most like it, when one does.

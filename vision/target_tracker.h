@@ -20,7 +20,8 @@ struct TargetOptions {
   // Follow one target over frames; false: the largest blob of each frame.
   bool follow_target = true;
   // The first target is the blob whose centroid is nearest this image point,
-  // in pixels of the frame; a negative coordinate: the largest blob.
+  // in pixels of the frame (not of the working image); a negative
+  // coordinate: the largest blob.
   double target_x_px = -1.0;
   double target_y_px = -1.0;
   // A blob farther than this from the target's predicted position, in target
@@ -66,8 +67,10 @@ class TargetTracker {
   explicit TargetTracker(const TargetOptions& options = {});
 
   // Chooses the target among this frame's blobs (`bgr` may be empty, e.g.
-  // for a mask: no colour then) and updates the target.
-  TargetChoice Choose(const cv::Mat& bgr, const std::vector<Blob>& blobs);
+  // for a mask: no colour then) and updates the target. `bgr`, the blobs and
+  // the choice are in working pixels of `scale` (docs/detector.md: Working
+  // size); the target point of the options is in frame pixels.
+  TargetChoice Choose(const cv::Mat& bgr, const std::vector<Blob>& blobs, const WorkingScale& scale = {});
 
   // A frame without blobs to look at (warm-up, decode failure): the target
   // goes one frame unmatched.
@@ -100,7 +103,7 @@ class TargetTracker {
   static constexpr double kReplaceAreaRatio = 4.0;
   std::vector<cv::Point2d> others_px_;  // last frame's blobs that were not the target alone
 
-  TargetChoice ChooseTarget(const cv::Mat& bgr, const std::vector<Blob>& blobs);
+  TargetChoice ChooseTarget(const cv::Mat& bgr, const std::vector<Blob>& blobs, const WorkingScale& scale);
 };
 
 }  // namespace hgpt::vision

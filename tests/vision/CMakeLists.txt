@@ -17,4 +17,5 @@ target_sources(vision_test PRIVATE
   star_skeleton_test.cc
   target_tracker_test.cc
   video_source_test.cc
+  working_size_test.cc
 )

@@ -184,6 +184,26 @@ TEST(ClipBackground, FindsAPersonInViewFromFrameZero) {
   EXPECT_EQ(s.on_target, s.scored);
 }
 
+// With a working height of 2/3 of the frame's (docs/detector.md: Working
+// size) the mode is taken at 213x160, and the walk is found as at full size,
+// in frame pixels. (At 120 rows, half the frame, the shadow beside the feet
+// joins the blob in 14 of the 30 frames unless compensate_exposure is off;
+// not looked into further.)
+TEST(ClipBackground, TheModeIsTakenAtTheWorkingSize) {
+  std::vector<StickTips> tips;
+  const std::string folder = WriteWalkFolder("walk_working", true, &tips);
+  DetectorOptions options = testing::StickFigureOptions();
+  options.working_height_px = 160;
+  SilhouetteDetector detector(options);
+  const std::string how = SeedBackgroundForSource(&detector, folder, "", cv::Size(kWidth, kHeight));
+  EXPECT_NE(how.find("mode of 25 frames sampled over the clip at the working size 213x160"), std::string::npos)
+      << how;
+  const WalkScore s = RunWalk(&detector, folder, tips);
+  EXPECT_EQ(s.warming_up, 0);
+  EXPECT_EQ(s.found, s.scored);
+  EXPECT_EQ(s.on_target, s.scored);
+}
+
 TEST(ClipBackground, WithoutItTheFirstSecondIsLost) {
   // The same walk on a detector that warms up (a camera's way): the first 30
   // frames, a second at 30 fps, only train the model and give no point.
