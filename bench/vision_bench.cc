@@ -18,24 +18,24 @@
 namespace {
 
 // A 640x480 frame: textured static background, a stick figure at `x` with
-// limbs swinging with `phase`.
-cv::Mat SceneFrame(const cv::Mat& background, double x, double phase, cv::RNG& rng) {
+// limbs swinging with `phase`; with `scale`, every length times it (the same
+// scene on a larger background).
+cv::Mat SceneFrame(const cv::Mat& background, double x, double phase, cv::RNG& rng, double scale = 1.0) {
   cv::Mat frame = background.clone();
   const cv::Scalar color(40, 40, 100);
-  const cv::Point hip(static_cast<int>(x), 250);
-  const double h = 340, top = hip.y - 0.47 * h;
+  const auto px = [scale](double v) { return static_cast<int>(v * scale); };
+  const cv::Point hip(px(x), px(250));
+  const double h = 340 * scale, top = hip.y - 0.47 * h;
   cv::circle(frame, {hip.x, static_cast<int>(top + 0.065 * h)}, static_cast<int>(0.065 * h), color, cv::FILLED);
-  cv::ellipse(frame, {hip.x, static_cast<int>(top + 0.32 * h)}, {34, 58}, 0, 0, 360, color, cv::FILLED);
+  cv::ellipse(frame, {hip.x, static_cast<int>(top + 0.32 * h)}, {px(34), px(58)}, 0, 0, 360, color, cv::FILLED);
   const double swing = 25.0 * std::sin(phase) * CV_PI / 180.0;
   for (int side : {-1, 1}) {
-    const cv::Point shoulder(hip.x + side * 30, static_cast<int>(top + 0.19 * h));
+    const cv::Point shoulder(hip.x + side * px(30), static_cast<int>(top + 0.19 * h));
     const double arm = side * (0.6 + swing);
-    cv::line(frame, shoulder, shoulder + cv::Point(static_cast<int>(122 * std::sin(arm)), static_cast<int>(122 * std::cos(arm))),
-             color, 17);
-    const cv::Point joint(hip.x + side * 17, hip.y);
+    cv::line(frame, shoulder, shoulder + cv::Point(px(122 * std::sin(arm)), px(122 * std::cos(arm))), color, px(17));
+    const cv::Point joint(hip.x + side * px(17), hip.y);
     const double leg = side * swing;
-    cv::line(frame, joint, joint + cv::Point(static_cast<int>(168 * std::sin(leg)), static_cast<int>(168 * std::cos(leg))),
-             color, 24);
+    cv::line(frame, joint, joint + cv::Point(px(168 * std::sin(leg)), px(168 * std::cos(leg))), color, px(24));
   }
   cv::Mat noise(frame.size(), CV_8UC3);
   rng.fill(noise, cv::RNG::UNIFORM, cv::Scalar::all(0), cv::Scalar::all(6));
@@ -69,29 +69,20 @@ void BM_DetectorFrame640x480(benchmark::State& state) {
 }
 BENCHMARK(BM_DetectorFrame640x480)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-// The same per 1920x1080 frame (the 640x480 scene scaled up, fresh noise),
-// at the working height of the argument (docs/detector.md: Working size;
-// 0: the full frame, as before the working size).
+// The same per 1920x1080 frame (the 640x480 scene drawn 2.25 times as
+// large on a 1920x1080 background), at the working height of the argument
+// (docs/detector.md: Working size; 0: the full frame, as before it).
 void BM_DetectorFrame1080p(benchmark::State& state) {
   cv::RNG rng(7);
-  cv::Mat background(480, 640, CV_8UC3);
+  cv::Mat background(1080, 1920, CV_8UC3);
   rng.fill(background, cv::RNG::UNIFORM, cv::Scalar::all(60), cv::Scalar::all(200));
-  cv::GaussianBlur(background, background, cv::Size(0, 0), 3.0);
-  const cv::Size full(1920, 1080);
-  const auto upscaled = [&](const cv::Mat& frame) {
-    cv::Mat out, noise(full, CV_8UC3);
-    cv::resize(frame, out, full, 0, 0, cv::INTER_LINEAR);
-    rng.fill(noise, cv::RNG::UNIFORM, cv::Scalar::all(0), cv::Scalar::all(4));
-    return cv::Mat(out + noise);
-  };
+  cv::GaussianBlur(background, background, cv::Size(0, 0), 3.0 * 2.25);
   std::vector<cv::Mat> frames;
-  for (int i = 0; i < 16; ++i) frames.push_back(upscaled(SceneFrame(background, 150 + 20 * i, 0.6 * i, rng)));
+  for (int i = 0; i < 16; ++i) frames.push_back(SceneFrame(background, 150 + 20 * i, 0.6 * i, rng, 2.25));
   hgpt::vision::DetectorOptions options;
   options.working_height_px = static_cast<int>(state.range(0));
   hgpt::vision::SilhouetteDetector detector(options);
-  cv::Mat plate;
-  cv::resize(background, plate, full, 0, 0, cv::INTER_LINEAR);
-  detector.SeedBackground(plate);
+  for (int i = 0; i < options.warmup_frames; ++i) detector.LearnBackground(background);
   size_t i = 0;
   int found = 0;
   for (auto _ : state) {
@@ -102,6 +93,68 @@ void BM_DetectorFrame1080p(benchmark::State& state) {
   state.counters["head_found"] = benchmark::Counter(found, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_DetectorFrame1080p)->Arg(0)->Arg(480)->Unit(benchmark::kMillisecond);
+
+// Each part of BM_DetectorFrame640x480 (MOG2) alone, on the same frames, to
+// see where a frame's time goes (docs/detector.md: Working size): 0 the
+// background model with exposure compensation, 1 without it, 2 cleaning,
+// 3 blobs, 4 the report (silhouette), 5 the target's colour histogram,
+// 6 the star skeleton, 7 the labels.
+void BM_DetectorPart640x480(benchmark::State& state) {
+  namespace v = hgpt::vision;
+  cv::RNG rng(7);
+  cv::Mat background(480, 640, CV_8UC3);
+  rng.fill(background, cv::RNG::UNIFORM, cv::Scalar::all(60), cv::Scalar::all(200));
+  cv::GaussianBlur(background, background, cv::Size(0, 0), 3.0);
+  std::vector<cv::Mat> frames;
+  for (int i = 0; i < 32; ++i) frames.push_back(SceneFrame(background, 150 + 10 * i, 0.3 * i, rng));
+  v::DetectorOptions options;
+  options.compensate_exposure = state.range(0) != 1;
+  v::BackgroundModel model(options);
+  for (int i = 0; i < options.warmup_frames; ++i) model.Learn(background);
+  // Every part's input, once per frame.
+  std::vector<cv::Mat> raw, clean, kept;
+  std::vector<std::vector<v::Blob>> blobs;
+  std::vector<v::DetectorReport> reports;
+  for (const cv::Mat& f : frames) {
+    raw.push_back(model.Apply(f).raw_mask);
+    clean.push_back(v::CleanForeground(raw.back(), options));
+    kept.emplace_back();
+    blobs.push_back(v::FindBlobs(clean.back(), options, &kept.back()));
+    reports.push_back(v::SelectPersonBlob(clean.back(), options));
+    reports.back().peaks = v::StarSkeletonPeaks(reports.back().contour, reports.back().centroid_px,
+                                                reports.back().blob_box.height, options);
+  }
+  v::ExtremityLabeller labeller(options);
+  size_t i = 0;
+  for (auto _ : state) {
+    const size_t k = i++ % frames.size();
+    switch (state.range(0)) {
+      case 0:
+      case 1: benchmark::DoNotOptimize(model.Apply(frames[k]).raw_mask.data); break;
+      case 2: benchmark::DoNotOptimize(v::CleanForeground(raw[k], options).data); break;
+      case 3: {
+        cv::Mat out;
+        benchmark::DoNotOptimize(v::FindBlobs(clean[k], options, &out).size());
+        break;
+      }
+      case 4: benchmark::DoNotOptimize(v::ReportForBlob(clean[k], blobs[k], 0, kept[k], options).silhouette.data); break;
+      case 5: benchmark::DoNotOptimize(v::BlobColourHistogram(frames[k], blobs[k][0]).data); break;
+      case 6:
+        benchmark::DoNotOptimize(v::StarSkeletonPeaks(reports[k].contour, reports[k].centroid_px,
+                                                      reports[k].blob_box.height, options).size());
+        break;
+      default: {
+        hgpt::FrameObservation o;
+        labeller.Label(reports[k], &o);
+        benchmark::DoNotOptimize(o.points_px[0]);
+      }
+    }
+  }
+  static const char* const kNames[] = {"background", "background, no exposure", "clean", "blobs",
+                                       "report",     "histogram",               "star",  "labels"};
+  state.SetLabel(kNames[state.range(0)]);
+}
+BENCHMARK(BM_DetectorPart640x480)->DenseRange(0, 7)->Unit(benchmark::kMicrosecond);
 
 // The star skeleton and labelling alone, on a clean mask (DetectInMask).
 void BM_DetectInMask640x480(benchmark::State& state) {

@@ -69,6 +69,24 @@ WorkingScale ScaleOf(cv::Size frame, cv::Size working) {
   return {static_cast<double>(frame.width) / working.width, static_cast<double>(frame.height) / working.height};
 }
 
+cv::Mat ScaleDown(const cv::Mat& image, cv::Size size) {
+  if (size.width <= 0 || size.height <= 0 || size.width > image.cols || size.height > image.rows)
+    throw std::invalid_argument("ScaleDown: the size must be within the image's");
+  if (size == image.size()) return image;
+  cv::Mat out;
+  const int k = std::min(image.cols / size.width, image.rows / size.height);
+  if (k < 2 || (image.cols == k * size.width && image.rows == k * size.height)) {
+    // A whole factor on both axes is OpenCV's fast path of INTER_AREA; below
+    // 2, INTER_LINEAR already reads every pixel.
+    cv::resize(image, out, size, 0.0, 0.0, k < 2 ? cv::INTER_LINEAR : cv::INTER_AREA);
+    return out;
+  }
+  cv::Mat area;
+  cv::resize(image, area, cv::Size(image.cols / k, image.rows / k), 0.0, 0.0, cv::INTER_AREA);
+  cv::resize(area, out, size, 0.0, 0.0, cv::INTER_LINEAR);
+  return out;
+}
+
 SegmentationOptions InWorkingPixels(const SegmentationOptions& options, const WorkingScale& scale) {
   if (scale.IsIdentity()) return options;
   SegmentationOptions o = options;

@@ -115,6 +115,15 @@ cv::Size WorkingSize(cv::Size frame, int working_height_px);
 // The scale of `frame` onto `working` (frame over working size per axis).
 WorkingScale ScaleOf(cv::Size frame, cv::Size working);
 
+// `image` scaled down to `size` (at most its own on each axis): cv::resize
+// INTER_AREA (each pixel the mean of those it covers) by the whole factor
+// min(floor(cols / width), floor(rows / height)), then INTER_LINEAR for what
+// remains (a factor below 2, so every pixel still counts). OpenCV's INTER_AREA
+// at a fractional factor took 29-40 ms per 1920x1080 frame, the two steps
+// 5-8 ms (docs/detector.md: Working size). `image` itself (not copied) when
+// it has that size. Throws std::invalid_argument for a larger or empty size.
+cv::Mat ScaleDown(const cv::Mat& image, cv::Size size);
+
 // `options` with its pixel lengths and areas, given in frame pixels, in
 // working pixels (docs/detector.md: Working size): min_blob_area_px divided
 // by x * y, the kernels (open_kernel_px, close_kernel_px) divided by y and

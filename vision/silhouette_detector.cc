@@ -88,11 +88,7 @@ bool SilhouetteDetector::IsWarmedUp() const { return background_.IsWarmedUp(); }
 std::string SilhouetteDetector::Name() const { return "silhouette"; }
 
 cv::Mat SilhouetteDetector::ToWorkingSize(const cv::Mat& image) const {
-  const cv::Size size = WorkingSize(image.size(), options_.working_height_px);
-  if (size == image.size()) return image;
-  cv::Mat out;
-  cv::resize(image, out, size, 0.0, 0.0, cv::INTER_AREA);
-  return out;
+  return ScaleDown(image, WorkingSize(image.size(), options_.working_height_px));
 }
 
 void SilhouetteDetector::NoteFrameSize(cv::Size frame_size) {

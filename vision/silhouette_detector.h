@@ -32,8 +32,8 @@ namespace hgpt::vision {
 // takes its own slice and is tested alone, while the settings reader, the GUI
 // and the tests keep writing options.history, options.max_jump, ...
 struct DetectorOptions : SegmentationOptions, TargetOptions, StarSkeletonOptions, LabellingOptions {
-  // A frame taller than this many rows is scaled down to it (cv::resize
-  // INTER_AREA, aspect kept) before the background model, and everything
+  // A frame taller than this many rows is scaled down to it (ScaleDown,
+  // aspect kept) before the background model, and everything
   // after runs at that working size; the outputs are mapped back to frame
   // pixels and the pixel options (min_blob_area_px, the kernels, the target
   // point, the background plate) stay in frame pixels (docs/detector.md:
@@ -86,9 +86,9 @@ class SilhouetteDetector : public Detector {
   // std::invalid_argument for an empty plate or a sample of another size.
   void SeedBackground(const cv::Mat& plate, const std::vector<cv::Mat>& samples = {});
 
-  // `image` as the detector works on it: scaled down with cv::resize
-  // INTER_AREA to WorkingSize(image.size(), working_height_px), or `image`
-  // itself (not copied) when that is its size.
+  // `image` as the detector works on it: ScaleDown to
+  // WorkingSize(image.size(), working_height_px), or `image` itself (not
+  // copied) when that is its size.
   cv::Mat ToWorkingSize(const cv::Mat& image) const;
 
   // LearnBackground(image) at the automatic learning rate.

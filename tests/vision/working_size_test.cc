@@ -94,6 +94,39 @@ TEST(WorkingSize, SizesScalesAndTheirMappings) {
   EXPECT_EQ(s.ToFrame(cv::Rect(0, 0, 853, 480), {1920, 1080}), cv::Rect(0, 0, 1920, 1080));
 }
 
+// ScaleDown: at a whole factor exactly cv::resize INTER_AREA (the mean of
+// each block); at a fractional one a linear ramp stays the ramp sampled at
+// the mapped pixel centres (WorkingScale::ToFrame), so the two steps keep the
+// geometry the outputs are mapped back with.
+TEST(WorkingSize, ScaleDownAveragesAndKeepsTheGeometry) {
+  cv::Mat image(1080, 1920, CV_8UC3);
+  cv::RNG rng(5);
+  rng.fill(image, cv::RNG::UNIFORM, cv::Scalar::all(0), cv::Scalar::all(256));
+  cv::Mat area;
+  cv::resize(image, area, {960, 540}, 0, 0, cv::INTER_AREA);
+  EXPECT_EQ(cv::norm(ScaleDown(image, {960, 540}), area, cv::NORM_INF), 0.0);
+  EXPECT_EQ(ScaleDown(image, image.size()).data, image.data);
+  EXPECT_THROW(ScaleDown(image, {1921, 10}), std::invalid_argument);
+  // A ramp of 0.1 levels per frame pixel across, 0.2 down (float, no rounding).
+  cv::Mat ramp(1080, 1920, CV_32FC1);
+  for (int y = 0; y < ramp.rows; ++y)
+    for (int x = 0; x < ramp.cols; ++x) ramp.at<float>(y, x) = static_cast<float>(0.1 * x + 0.2 * y);
+  for (const cv::Size working : {cv::Size(853, 480), cv::Size(1280, 720), cv::Size(480, 270)}) {
+    SCOPED_TRACE(working.height);
+    const cv::Mat small = ScaleDown(ramp, working);
+    ASSERT_EQ(small.size(), working);
+    const WorkingScale s = ScaleOf(ramp.size(), working);
+    double worst = 0.0;
+    for (int y = 2; y < working.height - 2; y += 7) {
+      for (int x = 2; x < working.width - 2; x += 7) {
+        const cv::Point2d f = s.ToFrame(cv::Point2d(x, y));
+        worst = std::max(worst, std::abs(small.at<float>(y, x) - (0.1 * f.x + 0.2 * f.y)));
+      }
+    }
+    EXPECT_LT(worst, 1e-2);  // float rounding of values up to 400
+  }
+}
+
 TEST(WorkingSize, PixelOptionsAreConvertedFromFramePixels) {
   SegmentationOptions o;
   o.min_blob_area_px = 400;
