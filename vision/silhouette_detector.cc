@@ -169,8 +169,8 @@ Detection SilhouetteDetector::Process(VideoFrame frame) {
 Detection SilhouetteDetector::DetectInMask(const cv::Mat& mask, uint64_t frame_index, int64_t time_ns) {
   const cv::Mat binary = MaskToBinary(mask);
   cv::Mat working = ToWorkingSize(binary);
-  // A working pixel is foreground when at least half of the frame pixels it
-  // covers are.
+  // A working pixel is foreground where the scaled mask is at least half on
+  // (at a whole factor: where at least half of the pixels it covers are).
   if (working.size() != binary.size()) cv::threshold(working, working, 127, 255, cv::THRESH_BINARY);
   return FromMask(working, cv::Mat(), ScaleOf(binary.size(), working.size()), binary.size(), frame_index, time_ns);
 }

@@ -70,8 +70,8 @@ class SilhouetteDetector : public Detector {
   // Skips background subtraction: `mask` is a foreground mask (non-zero =
   // person, any depth, 1-4 channels), e.g. from a renderer with a known
   // background. A mask taller than working_height_px is scaled down like a
-  // frame (a working pixel is foreground when at least half of what it covers
-  // is). Throws std::invalid_argument for an empty mask.
+  // frame (foreground where the scaled mask is at least half on). Throws
+  // std::invalid_argument for an empty mask.
   Detection DetectInMask(const cv::Mat& mask, uint64_t frame_index = 0, int64_t time_ns = 0);
 
   // Trains the background on a frame known to show the empty scene
