@@ -93,6 +93,8 @@ OptionTable<DetectorOptions> BuildDetectorFields() {
       [](auto& o) -> auto& { return o.max_jump; }, {0.05, 1.0});
   add("max_track_gap_frames", "a label unseen this many frames is assigned afresh",
       [](auto& o) -> auto& { return o.max_track_gap_frames; });
+  add("pelvis_from_shape", "pelvis from where the legs split, anchored by the head top (else the fixed fraction)",
+      [](auto& o) -> auto& { return o.pelvis_from_shape; }, {0, 1});
   return t;
 }
 

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "core/common/error.h"
@@ -16,7 +18,155 @@ bool InUnit(double v) { return std::isfinite(v) && v > 0.0 && v < 1.0; }
 
 double Norm(const cv::Point2d& p) { return std::hypot(p.x, p.y); }
 
+// A row's runs of foreground pixels, first and last column (inclusive),
+// within columns [x0, x1].
+struct Run {
+  int start = 0;
+  int end = 0;
+};
+
+void RowRuns(const cv::Mat& mask, int row, int x0, int x1, std::vector<Run>* runs) {
+  runs->clear();
+  const uchar* pixels = mask.ptr<uchar>(row);
+  for (int x = x0; x <= x1;) {
+    if (pixels[x] == 0) {
+      ++x;
+      continue;
+    }
+    Run r;
+    r.start = x;
+    while (x <= x1 && pixels[x] != 0) ++x;
+    r.end = x - 1;
+    runs->push_back(r);
+  }
+}
+
+// The background between two consecutive runs (inclusive columns).
+std::vector<Run> InteriorGaps(const std::vector<Run>& runs) {
+  std::vector<Run> gaps;
+  for (size_t i = 1; i < runs.size(); ++i) gaps.push_back({runs[i - 1].end + 1, runs[i].start - 1});
+  return gaps;
+}
+
+// The middle of the run on `row` that holds x, else of the run nearest it;
+// x itself when the row is empty.
+double RunMiddleNear(const cv::Mat& mask, int row, int x0, int x1, double x) {
+  std::vector<Run> runs;
+  RowRuns(mask, row, x0, x1, &runs);
+  double best_gap = 1e18;
+  double middle = x;
+  for (const Run& r : runs) {
+    const double gap = x < r.start ? r.start - x : (x > r.end ? x - r.end : 0.0);
+    if (gap < best_gap) {
+      best_gap = gap;
+      middle = 0.5 * (r.start + r.end);
+    }
+  }
+  return middle;
+}
+
+// A filter's predicted measurement (its predicted state, before this
+// frame's correction) and, when asked, that measurement's covariance
+// H P- H^T + R.
+cv::Point2d Prediction(const cv::KalmanFilter& f, cv::Matx22d* innovation_covariance) {
+  if (innovation_covariance != nullptr) {
+    const cv::Mat s = f.measurementMatrix * f.errorCovPre * f.measurementMatrix.t() + f.measurementNoiseCov;
+    *innovation_covariance = cv::Matx22d(s.at<double>(0, 0), s.at<double>(0, 1), s.at<double>(1, 0), s.at<double>(1, 1));
+  }
+  return {f.statePre.at<double>(0), f.statePre.at<double>(1)};
+}
+
 }  // namespace
+
+const char* PelvisSourceName(PelvisSource source) {
+  switch (source) {
+    case PelvisSource::kLegSplit:
+      return "leg_split";
+    case PelvisSource::kHeightFraction:
+      return "height_fraction";
+  }
+  return "unknown";
+}
+
+PelvisEstimate EstimatePelvis(const cv::Mat& silhouette, const cv::Rect& blob_box, const cv::Point2d& centroid_px,
+                              std::optional<double> head_top_y_px, const LabellingOptions& options) {
+  if (silhouette.empty() || silhouette.type() != CV_8UC1)
+    throw std::invalid_argument("EstimatePelvis: the silhouette must be a non-empty CV_8UC1 image");
+  const cv::Rect box = blob_box & cv::Rect(0, 0, silhouette.cols, silhouette.rows);
+  if (box.empty()) throw std::invalid_argument("EstimatePelvis: the blob box is outside the silhouette");
+  const int x0 = box.x, x1 = box.x + box.width - 1;
+  const int bottom = box.y + box.height - 1;
+  PelvisEstimate e;
+  e.top_px = head_top_y_px ? std::clamp(*head_top_y_px, 0.0, static_cast<double>(bottom)) : box.y;
+  e.bottom_px = bottom;
+  const double height = std::max(1.0, e.bottom_px - e.top_px);
+
+  // The fixed fraction: the fallback. From the head top the height is
+  // reliable; from the blob top (raised hands, hair, a cut-off head) less so.
+  const auto fallback = [&](std::string reason) {
+    const int row = std::clamp(static_cast<int>(std::lround(e.top_px + options.pelvis_height_fraction * height)),
+                               box.y, bottom);
+    e.point_px = cv::Point2d(RunMiddleNear(silhouette, row, x0, x1, centroid_px.x), row);
+    e.source = PelvisSource::kHeightFraction;
+    e.confidence = head_top_y_px ? 1.0 : 0.5;
+    e.fallback_reason = std::move(reason);
+    return e;
+  };
+  if (!options.pelvis_from_shape) return fallback("pelvis_from_shape is off");
+
+  // The gap between the legs: the widest background run between two
+  // foreground runs on the lowest row that has one, at most up to the leg
+  // zone (docs/detector.md: Pelvis from the shape).
+  std::vector<Run> runs;
+  const int zone_row = static_cast<int>(std::ceil(e.top_px + options.pelvis_leg_zone * height));
+  Run gap{0, -1};
+  int row = bottom;
+  for (; row >= std::max(zone_row, box.y); --row) {
+    RowRuns(silhouette, row, x0, x1, &runs);
+    for (const Run& g : InteriorGaps(runs))
+      if (g.end - g.start > gap.end - gap.start) gap = g;
+    if (gap.end >= gap.start) break;
+  }
+  if (gap.end < gap.start) return fallback("no gap between the legs below the leg zone");
+
+  // Follow it up: each row's widest interior gap that overlaps the one below.
+  // It ends where foreground closes it: the leg split.
+  const int start_row = row;
+  for (; row > box.y; --row) {
+    RowRuns(silhouette, row - 1, x0, x1, &runs);
+    Run next{0, -1};
+    for (const Run& g : InteriorGaps(runs))
+      if (g.start <= gap.end && g.end >= gap.start && g.end - g.start > next.end - next.start) next = g;
+    if (next.end < next.start) {
+      // Background above the gap that is not between two runs: the gap
+      // opened to the outside, so it was not between the legs.
+      const bool opens = runs.empty() || runs.front().start > gap.start || runs.back().end < gap.end;
+      if (opens) return fallback("the gap between the legs opens to the outside");
+      break;
+    }
+    gap = next;
+  }
+  e.split_y_px = row - 0.5;
+  e.split_x_px = 0.5 * (gap.start + gap.end);
+  e.gap_rows = start_row - row + 1;
+  const double split_fraction = (e.split_y_px - e.top_px) / height;
+  if (split_fraction < options.pelvis_split_min || split_fraction > options.pelvis_split_max) {
+    char reason[128];
+    std::snprintf(reason, sizeof reason, "the legs split at %.2f of the height, outside [%.2f, %.2f]", split_fraction,
+                  options.pelvis_split_min, options.pelvis_split_max);
+    return fallback(reason);
+  }
+
+  // Anchored by the head top and the leg split; x the middle of the torso's
+  // run on that row nearest the split.
+  const double y = e.top_px + options.pelvis_split_fraction * (e.split_y_px - e.top_px);
+  const int pelvis_row = std::clamp(static_cast<int>(std::lround(y)), box.y, bottom);
+  e.point_px = cv::Point2d(RunMiddleNear(silhouette, pelvis_row, x0, x1, e.split_x_px), y);
+  e.source = PelvisSource::kLegSplit;
+  e.confidence = head_top_y_px ? 0.5 : 0.25;
+  return e;
+}
+
 
 bool LabellingOptions::Check(std::string* error) const {
   constexpr auto Fail = FailField;
@@ -32,26 +182,87 @@ bool LabellingOptions::Check(std::string* error) const {
     return Fail(error, "hand_min_distance", "in [0, 1)", hand_min_distance);
   if (!(hand_min_distance_from_head >= 0.0) || !(hand_min_distance_from_head < 1.0))
     return Fail(error, "hand_min_distance_from_head", "in [0, 1)", hand_min_distance_from_head);
+  if (!InUnit(pelvis_split_fraction))
+    return Fail(error, "pelvis_split_fraction", "in (0, 1)", pelvis_split_fraction);
+  if (!InUnit(pelvis_leg_zone)) return Fail(error, "pelvis_leg_zone", "in (0, 1)", pelvis_leg_zone);
+  if (!InUnit(pelvis_split_min)) return Fail(error, "pelvis_split_min", "in (0, 1)", pelvis_split_min);
+  if (!InUnit(pelvis_split_max) || !(pelvis_split_max > pelvis_split_min))
+    return Fail(error, "pelvis_split_max", "in (pelvis_split_min, 1)", pelvis_split_max);
   if (!InUnit(pelvis_height_fraction))
     return Fail(error, "pelvis_height_fraction", "in (0, 1)", pelvis_height_fraction);
   if (!(max_jump > 0.0) || !std::isfinite(max_jump)) return Fail(error, "max_jump", "> 0", max_jump);
   if (max_track_gap_frames < 0) return Fail(error, "max_track_gap_frames", ">= 0", max_track_gap_frames);
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!positive(kalman_measurement_sigma))
+    return Fail(error, "kalman_measurement_sigma", "> 0", kalman_measurement_sigma);
+  if (!positive(kalman_acceleration_sigma))
+    return Fail(error, "kalman_acceleration_sigma", "> 0", kalman_acceleration_sigma);
+  if (!positive(kalman_initial_velocity_sigma))
+    return Fail(error, "kalman_initial_velocity_sigma", "> 0", kalman_initial_velocity_sigma);
+  if (!positive(kalman_gate_chi2)) return Fail(error, "kalman_gate_chi2", "> 0", kalman_gate_chi2);
+  if (predicted_frames < 0 || predicted_frames > max_track_gap_frames)
+    return Fail(error, "predicted_frames", "in [0, max_track_gap_frames]", predicted_frames);
+  if (!(predicted_confidence_factor > 0.0 && predicted_confidence_factor <= 1.0))
+    return Fail(error, "predicted_confidence_factor", "in (0, 1]", predicted_confidence_factor);
   return true;
 }
 
 ExtremityLabeller::ExtremityLabeller(const LabellingOptions& options) : options_(options) { ThrowIfInvalid(options_); }
 
-void ExtremityLabeller::Reset() { tracks_ = {}; }
+void ExtremityLabeller::Reset() {
+  for (Track& t : tracks_) t = Track{};
+  last_pelvis_ = PelvisEstimate{};
+}
 
 bool ExtremityLabeller::HasTrack(int label) const {
   return label >= 0 && label < kNumExtremities && tracks_[static_cast<size_t>(label)].active;
 }
 
-void ExtremityLabeller::SkipFrame() {
-  for (Track& t : tracks_) {
-    if (!t.active) continue;
-    if (++t.frames_unseen > options_.max_track_gap_frames) t = Track{};
+std::optional<cv::Point2d> ExtremityLabeller::PredictedOffset(int label, cv::Matx22d* innovation_covariance) const {
+  if (label < 0 || label >= kNumExtremities)
+    throw std::invalid_argument("ExtremityLabeller::PredictedOffset: label " + std::to_string(label) + " out of range");
+  const Track& t = tracks_[static_cast<size_t>(label)];
+  if (!t.active) return std::nullopt;
+  return Prediction(t.filter, innovation_covariance);
+}
+
+void ExtremityLabeller::StartTrack(Track* track, const cv::Point2d& offset) const {
+  // Constant velocity, one frame a step; the acceleration noise as a
+  // velocity change per frame (discrete white-noise acceleration).
+  cv::KalmanFilter& f = track->filter;
+  f.init(4, 2, 0, CV_64F);
+  f.transitionMatrix = (cv::Mat_<double>(4, 4) << 1, 0, 1, 0, 0, 1, 0, 1, 0, 0, 1, 0, 0, 0, 0, 1);
+  f.measurementMatrix = (cv::Mat_<double>(2, 4) << 1, 0, 0, 0, 0, 1, 0, 0);
+  const double qa = options_.kalman_acceleration_sigma * options_.kalman_acceleration_sigma;
+  f.processNoiseCov = (cv::Mat_<double>(4, 4) << 0.25, 0, 0.5, 0, 0, 0.25, 0, 0.5, 0.5, 0, 1, 0, 0, 0.5, 0, 1) * qa;
+  const double r = options_.kalman_measurement_sigma * options_.kalman_measurement_sigma;
+  f.measurementNoiseCov = cv::Mat::eye(2, 2, CV_64F) * r;
+  const double v = options_.kalman_initial_velocity_sigma * options_.kalman_initial_velocity_sigma;
+  f.errorCovPost = (cv::Mat_<double>(4, 4) << r, 0, 0, 0, 0, r, 0, 0, 0, 0, v, 0, 0, 0, 0, v);
+  f.statePost = (cv::Mat_<double>(4, 1) << offset.x, offset.y, 0, 0);
+  f.predict();  // to the coming frame
+  track->active = true;
+  track->frames_unseen = 0;
+}
+
+double ExtremityLabeller::GateDistance2(const Track& track, const cv::Point2d& offset) const {
+  cv::Matx22d s;
+  const cv::Point2d predicted = Prediction(track.filter, &s);
+  const cv::Vec2d d(offset.x - predicted.x, offset.y - predicted.y);
+  return (d.t() * s.inv() * d)(0);
+}
+
+void ExtremityLabeller::Miss(Track* track) const {
+  if (!track->active) return;
+  if (++track->frames_unseen > options_.max_track_gap_frames) {
+    *track = Track{};
+    return;
   }
+  track->filter.predict();  // no measurement: the prediction is the state, one more frame on
+}
+
+void ExtremityLabeller::SkipFrame() {
+  for (Track& t : tracks_) Miss(&t);
 }
 
 void ExtremityLabeller::Label(const DetectorReport& report, FrameObservation* obs) {
@@ -62,11 +273,6 @@ void ExtremityLabeller::Label(const DetectorReport& report, FrameObservation* ob
   const auto offset_of = [&](const StarPeak& p) { return (p.point_px - c) * (1.0 / height); };
   const auto confidence_of = [&](const StarPeak& p) {
     return std::min(1.0, p.prominence_px / (options_.full_confidence_prominence * height));
-  };
-  // Where a track expects its point this frame (body frame, blob heights).
-  const auto predict = [](const Track& t) {
-    const double steps = std::min(t.frames_unseen + 1, 2);
-    return t.offset + t.velocity * steps;
   };
 
   // A tip on the image border is where the body is cut off, not an extremity.
@@ -120,8 +326,9 @@ void ExtremityLabeller::Label(const DetectorReport& report, FrameObservation* ob
   if (hands.size() > 2) hands.resize(2);
 
   // Labels of a pair: geometric (image x) without history, otherwise the
-  // assignment nearest the predictions; a label without history costs the
-  // jump limit, so a point goes to it only when it is far from the other.
+  // assignment nearest the predictions in Mahalanobis distance; a label
+  // without history costs the gate, so a point goes to it only when it is
+  // outside the other's.
   const auto assign_pair = [&](const std::vector<int>& found, int label_a, int label_b) {
     const Track& ta = tracks_[label_a];
     const Track& tb = tracks_[label_b];
@@ -137,7 +344,7 @@ void ExtremityLabeller::Label(const DetectorReport& report, FrameObservation* ob
       return;
     }
     const auto cost = [&](const Track& t, int peak) {
-      return t.active ? Norm(offset_of(report.peaks[peak]) - predict(t)) : options_.max_jump;
+      return std::sqrt(t.active ? GateDistance2(t, offset_of(report.peaks[peak])) : options_.kalman_gate_chi2);
     };
     if (found.size() == 2) {
       const double direct = cost(ta, found[0]) + cost(tb, found[1]);
@@ -159,13 +366,30 @@ void ExtremityLabeller::Label(const DetectorReport& report, FrameObservation* ob
     cv::Point2d offset;
     if (accepted) {
       offset = offset_of(report.peaks[peak]);
-      if (track.active && Norm(offset - predict(track)) > options_.max_jump) accepted = false;
+      // The filter's gate, and the hard limit on a jump.
+      if (track.active) {
+        const std::optional<cv::Point2d> predicted = PredictedOffset(label);
+        accepted = Norm(offset - *predicted) <= options_.max_jump &&
+                   GateDistance2(track, offset) <= options_.kalman_gate_chi2;
+      }
     }
     if (!accepted) {
       obs->visible[label] = false;
       obs->confidence[label] = 0.0;
       obs->points_px[label] = Vec2::Zero();
-      if (track.active && ++track.frames_unseen > options_.max_track_gap_frames) track = Track{};
+      const bool was_active = track.active;
+      const std::optional<cv::Point2d> predicted = was_active ? PredictedOffset(label) : std::nullopt;
+      Miss(&track);
+      // Reported at the prediction for a few frames, with less confidence.
+      if (predicted && track.active && track.frames_unseen <= options_.predicted_frames) {
+        const cv::Point2d p = c + *predicted * height;
+        if (p.x >= 0.0 && p.y >= 0.0 && p.x <= size.width - 1.0 && p.y <= size.height - 1.0) {
+          obs->visible[label] = true;
+          obs->points_px[label] = Vec2(p.x, p.y);
+          obs->confidence[label] =
+              track.confidence * std::pow(options_.predicted_confidence_factor, track.frames_unseen);
+        }
+      }
       continue;
     }
     const StarPeak& p = report.peaks[peak];
@@ -173,44 +397,23 @@ void ExtremityLabeller::Label(const DetectorReport& report, FrameObservation* ob
     obs->confidence[label] = confidence_of(p);
     obs->points_px[label] = Vec2(p.point_px.x, p.point_px.y);
     if (track.active) {
-      const double steps = track.frames_unseen + 1;
-      track.velocity = 0.5 * track.velocity + 0.5 * (offset - track.offset) * (1.0 / steps);
+      track.filter.correct((cv::Mat_<double>(2, 1) << offset.x, offset.y));
+      track.filter.predict();  // to the coming frame
+      track.frames_unseen = 0;
     } else {
-      track.velocity = cv::Point2d(0, 0);
+      StartTrack(&track, offset);
     }
-    track.active = true;
-    track.offset = offset;
-    track.frames_unseen = 0;
+    track.confidence = obs->confidence[label];
   }
 
-  // Pelvis: a fixed fraction of the body height below the head top, in the
-  // middle of the silhouette's run on that row nearest the centroid.
-  const int bottom = report.blob_box.y + report.blob_box.height - 1;
-  const double top = obs->visible[kHeadIndex] ? obs->points_px[kHeadIndex].y() : report.blob_box.y;
-  const int row = std::clamp(static_cast<int>(std::lround(top + options_.pelvis_height_fraction * (bottom - top))),
-                             0, size.height - 1);
-  const uchar* pixels = report.silhouette.ptr<uchar>(row);
-  double pelvis_x = c.x;
-  double best_gap = 1e18;
-  for (int x = 0; x < size.width;) {
-    if (pixels[x] == 0) {
-      ++x;
-      continue;
-    }
-    const int start = x;
-    while (x < size.width && pixels[x] != 0) ++x;
-    const int end = x - 1;
-    const double gap = c.x < start ? start - c.x : (c.x > end ? c.x - end : 0.0);
-    if (gap < best_gap) {
-      best_gap = gap;
-      pelvis_x = 0.5 * (start + end);
-    }
-  }
-  obs->points_px[kPelvisIndex] = Vec2(pelvis_x, row);
+  // Pelvis from the shape, the fixed fraction when the shape gives no answer.
+  const std::optional<double> head_top =
+      obs->visible[kHeadIndex] && chosen[kHeadIndex] >= 0 ? std::optional<double>(obs->points_px[kHeadIndex].y())
+                                                          : std::nullopt;
+  last_pelvis_ = EstimatePelvis(report.silhouette, report.blob_box, c, head_top, options_);
+  obs->points_px[kPelvisIndex] = Vec2(last_pelvis_.point_px.x, last_pelvis_.point_px.y);
   obs->visible[kPelvisIndex] = true;
-  // Measured from the head top the height is reliable; from the blob top
-  // (raised hands, hair, a cut-off head) less so.
-  obs->confidence[kPelvisIndex] = obs->visible[kHeadIndex] ? 1.0 : 0.5;
+  obs->confidence[kPelvisIndex] = last_pelvis_.confidence;
 }
 
 }  // namespace hgpt::vision

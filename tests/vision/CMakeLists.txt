@@ -2,6 +2,7 @@ target_sources(vision_test PRIVATE
   bounded_queue_test.cc
   clip_background_test.cc
   detector_test.cc
+  extremity_filter_test.cc
   input_limits_test.cc
   io/mediapipe_io_test.cc
   io/marks_io_test.cc
@@ -9,6 +10,7 @@ target_sources(vision_test PRIVATE
   io/points_io_test.cc
   labelling_test.cc
   options_check_test.cc
+  pelvis_shape_test.cc
   pipeline_test.cc
   points_detector_test.cc
   segmentation_test.cc

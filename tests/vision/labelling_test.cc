@@ -75,10 +75,12 @@ TEST(ExtremityLabeller, GeometricRuleWithoutHistory) {
   EXPECT_DOUBLE_EQ(o.confidence[kRightHandIndex], 0.5);
   EXPECT_DOUBLE_EQ(o.confidence[kLeftFootIndex], 1.0);
   EXPECT_DOUBLE_EQ(o.confidence[kRightFootIndex], 1.0);
-  // Pelvis: 0.42 of the way from the head top (52) to the blob bottom (249),
-  // in the middle of the silhouette's run on that row.
-  ExpectAt(o, kPelvisIndex, 149.5, std::lround(52 + 0.42 * (249 - 52)));
+  // Pelvis: the fixed fraction, 0.39 of the way from the head top (52) to
+  // the blob bottom (249), in the middle of the silhouette's run on that row
+  // (pelvis_shape_test.cc tests the leg split).
+  ExpectAt(o, kPelvisIndex, 149.5, std::lround(52 + 0.39 * (249 - 52)));
   EXPECT_DOUBLE_EQ(o.confidence[kPelvisIndex], 1.0);
+  EXPECT_EQ(labeller.LastPelvis().source, PelvisSource::kHeightFraction);
   for (int j = 0; j < kNumExtremities; ++j) EXPECT_TRUE(labeller.HasTrack(j)) << j;
 }
 
@@ -92,7 +94,7 @@ TEST(ExtremityLabeller, EachRuleRejectsWhatItShould) {
     EXPECT_EQ(o.points_px[kHeadIndex], Vec2::Zero());
     EXPECT_EQ(o.confidence[kHeadIndex], 0.0);
     // Pelvis from the blob top, with half the confidence.
-    ExpectAt(o, kPelvisIndex, 149.5, std::lround(50 + 0.42 * (249 - 50)));
+    ExpectAt(o, kPelvisIndex, 149.5, std::lround(50 + 0.39 * (249 - 50)));
     EXPECT_DOUBLE_EQ(o.confidence[kPelvisIndex], 0.5);
     EXPECT_FALSE(labeller.HasTrack(kHeadIndex));
   }
@@ -174,7 +176,8 @@ TEST(ExtremityLabeller, ABodyMovingAcrossTheImageKeepsItsLabels) {
 }
 
 // A point farther than max_jump (0.3 x 200 = 60 px) from its prediction is
-// not the tracked point: not visible, and the track goes on unseen.
+// not the tracked point: not visible, and the track goes on unseen. (The
+// Kalman gate rejects it too; extremity_filter_test.cc tests the gate.)
 TEST(ExtremityLabeller, AJumpBeyondMaxJumpIsNotVisible) {
   ExtremityLabeller labeller;
   Label(labeller, Blob(kStanding));
@@ -191,6 +194,7 @@ TEST(ExtremityLabeller, AJumpBeyondMaxJumpIsNotVisible) {
 
   LabellingOptions tolerant;
   tolerant.max_jump = 0.5;
+  tolerant.kalman_gate_chi2 = 1e9;
   ExtremityLabeller wide(tolerant);
   Label(wide, Blob(kStanding));
   EXPECT_TRUE(Label(wide, Blob(jumped)).visible[kRightFootIndex]);
