@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/common/error.h"
@@ -208,6 +209,25 @@ bool LabellingOptions::Check(std::string* error) const {
 }
 
 ExtremityLabeller::ExtremityLabeller(const LabellingOptions& options) : options_(options) { ThrowIfInvalid(options_); }
+
+ExtremityLabeller::Track::Track(const Track& other) { *this = other; }
+
+ExtremityLabeller::Track& ExtremityLabeller::Track::operator=(const Track& other) {
+  if (this == &other) return *this;
+  active = other.active;
+  frames_unseen = other.frames_unseen;
+  confidence = other.confidence;
+  const cv::KalmanFilter& o = other.filter;
+  cv::KalmanFilter& f = filter;
+  for (auto [to, from] : {std::pair{&f.statePre, &o.statePre}, {&f.statePost, &o.statePost},
+                          {&f.transitionMatrix, &o.transitionMatrix}, {&f.controlMatrix, &o.controlMatrix},
+                          {&f.measurementMatrix, &o.measurementMatrix}, {&f.processNoiseCov, &o.processNoiseCov},
+                          {&f.measurementNoiseCov, &o.measurementNoiseCov}, {&f.errorCovPre, &o.errorCovPre},
+                          {&f.gain, &o.gain}, {&f.errorCovPost, &o.errorCovPost}, {&f.temp1, &o.temp1},
+                          {&f.temp2, &o.temp2}, {&f.temp3, &o.temp3}, {&f.temp4, &o.temp4}, {&f.temp5, &o.temp5}})
+    *to = from->clone();
+  return *this;
+}
 
 void ExtremityLabeller::Reset() {
   for (Track& t : tracks_) t = Track{};

@@ -193,6 +193,14 @@ class ExtremityLabeller {
 
  private:
   struct Track {
+    Track() = default;
+    // Copies clone the filter's matrices (cv::Mat copies share their data), so
+    // a copied labeller goes on independently.
+    Track(const Track& other);
+    Track& operator=(const Track& other);
+    Track(Track&&) noexcept = default;
+    Track& operator=(Track&&) noexcept = default;
+
     bool active = false;
     // State (x, y, vx, vy): offset from the centroid in blob heights and its
     // velocity per frame; predicted to the coming frame after each frame.

@@ -205,6 +205,25 @@ TEST(ExtremityFilter, TheGateWidensWhileAPointIsUnseen) {
   EXPECT_EQ(o.points_px[kRightHandIndex], Vec2(220, 120));
 }
 
+// A copy of a labeller has filters of its own: labelling on the copy leaves
+// the original's predictions alone.
+TEST(ExtremityFilter, ACopiedLabellerGoesOnIndependently) {
+  ExtremityLabeller original;
+  Label(original, {{150, 52, 30}});
+  Label(original, {{152, 52, 30}});
+  const cv::Point2d before = *original.PredictedOffset(kHeadIndex);
+  ExtremityLabeller copy = original;
+  EXPECT_EQ(*copy.PredictedOffset(kHeadIndex), before);
+  Label(copy, {{160, 54, 30}});
+  copy.SkipFrame();
+  EXPECT_NE(*copy.PredictedOffset(kHeadIndex), before);
+  EXPECT_EQ(*original.PredictedOffset(kHeadIndex), before);
+  ExtremityLabeller assigned;
+  assigned = original;
+  Label(assigned, {{140, 50, 30}});
+  EXPECT_EQ(*original.PredictedOffset(kHeadIndex), before);
+}
+
 TEST(ExtremityFilter, BadFieldsAreNamed) {
   const auto expect_bad = [](const LabellingOptions& o, const std::string& field) {
     std::string error;
