@@ -64,6 +64,12 @@ DetectorOptions SceneOptions(int pixel_scale, int working_height_px) {
   o.open_kernel_px = pixel_scale == 1 ? 1 : 2;
   o.close_kernel_px = pixel_scale == 1 ? 5 : 10;
   o.min_blob_area_px = pixel_scale == 1 ? 100 : 400;
+  // The extremities' Kalman gate (docs/detector.md) is a threshold on a
+  // continuous distance: at frame 5 of this stick walk a tip's one-sample
+  // shift between the two sizes crosses it, and one size keeps the point
+  // while the other drops it. These tests are about the mapping between
+  // sizes, so the gate is opened; ExtremityFilter.* tests the gate itself.
+  o.kalman_gate_chi2 = 1e9;
   return o;
 }
 
