@@ -98,6 +98,16 @@ OptionTable<DetectorOptions> BuildDetectorFields() {
       [](auto& o) -> auto& { return o.max_track_gap_frames; });
   add("pelvis_from_shape", "pelvis from where the legs split, anchored by the head top (else the fixed fraction)",
       [](auto& o) -> auto& { return o.pelvis_from_shape; }, {0, 1});
+  add("kalman_measurement_sigma", "a star-skeleton tip's noise in the extremity filters (blob heights)",
+      [](auto& o) -> auto& { return o.kalman_measurement_sigma; }, {0.005, 0.1});
+  add("kalman_acceleration_sigma", "an extremity's acceleration noise (blob heights per frame^2)",
+      [](auto& o) -> auto& { return o.kalman_acceleration_sigma; }, {0.005, 0.1});
+  add("kalman_initial_velocity_sigma", "an extremity's velocity spread when its filter starts (blob heights per frame)",
+      [](auto& o) -> auto& { return o.kalman_initial_velocity_sigma; }, {0.01, 0.2});
+  add("kalman_gate_chi2", "a peak beyond this squared Mahalanobis distance from its prediction is not taken",
+      [](auto& o) -> auto& { return o.kalman_gate_chi2; }, {2.0, 50.0});
+  add("predicted_frames", "frames a missed extremity is reported at its prediction, at lower confidence (0: off)",
+      [](auto& o) -> auto& { return o.predicted_frames; }, {0, 5});
   return t;
 }
 
