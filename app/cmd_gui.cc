@@ -1,5 +1,5 @@
 // hgptrack gui: the tracking pipeline in a window with live tuning
-// (docs/method.md, section 6 "The product and its pipeline"). With no VIDEO it renders its own demo clip.
+// (docs/method.md: 6. The product and its pipeline). With no VIDEO it renders its own demo clip.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -111,7 +111,7 @@ void RegisterGuiCommand(CLI::App& app, CommandRunner* run) {
   cmd->add_option("--settings", a->settings,
                   "settings JSON (tracker, view prior, detector); also the file of the Save/Load buttons")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--tracker", a->tracker, "hierarchical (the paper's) or baseline (conventional GPDM)")
+  cmd->add_option("--tracker", a->tracker, "hierarchical (docs/method.md: 3.3) or baseline (conventional GPDM)")
       ->check(CLI::IsMember({"hierarchical", "baseline"}))
       ->capture_default_str();
   cmd->add_option("--view", a->view, "initial view THETA PHI in degrees (default: the demo's view, or 0 0)")

@@ -167,7 +167,7 @@ bool DrawControls(const HierarchicalModelSet& models, GuiWorker* worker, const G
                     ViewDistanceDeg(e.view, *last->true_view));
       ImGui::Text("log evidence %.2f  nearest training frame %d", e.log_evidence, e.nearest_training_frame);
       if (models.NumMotions() > 1) {
-        // The motion posterior (docs/method.md: Several motions), with a bar per motion.
+        // The motion posterior (docs/method.md: 4. Tracking, Several motions), with a bar per motion.
         ImGui::Text("motion: %s", models.MotionModels(e.motion).motion_label.c_str());
         for (int m = 0; m < models.NumMotions(); ++m) {
           const double p = m < static_cast<int>(e.motion_posterior.size()) ? e.motion_posterior[m] : 0.0;
