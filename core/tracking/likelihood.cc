@@ -1,6 +1,7 @@
 #include "core/tracking/likelihood.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -10,6 +11,10 @@ namespace hgpt {
 bool LikelihoodOptions::Check(std::string* error) const {
   if (!(sigma_px > 0.0) || !std::isfinite(sigma_px)) {
     if (error) *error = "sigma_px must be > 0 (got " + std::to_string(sigma_px) + ")";
+    return false;
+  }
+  if (!(confidence_power >= 0.0 && confidence_power <= 4.0)) {
+    if (error) *error = "confidence_power must be in [0, 4] (got " + std::to_string(confidence_power) + ")";
     return false;
   }
   return true;
@@ -25,31 +30,44 @@ LikelihoodTerm Evaluate(const Extremities2D& predicted_rel_px, const FrameObserv
                         const LikelihoodOptions& options) {
   LikelihoodTerm best;
   best.sum_sq_px = std::numeric_limits<double>::infinity();
+  // pow(c, 0) is 1 for every c, 0 included: power 0 is the unweighted eq. 23.
+  std::array<double, kNumTrackedPoints> weight;
+  for (int j = 0; j < kNumTrackedPoints; ++j) weight[j] = std::pow(obs.confidence[j], options.confidence_power);
   for (int p = 0; p < 4; ++p) {
     const bool hs = (p & 1) != 0;
     const bool fs = (p & 2) != 0;
     if ((hs && !options.swap_hands) || (fs && !options.swap_feet)) continue;
     double sum = 0.0;
+    double total_weight = 0.0;
     int n = 0;
-    Vec2 mean = Vec2::Zero();
+    Vec2 weighted_sum = Vec2::Zero();
+    const auto add = [&](const Vec2& r, double w) {
+      sum += w * r.squaredNorm();
+      weighted_sum += w * r;
+      total_weight += w;
+      ++n;
+    };
     for (int j = 0; j < kNumExtremities; ++j) {
       if (!obs.visible[j]) continue;
       // Observed point j is compared with the prediction it is assigned to.
-      const Vec2 r = (obs.points_px[j] - pelvis_px) - predicted_rel_px.col(kPerm[p][j]);
-      sum += r.squaredNorm();
-      mean += r;
-      ++n;
+      add((obs.points_px[j] - pelvis_px) - predicted_rel_px.col(kPerm[p][j]), weight[j]);
     }
     if (kFreePelvis && obs.visible[kPelvisIndex]) {
-      const Vec2 r = obs.points_px[kPelvisIndex] - pelvis_px;  // predicted at the origin
-      sum += r.squaredNorm();
-      mean += r;
-      ++n;
+      add(obs.points_px[kPelvisIndex] - pelvis_px, weight[kPelvisIndex]);  // predicted at the origin
     }
-    // sum |r - mean|^2 = sum |r|^2 - n |mean|^2 with mean = sum r / n.
-    if (kFreePelvis && n > 0) sum = std::max(0.0, sum - mean.squaredNorm() / n);
+    // The translation that minimises sum w |r - t|^2 is the weighted mean
+    // m = sum w r / W, and sum w |r - m|^2 = sum w |r|^2 - W |m|^2.
+    if (kFreePelvis && total_weight > 0.0)
+      sum = std::max(0.0, sum - weighted_sum.squaredNorm() / total_weight);
+    // Rescaling every weight by n / W rescales the (translation-minimised)
+    // sum by the same factor.
+    if (options.confidence_relative && total_weight > 0.0) {
+      sum *= n / total_weight;
+      total_weight = n;
+    }
     if (sum < best.sum_sq_px) {
       best.sum_sq_px = sum;
+      best.sum_weight = total_weight;
       best.num_points = n;
       best.hands_swapped = hs;
       best.feet_swapped = fs;

@@ -13,13 +13,26 @@ struct LikelihoodOptions {
   double sigma_px = 6.0;   // sigma of eq. 23, pixels
   bool swap_hands = true;  // also try the left/right swap of the hands
   bool swap_feet = true;   // also try the left/right swap of the feet
+  // Each visible point's squared residual is weighted by its confidence c
+  // raised to this power, i.e. its sigma is sigma_px / c^(p/2)
+  // (docs/method.md: Point confidences). 0 weighs every point alike, as the
+  // paper's eq. 23 does; 1 treats c as the point's precision relative to a
+  // sure point.
+  double confidence_power = 1.0;
+  // true: the weights are rescaled to sum to the number of points in the
+  // sum, so confidences only share the evidence out among a frame's points
+  // and the likelihood's overall sharpness (sigma_px) stays as tuned;
+  // false: they are absolute precisions, and a frame of unsure points
+  // counts for less than a frame of sure ones.
+  bool confidence_relative = false;
   bool Check(std::string* error) const;
 };
 
 // Result of one evaluation.
 struct LikelihoodTerm {
   double log_likelihood = 0.0;  // -1/(2 sigma^2) * sum of squared pixel residuals
-  double sum_sq_px = 0.0;       // that sum (best swap)
+  double sum_sq_px = 0.0;       // that sum (best swap), each term weighted by its confidence weight
+  double sum_weight = 0.0;      // the weights of the points in the sum
   int num_points = 0;           // extremities that entered the sum
   bool hands_swapped = false;   // the best assignment swapped the hands
   bool feet_swapped = false;    // ... and the feet
@@ -29,12 +42,15 @@ struct LikelihoodTerm {
 // extremities relative to the pelvis, already in pixels (S * y_j);
 // observations are taken relative to `pelvis_px`. Missing points are left
 // out, never filled; with no point observed the result is 0 for every
-// particle. The best of the allowed swaps is used.
+// particle. The best of the allowed swaps is used. A point's residual is
+// weighted by its confidence (LikelihoodOptions::confidence_power); a point
+// keeps its confidence under a swap, since the weight belongs to the
+// observation.
 LikelihoodTerm EvaluateLikelihood(const Extremities2D& predicted_rel_px, const FrameObservation& obs,
                                   const Vec2& pelvis_px, const LikelihoodOptions& options);
 
 // The same with the pelvis position free: a translation set to the one that
-// best aligns the visible points (their mean residual), so only the shape of
+// best aligns the visible points (their weighted mean residual), so only the shape of
 // the observed points counts. When the pelvis is observed it enters as one
 // more shape point (predicted at the origin) instead of as the anchor: a
 // silhouette detector's pelvis is a heuristic whose bias would otherwise

@@ -22,6 +22,12 @@ OptionTable<TrackerOptions> BuildTrackerFields() {
                          [](auto& o) -> auto& { return o.scale_noise; }, {0.0, 0.2}));
   add(MakeOptionField<O>(tr, "sigma_px", "sigma", "likelihood sigma of eq. 23, pixels",
                          [](auto& o) -> auto& { return o.likelihood.sigma_px; }, {0.5, 40.0}));
+  add(MakeOptionField<O>(tr, "confidence_power", "confidence-power",
+                         "eq. 23 weighs a point's squared residual by its confidence to this power (0: all alike)",
+                         [](auto& o) -> auto& { return o.likelihood.confidence_power; }, {0.0, 4.0}));
+  add(MakeOptionField<O>(tr, "confidence_relative", "confidence-relative",
+                         "confidences only share a frame's evidence out among its points (weights sum to their count)",
+                         [](auto& o) -> auto& { return o.likelihood.confidence_relative; }, {0, 1}));
   add(MakeOptionField<O>(tr, "swap_hands", "swap-hands", "eq. 23 also tries the hands swapped left/right",
                          [](auto& o) -> auto& { return o.likelihood.swap_hands; }, {0, 1}));
   add(MakeOptionField<O>(tr, "swap_feet", "swap-feet", "eq. 23 also tries the feet swapped left/right",

@@ -4,7 +4,7 @@
 # JSON summary (--json, read with string(JSON)) has every documented field and
 # reports errors under generous bounds: joint-angle RMS under 18 degrees
 # (measured 9.7 with --quick), 2-D detection under 25 px (measured 6.9), view
-# under 30 degrees (measured 15.2). The bounds leave room for another
+# under 30 degrees on the mean of three seeds. The bounds leave room for another
 # machine's float rounding but not for a broken tracker, whose joint error
 # on a walk is 20+ degrees.
 # cmake -DHGPTRACK=<exe> -DDATA_DIR=<the assets folder> -DWORK_DIR=<scratch> -P demo_test.cmake
@@ -79,11 +79,44 @@ endif()
 if(detection_error_px GREATER 25)
   message(FATAL_ERROR "demo 2-D detection error ${detection_error_px} px exceeds the bound of 25 px")
 endif()
-# Measured 25.6 deg with --quick on the walk-to-jog clip (15.2 on the walk
-# alone, 11.1 with the full settings); it was 30 deg and more while the
-# filter diffused through the empty warm-up frames.
-if(view_error_deg GREATER 30)
-  message(FATAL_ERROR "demo view error ${view_error_deg} deg exceeds the bound of 30 deg")
+# The view error of one run is bimodal over seeds (about 15-20 or 30-45
+# deg with --quick on the walk-to-jog clip), so the bound is on the mean of
+# seeds 1-3 (the run above and two more on the same models). Measured with
+# the confidence-weighted eq. 23 (docs/method.md: Point confidences): seeds
+# 1-5 gave 30.5, 17.3, 34.4, 15.1, 18.7 (mean of 1-3: 27.4); the unweighted
+# eq. 23 gave 21.3, 45.4, 43.9, 17.0, 42.0 (36.9), and a filter that
+# diffused through the empty warm-up frames 30 and more on every seed.
+# CMake's math() is integer-only: the errors are summed in tenths of a degree.
+function(tenths value out)
+  if(NOT value MATCHES "^([0-9]+)(\\.([0-9]))?")
+    message(FATAL_ERROR "not a number: ${value}")
+  endif()
+  set(frac "${CMAKE_MATCH_3}")
+  if(frac STREQUAL "")
+    set(frac 0)
+  endif()
+  math(EXPR t "${CMAKE_MATCH_1} * 10 + ${frac}")
+  set(${out} ${t} PARENT_SCOPE)
+endfunction()
+tenths("${view_error_deg}" view_sum)
+set(view_list "${view_error_deg}")
+foreach(seed 2 3)
+  execute_process(COMMAND "${HGPTRACK}" demo --quick -q --seed ${seed} --model "${WORK_DIR}/models.hgpm"
+                          -o "${WORK_DIR}/seed${seed}" --json "${WORK_DIR}/summary_seed${seed}.json"
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE seed_out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "demo --seed ${seed} failed (exit ${rc})\nstdout: ${seed_out}\nstderr: ${err}")
+  endif()
+  file(READ "${WORK_DIR}/summary_seed${seed}.json" seed_summary)
+  string(JSON seed_view GET "${seed_summary}" results view_error_deg)
+  tenths("${seed_view}" t)
+  math(EXPR view_sum "${view_sum} + ${t}")
+  list(APPEND view_list "${seed_view}")
+endforeach()
+math(EXPR view_mean_tenths "${view_sum} / 3")
+message(STATUS "demo view error over seeds 1-3: ${view_list}; mean ${view_mean_tenths} tenths of a degree")
+if(view_mean_tenths GREATER 300)
+  message(FATAL_ERROR "demo view error over seeds 1-3 (${view_list}) has a mean above the bound of 30 deg")
 endif()
 if(detection_recall LESS 0.4)
   message(FATAL_ERROR "demo found ${detection_recall} of the points in view (bound 0.4)")

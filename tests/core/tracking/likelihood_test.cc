@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+#include <vector>
 
 namespace hgpt {
 namespace {
@@ -16,6 +20,7 @@ FrameObservation MakeObservation(const Extremities2D& rel, const Vec2& pelvis) {
   }
   obs.points_px[kPelvisIndex] = pelvis;
   obs.visible[kPelvisIndex] = true;
+  obs.confidence[kPelvisIndex] = 1.0;
   return obs;
 }
 
@@ -129,6 +134,163 @@ TEST(Likelihood, OptionsCheckNamesTheField) {
   std::string err;
   EXPECT_FALSE(o.Check(&err));
   EXPECT_NE(err.find("sigma_px"), std::string::npos);
+}
+
+
+// Confidences as weights (docs/method.md: Point confidences).
+FrameObservation WithConfidences(FrameObservation obs, const std::array<double, kNumTrackedPoints>& c) {
+  obs.confidence = c;
+  return obs;
+}
+
+TEST(LikelihoodConfidence, WeighsEachSquaredResidualByItsConfidence) {
+  const Vec2 pelvis(10, 10);
+  Extremities2D pred = Pose();
+  pred(0, 0) += 3.0;  // head residual 3
+  pred(1, 4) -= 4.0;  // right-foot residual 4
+  const FrameObservation obs = WithConfidences(MakeObservation(Pose(), pelvis), {0.5, 1, 1, 1, 0.25, 1});
+  LikelihoodOptions o;
+  o.sigma_px = 2.0;
+  o.swap_hands = o.swap_feet = false;
+  o.confidence_relative = false;
+  const LikelihoodTerm t = EvaluateLikelihood(pred, obs, pelvis, o);
+  EXPECT_DOUBLE_EQ(t.sum_sq_px, 0.5 * 9.0 + 0.25 * 16.0);
+  EXPECT_DOUBLE_EQ(t.sum_weight, 0.5 + 1 + 1 + 1 + 0.25);
+  EXPECT_DOUBLE_EQ(t.log_likelihood, -(0.5 * 9.0 + 0.25 * 16.0) / 8.0);
+  o.confidence_power = 2.0;  // sigma / c
+  EXPECT_DOUBLE_EQ(EvaluateLikelihood(pred, obs, pelvis, o).sum_sq_px, 0.25 * 9.0 + 0.0625 * 16.0);
+  // Relative weights: the same terms times n / W = 5 / 3.75.
+  o.confidence_power = 1.0;
+  o.confidence_relative = true;
+  const LikelihoodTerm r = EvaluateLikelihood(pred, obs, pelvis, o);
+  EXPECT_DOUBLE_EQ(r.sum_sq_px, (0.5 * 9.0 + 0.25 * 16.0) * 5.0 / 3.75);
+  EXPECT_DOUBLE_EQ(r.sum_weight, 5.0);
+}
+
+TEST(LikelihoodConfidence, PowerZeroIsTheUnweightedEquationWhateverTheConfidences) {
+  const Vec2 pelvis(-5, 40);
+  Extremities2D pred = Pose();
+  pred(0, 1) += 2.0;
+  pred(1, 3) -= 7.0;
+  const FrameObservation sure = MakeObservation(Pose(), pelvis);
+  const FrameObservation unsure = WithConfidences(sure, {0.1, 0.0, 0.7, 0.3, 0.9, 0.2});
+  LikelihoodOptions flat;
+  flat.confidence_power = 0.0;
+  EXPECT_DOUBLE_EQ(EvaluateLikelihood(pred, unsure, pelvis, flat).log_likelihood,
+                   EvaluateLikelihood(pred, sure, pelvis, {}).log_likelihood);
+  EXPECT_DOUBLE_EQ(EvaluateLikelihoodFreePelvis(pred, unsure, flat).log_likelihood,
+                   EvaluateLikelihoodFreePelvis(pred, sure, {}).log_likelihood);
+}
+
+TEST(LikelihoodConfidence, AbsoluteWeightsScaleTheLogLikelihoodAndRelativeOnesDoNot) {
+  const Vec2 pelvis(3, 4);
+  Extremities2D pred = Pose();
+  pred(0, 2) += 5.0;
+  pred(1, 0) -= 1.5;
+  pred(0, 4) += 2.5;
+  const std::array<double, kNumTrackedPoints> c = {0.9, 0.4, 0.8, 0.6, 1.0, 0.5};
+  std::array<double, kNumTrackedPoints> half;
+  for (int j = 0; j < kNumTrackedPoints; ++j) half[j] = 0.5 * c[j];
+  const FrameObservation a = WithConfidences(MakeObservation(Pose(), pelvis), c);
+  const FrameObservation b = WithConfidences(a, half);
+  LikelihoodOptions absolute;
+  absolute.confidence_relative = false;
+  EXPECT_NEAR(EvaluateLikelihood(pred, b, pelvis, absolute).log_likelihood,
+              0.5 * EvaluateLikelihood(pred, a, pelvis, absolute).log_likelihood, 1e-12);
+  EXPECT_NEAR(EvaluateLikelihoodFreePelvis(pred, b, absolute).log_likelihood,
+              0.5 * EvaluateLikelihoodFreePelvis(pred, a, absolute).log_likelihood, 1e-12);
+  LikelihoodOptions relative;
+  relative.confidence_relative = true;
+  EXPECT_NEAR(EvaluateLikelihood(pred, b, pelvis, relative).log_likelihood,
+              EvaluateLikelihood(pred, a, pelvis, relative).log_likelihood, 1e-12);
+  EXPECT_NEAR(EvaluateLikelihoodFreePelvis(pred, b, relative).log_likelihood,
+              EvaluateLikelihoodFreePelvis(pred, a, relative).log_likelihood, 1e-12);
+  // Equal confidences, relative: exactly the unweighted equation.
+  const FrameObservation even = WithConfidences(a, {0.3, 0.3, 0.3, 0.3, 0.3, 0.3});
+  LikelihoodOptions flat;
+  flat.confidence_power = 0.0;
+  EXPECT_NEAR(EvaluateLikelihoodFreePelvis(pred, even, relative).log_likelihood,
+              EvaluateLikelihoodFreePelvis(pred, a, flat).log_likelihood, 1e-12);
+}
+
+TEST(LikelihoodConfidence, FreePelvisTakesTheWeightedBestTranslation) {
+  // Reference: sum_j w_j |r_j - t|^2 minimised over t by Newton steps from
+  // t = 0 on the explicit residuals (a quadratic: one step is exact), and
+  // no other t on a ring around it does better.
+  Extremities2D pred = Pose();
+  pred(0, 0) += 6.0;
+  pred(1, 1) -= 3.0;
+  pred(0, 3) += 9.0;
+  const Vec2 pelvis(50, 60);
+  const std::array<double, kNumTrackedPoints> c = {0.9, 0.2, 0.6, 1.0, 0.3, 0.5};
+  const FrameObservation obs = WithConfidences(MakeObservation(Pose(), pelvis), c);
+  LikelihoodOptions o;
+  o.swap_hands = o.swap_feet = false;
+  o.confidence_relative = false;
+  std::vector<Vec2> r;
+  std::vector<double> w;
+  for (int j = 0; j < kNumExtremities; ++j) {
+    r.push_back(obs.points_px[j] - pred.col(j));
+    w.push_back(c[j]);
+  }
+  r.push_back(obs.points_px[kPelvisIndex]);  // the pelvis predicted at the origin
+  w.push_back(c[kPelvisIndex]);
+  const auto cost = [&](const Vec2& t) {
+    double s = 0.0;
+    for (size_t k = 0; k < r.size(); ++k) s += w[k] * (r[k] - t).squaredNorm();
+    return s;
+  };
+  Vec2 grad = Vec2::Zero();
+  double hess = 0.0;  // the Hessian is 2 W I
+  for (size_t k = 0; k < r.size(); ++k) {
+    grad -= 2.0 * w[k] * r[k];
+    hess += 2.0 * w[k];
+  }
+  const Vec2 t_star = -grad / hess;
+  const double reference = cost(t_star);
+  for (int a = 0; a < 16; ++a) {
+    const double ang = a * 0.3926990817;
+    EXPECT_GT(cost(t_star + 0.1 * Vec2(std::cos(ang), std::sin(ang))), reference);
+  }
+  const LikelihoodTerm t = EvaluateLikelihoodFreePelvis(pred, obs, o);
+  EXPECT_NEAR(t.sum_sq_px, reference, 1e-9 * reference);
+  // An unweighted fit lands elsewhere: the weights do move the translation.
+  o.confidence_power = 0.0;
+  EXPECT_GT(std::abs(EvaluateLikelihoodFreePelvis(pred, obs, o).sum_sq_px - reference), 1.0);
+}
+
+TEST(LikelihoodConfidence, ASwapCarriesEachObservationsConfidenceWithIt) {
+  const Vec2 pelvis(0, 0);
+  Extremities2D pred = Pose();
+  pred(0, 1) += 4.0;
+  pred(1, 3) += 2.0;
+  const FrameObservation obs = WithConfidences(MakeObservation(Pose(), pelvis), {1, 0.3, 0.8, 0.6, 0.2, 1});
+  FrameObservation swapped = obs;
+  std::swap(swapped.points_px[1], swapped.points_px[2]);
+  std::swap(swapped.confidence[1], swapped.confidence[2]);
+  std::swap(swapped.points_px[3], swapped.points_px[4]);
+  std::swap(swapped.confidence[3], swapped.confidence[4]);
+  EXPECT_DOUBLE_EQ(EvaluateLikelihood(pred, swapped, pelvis, {}).log_likelihood,
+                   EvaluateLikelihood(pred, obs, pelvis, {}).log_likelihood);
+}
+
+TEST(LikelihoodConfidence, AllZeroConfidencesGiveZero) {
+  const Vec2 pelvis(1, 2);
+  Extremities2D pred = Pose();
+  pred(0, 0) += 30.0;
+  const FrameObservation obs = WithConfidences(MakeObservation(Pose(), pelvis), {0, 0, 0, 0, 0, 0});
+  EXPECT_DOUBLE_EQ(EvaluateLikelihood(pred, obs, pelvis, {}).log_likelihood, 0.0);
+  EXPECT_DOUBLE_EQ(EvaluateLikelihoodFreePelvis(pred, obs, {}).log_likelihood, 0.0);
+}
+
+TEST(LikelihoodConfidence, OptionsCheckRejectsABadPower) {
+  LikelihoodOptions o;
+  std::string err;
+  o.confidence_power = -1.0;
+  EXPECT_FALSE(o.Check(&err));
+  EXPECT_NE(err.find("confidence_power"), std::string::npos);
+  o.confidence_power = std::nan("");
+  EXPECT_FALSE(o.Check(&err));
 }
 
 }  // namespace
