@@ -27,6 +27,8 @@ TrackOutputFrame ToTrackRecord(const TrackedFrame& f) {
   out.step_ms = f.track_ms;
   out.detection = vision::DetectionStatusName(f.detection.report.status);
   out.target = f.detection.report.target_reason;
+  out.target_id = f.detection.report.target_id;
+  out.tracker_restarted = f.tracker_restarted;
   out.joints_m = PelvisRelativeJoints(f.pose);
   return out;
 }

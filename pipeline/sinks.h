@@ -30,6 +30,9 @@ struct TrackedFrame {
   // made once, by the track stage, for every sink and the overlay.
   SkeletonPose pose;
   double track_ms = 0.0;  // filter time of the frame
+  // The track stage started the tracker afresh at this frame: the detector
+  // follows a new person (docs/detector.md: A new person).
+  bool tracker_restarted = false;
   cv::Mat composed;       // the overlay image (empty when the overlay is off)
 };
 

@@ -146,6 +146,8 @@ nlohmann::json TrackJsonFrame(const HierarchicalModelSet& models, const TrackOut
   o["started"] = e.started;
   if (!f.detection.empty()) o["detection"] = f.detection;
   if (!f.target.empty()) o["target"] = f.target;
+  if (f.target_id >= 0) o["target_id"] = f.target_id;
+  if (f.tracker_restarted) o["tracker_restarted"] = true;
   o["observed_points"] = e.observed_points;
   o["step_ms"] = f.step_ms;
   o["angles_deg"] = std::vector<double>(e.y_all.data(), e.y_all.data() + e.y_all.size());

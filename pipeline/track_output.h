@@ -25,6 +25,8 @@ struct TrackOutputFrame {
   // Why the detector's blob is the person (the target tracker's reason,
   // docs/detector.md: One person, followed); empty for --points input.
   std::string target;
+  int target_id = -1;              // the person followed (DetectorReport::target_id); -1: none
+  bool tracker_restarted = false;  // the tracker started afresh here, for a new person
   // The estimate's joints in the heading frame with the pelvis at the origin
   // (one per skeleton joint): the frame's one pose reconstruction, made by the
   // track stage (pipeline/video_pipeline.h) and shared by every writer.

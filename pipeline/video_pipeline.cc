@@ -41,6 +41,7 @@ class ResultSink : public FrameSink {
       result_->mean_ess += (f.estimate.ess - result_->mean_ess) / static_cast<double>(started_);
     }
     result_->resampled_frames += f.estimate.resampled ? 1 : 0;
+    result_->tracker_restarts += f.tracker_restarted ? 1 : 0;
     if (!keep_frames_) return;
     result_->frames.push_back(ToTrackRecord(f));
     vision::Detection light = f.detection;
@@ -69,6 +70,12 @@ vision::Detection DetectStage::Process(vision::VideoFrame frame) {
 TrackedFrame TrackStage::Process(vision::Detection d) {
   const auto t0 = Clock::now();
   TrackedFrame f;
+  const int id = d.report.target_id;
+  if (restart_on_new_target_ && id >= 0 && last_target_id_ >= 0 && id != last_target_id_) {
+    tracker_->Reset();
+    f.tracker_restarted = true;
+  }
+  if (id >= 0) last_target_id_ = id;
   f.estimate = tracker_->Step(d.observation);
   f.track_ms = MsSince(t0);
   f.pose = ReconstructPose(models_, f.estimate.y_all);
@@ -108,6 +115,7 @@ vision::Detection ScaleDetectionForDrawing(const vision::Detection& d, const cv:
   o.num_blobs = r.num_blobs;
   o.blob_area_px = r.blob_area_px * sx * sy;
   o.target_reason = r.target_reason;
+  o.target_id = r.target_id;
   o.centroid_px = map(r.centroid_px.x, r.centroid_px.y);
   // Box edges lie half a pixel from the centres: edge x maps to x * s.
   const int x0 = static_cast<int>(std::lround(r.blob_box.x * sx));
@@ -303,7 +311,7 @@ void RunVideoTrackingInto(vision::FrameSource& source, vision::Detector* detecto
   files.push_back(owned.back().get());
 
   DetectStage detect(detector, &result.stages[0]);
-  TrackStage track(tracker.get(), models, &result.stages[1]);
+  TrackStage track(tracker.get(), models, &result.stages[1], options.restart_on_new_target);
   OverlayStage overlay(models, !images.empty(), &result.stages[2], options.overlay_height_px);
   WriteStage write(files, &result.stages[3], &progress, info.frame_count);
   EncodeStage encode(images, &result.stages[4]);

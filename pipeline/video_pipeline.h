@@ -46,16 +46,23 @@ class DetectStage {
 };
 
 // The track stage: one filter step, then the frame's one pose reconstruction.
+// `restart_on_new_target`: when the detector follows a new person (a new
+// DetectorReport::target_id after another), the tracker is Reset() before
+// the frame, so the new person gets the automatic start of their own view
+// and pose instead of the last person's (docs/detector.md: A new person).
 class TrackStage {
  public:
-  TrackStage(Tracker* tracker, const HierarchicalModelSet& models, StageTiming* timing)
-      : tracker_(tracker), models_(models), timing_(timing) {}
+  TrackStage(Tracker* tracker, const HierarchicalModelSet& models, StageTiming* timing,
+             bool restart_on_new_target = true)
+      : tracker_(tracker), models_(models), timing_(timing), restart_on_new_target_(restart_on_new_target) {}
   TrackedFrame Process(vision::Detection detection);
 
  private:
   Tracker* tracker_;
   const HierarchicalModelSet& models_;
   StageTiming* timing_;
+  bool restart_on_new_target_;
+  int last_target_id_ = -1;
 };
 
 // The size the overlay draws a frame of `frame` pixels at: the frame's own
@@ -143,6 +150,8 @@ struct VideoTrackOptions {
   std::string snapshot_png;    // PNG of one overlay frame; empty: none
   int64_t snapshot_frame = 0;  // which frame (frame_index) goes to snapshot_png
   bool live = false;           // drop stale frames at the source instead of falling behind
+  // Start the tracker afresh when the detector follows a new person (TrackStage).
+  bool restart_on_new_target = true;
   int queue_capacity = 4;      // frames in flight between two stages
   // Keep every frame's record and detection (without images) in the result
   // (tests, the demo's scoring); the file sinks do not need it.
@@ -161,6 +170,7 @@ struct VideoTrackResult {
   std::map<std::string, int64_t> detection_counts; // frames per detector status
   double mean_ess = 0.0;                           // effective sample size, mean over the started frames
   int64_t resampled_frames = 0;                    // frames after which the filter resampled
+  int64_t tracker_restarts = 0;                    // frames where the tracker started afresh for a new person
   int64_t decode_failures = 0;
   // Frames the stream ended short of its stated count (truncated or damaged
   // file; 0 when it ended complete, was stopped, or has no count).

@@ -58,6 +58,11 @@ struct DetectorReport {
   // followed): "the largest blob" without following, else the target
   // tracker's reason ("cost 0.12 (...)", "merged with another blob ...").
   std::string target_reason;
+  // The number of the person followed (TargetChoice::target_id): a new number
+  // is a new person, and the track stage then starts the tracker afresh
+  // (docs/detector.md: A new person); -1 when no target is followed (no
+  // person, or a detector that does not follow one).
+  int target_id = -1;
 };
 
 // What the detector stage hands downstream.

@@ -194,10 +194,14 @@ Detection SilhouetteDetector::FromMaskAtWorkingSize(const cv::Mat& raw_mask, con
   cv::Mat kept;
   std::vector<Blob> blobs = FindBlobs(fg, segmentation, &kept);
   int chosen = -1;
+  int target_id = -1;
   std::string reason;
   if (options_.follow_target) {
     const TargetChoice choice = target_.Choose(bgr, blobs, scale);
     reason = choice.reason;
+    target_id = choice.target_id;
+    // A new person: the extremities' filters knew the last one's limbs.
+    if (choice.new_target) labeller_.Reset();
     if (choice.merged) {
       // The blob holds someone else too: its star skeleton would give their
       // limbs. No points; the tracker predicts (docs/detector.md: One person, followed).
@@ -207,6 +211,7 @@ Detection SilhouetteDetector::FromMaskAtWorkingSize(const cv::Mat& raw_mask, con
       det.report.centroid_px = choice.position_px;
       det.report.blob_box = blobs[static_cast<size_t>(choice.blob)].box;
       det.report.target_reason = reason;
+      det.report.target_id = target_id;
       labeller_.SkipFrame();
       return det;
     }
@@ -219,6 +224,7 @@ Detection SilhouetteDetector::FromMaskAtWorkingSize(const cv::Mat& raw_mask, con
   }
   det.report = ReportForBlob(fg, std::move(blobs), chosen, kept, segmentation);
   det.report.target_reason = reason;
+  det.report.target_id = target_id;
   if (det.report.status == DetectionStatus::kNoPerson) {
     labeller_.SkipFrame();
     return det;

@@ -74,6 +74,8 @@ void TargetTracker::Reset() {
   histogram_.release();
   others_px_.clear();
   missed_ = 0;
+  target_id_ = -1;
+  targets_started_ = 0;
 }
 
 void TargetTracker::SkipFrame() {
@@ -82,6 +84,7 @@ void TargetTracker::SkipFrame() {
 
 TargetChoice TargetTracker::Choose(const cv::Mat& bgr, const std::vector<Blob>& blobs, const WorkingScale& scale) {
   TargetChoice choice = ChooseTarget(bgr, blobs, scale);
+  choice.target_id = active_ ? target_id_ : -1;
   // Where the other blobs are, for the next frame's test of a merge; while
   // merged, the intruder is still beside the target.
   others_px_.clear();
@@ -101,8 +104,13 @@ TargetChoice TargetTracker::ChooseTarget(const cv::Mat& bgr, const std::vector<B
     if (histogram_.empty() || histograms[i].empty()) return 0.0;
     return cv::compareHist(histogram_, histograms[i], cv::HISTCMP_BHATTACHARYYA);
   };
-  const auto start = [&](int i, std::string reason) {
+  // `same_person`: the target lost before, found again (it keeps its number).
+  const auto start = [&](int i, std::string reason, bool same_person = false) {
     const Blob& b = blobs[static_cast<size_t>(i)];
+    if (!same_person || target_id_ < 0) {
+      target_id_ = targets_started_++;
+      choice.new_target = true;
+    }
     active_ = true;
     acquired_once_ = true;
     position_px_ = b.centroid_px;
@@ -149,7 +157,7 @@ TargetChoice TargetTracker::ChooseTarget(const cv::Mat& bgr, const std::vector<B
           best = static_cast<int>(i);
         }
       }
-      if (best >= 0) return start(best, Fmt("found again by its colour (distance %.2f)", best_distance));
+      if (best >= 0) return start(best, Fmt("found again by its colour (distance %.2f)", best_distance), true);
     }
     return start(Largest(blobs), "the largest blob (no target yet)");
   }

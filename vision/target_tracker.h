@@ -53,6 +53,11 @@ struct TargetChoice {
   bool merged = false;       // `blob` holds the target merged with another person: position predicted
   cv::Point2d position_px;   // the chosen blob's centroid, or the prediction (merged, missed)
   std::string reason;        // why, for the report ("nearest --target", "cost 0.12 (...)", ...)
+  // Which person is followed: 0 for the first target of the stream, one more
+  // for each new one; -1 while none is. A target found again by its colour
+  // after a loss keeps its number (docs/detector.md: A new person).
+  int target_id = -1;
+  bool new_target = false;   // this frame began following a new person (a new target_id)
 };
 
 // The HSV hue-saturation histogram (16 x 8 bins, sums to 1) of the pixels of
@@ -77,7 +82,7 @@ class TargetTracker {
   void SkipFrame();
 
   // Forgets the target (the next frame acquires one afresh, by the --target
-  // point again).
+  // point again); target numbers start again at 0.
   void Reset();
 
   // True while a target is followed.
@@ -93,6 +98,8 @@ class TargetTracker {
   double height_px_ = 0.0;
   cv::Mat histogram_;           // CV_32F, sums to 1; empty without colour
   int missed_ = 0;
+  int target_id_ = -1;      // the number of the person followed, or of the last one
+  int targets_started_ = 0; // new targets so far
   int matched_frames_ = 0;  // frames matched since the target was acquired
   // Matches after which a larger blob no longer replaces the target (5: a
   // speck of clutter seldom lasts that long near one place, a person does).

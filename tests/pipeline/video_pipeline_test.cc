@@ -323,6 +323,46 @@ TEST(VideoPipeline, EveryFrameOnceInOrderAndEqualToTheSingleThreadedRun) {
 // (PointsFrameSource -> PointsDetector -> tracker -> writer) and give what
 // `track --points` computes frame by frame; a video paired with those points
 // gives the same estimates and an overlay of every frame.
+// A new person (docs/detector.md: A new person): the track stage restarts
+// the tracker when the detector's target number changes to another person's.
+class CountingTracker : public Tracker {
+ public:
+  explicit CountingTracker(std::unique_ptr<Tracker> inner) : inner_(std::move(inner)) {}
+  PoseEstimate Step(const FrameObservation& obs) override { return inner_->Step(obs); }
+  void Reset() override {
+    ++resets;
+    inner_->Reset();
+  }
+  TrackerKind kind() const override { return inner_->kind(); }
+  const TrackerOptions& options() const override { return inner_->options(); }
+  ParticleSnapshot Snapshot() const override { return inner_->Snapshot(); }
+  int resets = 0;
+
+ private:
+  std::unique_ptr<Tracker> inner_;
+};
+
+TEST(TrackStage, RestartsTheTrackerForANewPersonOnly) {
+  const Scene& scene = TheScene();
+  const std::vector<int> ids = {-1, 0, 0, -1, 0, 1, 1, -1, -1, 2, 2};
+  const std::vector<bool> restart_at = {false, false, false, false, false, true, false, false, false, true, false};
+  for (const bool restart : {true, false}) {
+    CountingTracker tracker(MakeTracker(TrackerKind::kHierarchical, scene.models, {}));
+    StageTiming timing;
+    TrackStage stage(&tracker, scene.models, &timing, restart);
+    for (size_t f = 0; f < ids.size(); ++f) {
+      vision::Detection d;
+      d.observation.frame_index = f;
+      d.report.target_id = ids[f];
+      const TrackedFrame out = stage.Process(std::move(d));
+      EXPECT_EQ(out.tracker_restarted, restart && restart_at[f]) << "frame " << f << " restart " << restart;
+      EXPECT_EQ(ToTrackRecord(out).tracker_restarted, out.tracker_restarted);
+      EXPECT_EQ(ToTrackRecord(out).target_id, ids[f]);
+    }
+    EXPECT_EQ(tracker.resets, restart ? 2 : 0);
+  }
+}
+
 TEST(VideoPipeline, PointsGoThroughTheSamePipelineAsAVideo) {
   const Scene& scene = TheScene();
   ObservationSequence seq;

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/common/error.h"
@@ -127,6 +128,83 @@ TEST(TargetTracker, ReportsWhyABlobIsTheTarget) {
   EXPECT_EQ(first.report.target_reason, "the blob nearest the target point (60, 160)");
   const Detection second = detector.Detect(CrossingFrame(scene, 1, true, &target, &intruder), 1);
   EXPECT_EQ(second.report.target_reason.rfind("cost ", 0), 0u) << second.report.target_reason;
+}
+
+// A new person (docs/detector.md: A new person): target numbers.
+Blob RectBlob(const cv::Rect& box) {
+  Blob b;
+  b.box = box;
+  b.area_px = box.area();
+  b.centroid_px = cv::Point2d(box.x + 0.5 * (box.width - 1), box.y + 0.5 * (box.height - 1));
+  b.contour = {box.tl(), {box.x, box.br().y - 1}, {box.br().x - 1, box.br().y - 1}, {box.br().x - 1, box.y}};
+  return b;
+}
+
+cv::Mat PaintedFrame(const std::vector<std::pair<cv::Rect, cv::Scalar>>& people) {
+  cv::Mat bgr(240, 400, CV_8UC3, cv::Scalar(128, 128, 128));
+  for (const auto& [box, colour] : people) cv::rectangle(bgr, box, colour, cv::FILLED);
+  return bgr;
+}
+
+TEST(TargetNumbers, ANewPersonGetsANewNumberAndTheSamePersonFoundAgainKeepsIt) {
+  TargetOptions o;
+  o.target_max_missed_frames = 3;
+  TargetTracker tracker(o);
+  const cv::Scalar blue(200, 70, 30), red(30, 40, 210);
+  const cv::Rect first(50, 60, 30, 100);
+  // Frame 0: the first person, number 0, new.
+  TargetChoice c = tracker.Choose(PaintedFrame({{first, blue}}), {RectBlob(first)});
+  EXPECT_EQ(c.target_id, 0);
+  EXPECT_TRUE(c.new_target);
+  // Followed: the same number, not new.
+  const cv::Rect moved = first + cv::Point(3, 0);
+  c = tracker.Choose(PaintedFrame({{moved, blue}}), {RectBlob(moved)});
+  EXPECT_EQ(c.target_id, 0);
+  EXPECT_FALSE(c.new_target);
+  // Gone for longer than target_max_missed_frames: lost, no number.
+  for (int f = 0; f < 4; ++f) c = tracker.Choose(PaintedFrame({}), {});
+  EXPECT_EQ(c.target_id, -1);
+  EXPECT_FALSE(tracker.Active());
+  // The same person comes back elsewhere: found again by colour, still 0.
+  const cv::Rect back(250, 60, 30, 100);
+  c = tracker.Choose(PaintedFrame({{back, blue}}), {RectBlob(back)});
+  EXPECT_EQ(c.target_id, 0) << c.reason;
+  EXPECT_FALSE(c.new_target);
+  EXPECT_EQ(c.reason.rfind("found again by its colour", 0), 0u) << c.reason;
+  // Lost again; someone in other clothes comes in: number 1, new.
+  for (int f = 0; f < 4; ++f) c = tracker.Choose(PaintedFrame({}), {});
+  c = tracker.Choose(PaintedFrame({{back, red}}), {RectBlob(back)});
+  EXPECT_EQ(c.target_id, 1) << c.reason;
+  EXPECT_TRUE(c.new_target);
+  // Reset forgets: numbers start again at 0.
+  tracker.Reset();
+  c = tracker.Choose(PaintedFrame({{first, blue}}), {RectBlob(first)});
+  EXPECT_EQ(c.target_id, 0);
+  EXPECT_TRUE(c.new_target);
+}
+
+TEST(TargetNumbers, TheDetectorReportsTheNumberWhileMergedAndWhileFollowing) {
+  const cv::Mat scene = Scene();
+  DetectorOptions options = testing::StickFigureOptions();
+  options.target_x_px = 60;
+  options.target_y_px = 160;
+  SilhouetteDetector detector(options);
+  detector.SeedBackground(scene);
+  int merged = 0;
+  for (int f = 0; f < kFrames; ++f) {
+    cv::Point2d target, intruder;
+    const Detection d = detector.Detect(CrossingFrame(scene, f, true, &target, &intruder), f);
+    // One person is followed through the crossing: always number 0.
+    ASSERT_EQ(d.report.target_id, 0) << "frame " << f << ": " << d.report.target_reason;
+    merged += d.report.status == DetectionStatus::kTargetMerged ? 1 : 0;
+  }
+  EXPECT_GT(merged, 0);
+  DetectorOptions largest = options;
+  largest.follow_target = false;
+  SilhouetteDetector plain(largest);
+  plain.SeedBackground(scene);
+  cv::Point2d target, intruder;
+  EXPECT_EQ(plain.Detect(CrossingFrame(scene, 0, true, &target, &intruder), 0).report.target_id, -1);
 }
 
 TEST(TargetOptions, BadFieldsAreNamed) {
