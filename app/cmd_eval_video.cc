@@ -22,6 +22,7 @@
 #include "pipeline/output_files.h"
 #include "pipeline/settings_io.h"
 #include "render/osmesa_context.h"
+#include "vision/clip_background.h"
 #include "vision/io/marks_io.h"
 #include "vision/silhouette_detector.h"
 
@@ -44,6 +45,9 @@ struct EvalVideoArgs {
   std::string tracker = "hierarchical";
   std::vector<double> view{0.0, 0.0};
   double pck_fraction = 0.1;
+  bool restart_on_new_target = true;
+  std::string background;       // a clean plate, as for `track`
+  std::vector<double> target;   // X Y, as for `track`
   std::string settings;
   bool quiet = false;
   CLI::App* cmd = nullptr;
@@ -57,23 +61,30 @@ int RunEvalVideo(const EvalVideoArgs& a) {
   // file < explicit options (pipeline/settings_io.h).
   ExplicitSettings given = a.flags->Explicit();
   const bool view_given = a.cmd->count("--view") > 0;
-  if (view_given) {
-    given.Set("view_prior.theta_deg", a.view[0]);
-    given.Set("view_prior.phi_deg", a.view[1]);
+  if (view_given) SetTypedView(&given, a.view[0], a.view[1]);
+  if (a.target.size() == 2) {
+    given.Set("detector.target_x_px", a.target[0]);
+    given.Set("detector.target_y_px", a.target[1]);
   }
-  const AppSettings settings = ResolveSettings(DetectorInputDefaults(), a.settings, given);
+  // The run `track VIDEO` makes: with no --view, the automatic start and the
+  // motion cue (docs/method.md 4.1).
+  const AppSettings settings = ResolveSettings(TrackCommandDefaults(true), a.settings, given);
   std::unique_ptr<vision::FrameSource> source = vision::OpenFrameSource(a.video);
   CheckMarksAgainstSource(marks, source->Info(), a.video);
   const HierarchicalModelSet models = LoadModelSet(a.model);
 
   EvalVideoOptions options;
   options.track.kind = a.tracker == "baseline" ? TrackerKind::kBaseline : TrackerKind::kHierarchical;
+  options.track.restart_on_new_target = a.restart_on_new_target;
   options.track.tracker = settings.tracker;
   options.track.detector = settings.detector;
   options.track.overlay_mp4 = a.overlay;
   options.pck_fraction = a.pck_fraction;
   if (!a.overlay.empty()) MakeParentDirectories(a.overlay);
   vision::SilhouetteDetector detector(settings.detector);
+  // The background `track` starts from: the plate, else the clip's own
+  // (docs/detector.md: Background).
+  Info(vision::SeedBackgroundForSource(&detector, a.video, a.background, source->Info().frame_size));
 
   ConfigureMallocForSoftwareRendering();
   std::signal(SIGINT, OnEvalInterrupt);
@@ -90,11 +101,14 @@ int RunEvalVideo(const EvalVideoArgs& a) {
     Warn("interrupted after " + std::to_string(r.run.frames_written) + " frames; nothing scored");
     return 130;
   }
-  std::printf("eval video: %s, %lld frames tracked (%s tracker, %d particles, view %s), marks %s\n", a.video.c_str(),
-              static_cast<long long>(r.run.frames_written), TrackerKindName(options.track.kind).c_str(),
+  std::printf("eval video: %s, %lld frames tracked (%s tracker, %d particles, view %s, %lld restarts for a new "
+              "person), marks %s\n",
+              a.video.c_str(), static_cast<long long>(r.run.frames_written), TrackerKindName(options.track.kind).c_str(),
               options.track.tracker.num_particles,
-              view_given ? (FormatNumber(a.view[0]) + " " + FormatNumber(a.view[1]) + " given").c_str() : "from the settings",
-              a.marks.c_str());
+              view_given                              ? (FormatNumber(a.view[0]) + " " + FormatNumber(a.view[1]) + " given").c_str()
+              : settings.tracker.auto_view.enabled ? "found automatically"
+                                                   : "from the settings prior",
+              static_cast<long long>(r.run.tracker_restarts), a.marks.c_str());
   std::printf("%s", FormatEvalVideoTable(r.score).c_str());
   if (!a.output.empty()) {
     EvalVideoInfo info;
@@ -132,10 +146,20 @@ void RegisterEvalVideoCommand(CLI::App& eval, CommandRunner* run) {
       ->capture_default_str();
   cmd->add_option("--view", a->view, "initial view THETA PHI in degrees (0 = front, 90 = left side, 180 = back)")
       ->expected(2);
+  cmd->add_flag("--restart-on-new-target", a->restart_on_new_target,
+                "start the tracker afresh when the detector follows a new person, as `track` does; "
+                "--restart-on-new-target=false keeps one track")
+      ->capture_default_str();
+  cmd->add_option("--background", a->background,
+                  "a clean plate of the scene, as for `track` (default for a file: the clip's own background)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--target", a->target, "X Y in pixels: follow the person nearest this point, as for `track`")
+      ->expected(2)
+      ->check(CLI::Range(0.0, 1e6));
   cmd->add_option("--pck-fraction", a->pck_fraction, "a point is correct within this fraction of the body height")
       ->check(CLI::Range(1e-6, 1.0))
       ->capture_default_str();
-  a->flags = std::make_shared<SettingsFlags>(cmd, DetectorInputDefaults(),
+  a->flags = std::make_shared<SettingsFlags>(cmd, TrackCommandDefaults(true),
                                              std::vector<std::string>{"tracker", "view_prior", "detector"});
   cmd->add_option("--settings", a->settings, "settings JSON: tracker, view prior and detector options; explicit options win")
       ->check(CLI::ExistingFile);

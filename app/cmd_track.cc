@@ -56,6 +56,7 @@ struct TrackArgs {
   std::string png;
   int64_t png_frame = 0;
   bool live = false;
+  bool restart_on_new_target = true;
   std::string model;
   std::string output = "out/track";
   std::string tracker = "hierarchical";
@@ -77,8 +78,9 @@ void PrintStageStats(const VideoTrackResult& r) {
   std::printf("detector:");
   for (const auto& [status, count] : r.detection_counts) std::printf(" %s %lld", status.c_str(), static_cast<long long>(count));
   std::printf("\n");
-  std::printf("filter: mean ESS %.1f, resampled %lld of %lld frames\n", r.mean_ess,
-              static_cast<long long>(r.resampled_frames), static_cast<long long>(r.frames_written));
+  std::printf("filter: mean ESS %.1f, resampled %lld of %lld frames, restarted %lld times for a new person\n",
+              r.mean_ess, static_cast<long long>(r.resampled_frames), static_cast<long long>(r.frames_written),
+              static_cast<long long>(r.tracker_restarts));
   for (const StageTiming& s : r.stages) {
     if (s.frames == 0) continue;
     std::printf("  %-8s %8.2f ms/frame  %8.1f frames/s\n", s.name.c_str(), s.total_ms / s.frames,
@@ -101,21 +103,14 @@ int RunTrack(const TrackArgs& a) {
   // points (hand-marked or another tool's) anchor eq. 23 on their pelvis.
   const bool detected = a.points.empty();
   ExplicitSettings given = a.flags->Explicit();
-  if (a.cmd->count("--view") > 0) {
-    given.Set("view_prior.theta_deg", a.view[0]);
-    given.Set("view_prior.phi_deg", a.view[1]);
-    given.Set("view_prior.automatic", false);  // the view given is the prior
-  }
+  if (a.cmd->count("--view") > 0) SetTypedView(&given, a.view[0], a.view[1]);
   if (a.target.size() == 2) {
     given.Set("detector.target_x_px", a.target[0]);
     given.Set("detector.target_y_px", a.target[1]);
   }
   // No view typed in: track starts from the grid search and weighs views by
   // the image motion (docs/method.md: 4.1 Finding the view without a prior); --view or a settings file change it.
-  AppSettings defaults = detected ? DetectorInputDefaults() : AppSettings{};
-  defaults.tracker.auto_view.enabled = true;
-  defaults.tracker.motion_cue.enabled = true;
-  const AppSettings settings = ResolveSettings(defaults, a.settings, given);
+  const AppSettings settings = ResolveSettings(TrackCommandDefaults(detected), a.settings, given);
 
   HierarchicalModelSet loaded = LoadModelSet(a.model);
   if (!a.skeleton.empty()) {
@@ -162,6 +157,7 @@ int RunTrack(const TrackArgs& a) {
   vo.tracker = settings.tracker;
   vo.detector = settings.detector;
   vo.live = a.live;
+  vo.restart_on_new_target = a.restart_on_new_target;
   vo.keep_frames = false;  // the sinks write as they go
   vo.snapshot_png = a.png;
   vo.overlay_height_px = a.overlay_height_px;
@@ -276,7 +272,7 @@ void RegisterTrackCommand(CLI::App& app, CommandRunner* run) {
                   "write every frame's detections to FILE (.json or .csv, hgptrack-points schema) for --points");
   cmd->add_option("--background", args->background,
                   "a clean plate: an image of the scene without people, of the video's size (default for a file: "
-                  "the median of frames sampled over the clip; a camera warms up on its first frames)")
+                  "the per-pixel mode of frames sampled over the clip; a camera warms up on its first frames)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--target", args->target,
                   "X Y in pixels: follow the person whose blob is nearest this image point (default: the largest "
@@ -319,6 +315,10 @@ void RegisterTrackCommand(CLI::App& app, CommandRunner* run) {
   cmd->add_option("--png", args->png, "save the overlay of --frame as a PNG");
   cmd->add_option("--frame", args->png_frame, "frame index for --png")->capture_default_str();
   cmd->add_flag("--live", args->live, "drop stale frames instead of falling behind (cameras)");
+  cmd->add_flag("--restart-on-new-target", args->restart_on_new_target,
+                "start the tracker afresh (its own view start) when the detector follows a new person; "
+                "--restart-on-new-target=false keeps one track (docs/detector.md: A new person)")
+      ->capture_default_str();
   cmd->add_flag("--stats", args->stats, "print per-stage time and throughput");
   cmd->add_option("--settings", args->settings,
                   "settings JSON (hgptrack gui's Save): tracker, view prior and detector options; explicit options win")

@@ -145,6 +145,19 @@ AppSettings DetectorInputDefaults() {
   return s;
 }
 
+AppSettings TrackCommandDefaults(bool detector_input) {
+  AppSettings s = detector_input ? DetectorInputDefaults() : AppSettings{};
+  s.tracker.auto_view.enabled = true;
+  s.tracker.motion_cue.enabled = true;
+  return s;
+}
+
+void SetTypedView(ExplicitSettings* given, double theta_deg, double phi_deg) {
+  given->Set("view_prior.theta_deg", theta_deg);
+  given->Set("view_prior.phi_deg", phi_deg);
+  given->Set("view_prior.automatic", false);
+}
+
 std::string FormatSettingsJson(const AppSettings& s) {
   ordered_json j;
   j["schema"] = "hgptrack-settings";

@@ -49,6 +49,18 @@ const OptionTable<AppSettings>& SettingsFields();
 // the detector's measured 5-9 px mean error on rendered walks.
 AppSettings DetectorInputDefaults();
 
+// The defaults of a command that tracks a clip with no view typed in (`track`,
+// `eval video`): DetectorInputDefaults() for the detector's output, else the
+// library's, with the automatic view start and the motion cue on
+// (docs/method.md: 4.1 Finding the view without a prior). One function, so
+// that `eval video` scores the run `track` would make.
+AppSettings TrackCommandDefaults(bool detector_input);
+
+struct ExplicitSettings;
+// A view typed in (--view THETA PHI): the centre of the view prior, and the
+// automatic start off.
+void SetTypedView(ExplicitSettings* given, double theta_deg, double phi_deg);
+
 // The JSON document of `settings` (pretty-printed, keys in table order).
 std::string FormatSettingsJson(const AppSettings& settings);
 

@@ -243,5 +243,27 @@ TEST(SettingsFields, FuzzSeedsParse) {
   EXPECT_EQ(good, 2);
 }
 
+TEST(SettingsIo, TrackAndEvalVideoStartFromTheSameDefaults) {
+  // docs/method.md 4.1: no view typed in means the automatic start and the
+  // motion cue, on the detector-input likelihood for a video.
+  const AppSettings video = TrackCommandDefaults(true);
+  EXPECT_TRUE(video.tracker.auto_view.enabled);
+  EXPECT_TRUE(video.tracker.motion_cue.enabled);
+  EXPECT_FALSE(video.tracker.pelvis_anchor);
+  EXPECT_EQ(video.tracker.likelihood.sigma_px, DetectorInputDefaults().tracker.likelihood.sigma_px);
+  const AppSettings points = TrackCommandDefaults(false);
+  EXPECT_TRUE(points.tracker.auto_view.enabled);
+  EXPECT_EQ(points.tracker.pelvis_anchor, AppSettings{}.tracker.pelvis_anchor);
+  // A typed-in view is the prior's centre and turns the automatic start off;
+  // the motion cue stays.
+  ExplicitSettings given;
+  SetTypedView(&given, 120.0, 15.0);
+  const AppSettings typed = ResolveSettings(video, "", given);
+  EXPECT_FALSE(typed.tracker.auto_view.enabled);
+  EXPECT_TRUE(typed.tracker.motion_cue.enabled);
+  EXPECT_EQ(typed.tracker.initial_view.theta_deg, 120.0);
+  EXPECT_EQ(typed.tracker.initial_view.phi_deg, 15.0);
+}
+
 }  // namespace
 }  // namespace hgpt::pipeline
