@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 #include <utility>
+#include <variant>
 
 #include "pipeline/render_trial.h"
 #include "pipeline/reprojection.h"
@@ -12,6 +14,7 @@
 #include "core/mocap/asf_amc.h"
 #include "render/body_renderer.h"
 #include "render/overlay.h"
+#include "vision/clip_background.h"
 #include "vision/overlay.h"
 #include "vision/silhouette_detector.h"
 
@@ -58,12 +61,28 @@ class MemoryFrameSource : public vision::FrameSource {
 
 class VideoClip : public GuiClip {
  public:
-  explicit VideoClip(std::string spec) : spec_(std::move(spec)) {}
+  VideoClip(std::string spec, std::string background_path)
+      : spec_(std::move(spec)), background_path_(std::move(background_path)) {
+    if (background_path_.empty()) return;
+    // The plate's errors (missing, unreadable, another size) before the
+    // window opens, by the function that seeds the detector later: a probe
+    // detector without the clip's samples, so that nothing but the plate is read.
+    const cv::Size frame_size = vision::OpenFrameSource(spec_)->Info().frame_size;
+    vision::DetectorOptions plate_only;
+    plate_only.clip_background = false;
+    vision::SilhouetteDetector probe(plate_only);
+    vision::SeedBackgroundForSource(&probe, spec_, background_path_, frame_size);
+  }
   std::unique_ptr<vision::FrameSource> Open() override { return vision::OpenFrameSource(spec_); }
+  // As `track` seeds its detector (docs/detector.md: Background).
+  std::string SeedDetector(vision::SilhouetteDetector* detector, cv::Size frame_size) override {
+    return vision::SeedBackgroundForSource(detector, spec_, background_path_, frame_size);
+  }
   std::string Description() const override { return spec_; }
 
  private:
   std::string spec_;
+  std::string background_path_;
 };
 
 class DemoClip : public GuiClip {
@@ -135,7 +154,17 @@ cv::Mat Annotate(const TrackedFrame& f) {
 
 double DemoClipOptions::FocalPx() const { return 0.5 * height / std::tan(0.5 * vertical_fov_deg * M_PI / 180.0); }
 
-std::unique_ptr<GuiClip> MakeVideoClip(const std::string& spec) { return std::make_unique<VideoClip>(spec); }
+std::string GuiClip::SeedDetector(vision::SilhouetteDetector* detector, cv::Size) {
+  const cv::Mat empty = EmptyScene();
+  const int frames = detector->options().warmup_frames;
+  if (empty.empty()) return "background: learned from the first " + std::to_string(frames) + " frames";
+  for (int i = 0; i < frames; ++i) detector->LearnEmptyScene(empty);
+  return "background: the clip's empty scene";
+}
+
+std::unique_ptr<GuiClip> MakeVideoClip(const std::string& spec, const std::string& background_path) {
+  return std::make_unique<VideoClip>(spec, background_path);
+}
 std::unique_ptr<GuiClip> MakeDemoClip(const DemoClipOptions& options) { return std::make_unique<DemoClip>(options); }
 
 GuiWorker::GuiWorker(const HierarchicalModelSet& models, TrackerKind kind, std::unique_ptr<GuiClip> clip,
@@ -201,6 +230,18 @@ void GuiWorker::EditControls(const std::function<void(GuiControls*)>& edit) {
   changed_.notify_all();
 }
 
+void GuiWorker::Retarget(cv::Point2d point_px, uint64_t frame_index) {
+  {
+    std::lock_guard lock(mutex_);
+    controls_.settings.detector.target_x_px = point_px.x;
+    controls_.settings.detector.target_y_px = point_px.y;
+    ++controls_.settings_generation;
+    controls_.retarget_frame = frame_index;
+    ++controls_.retarget_generation;
+  }
+  changed_.notify_all();
+}
+
 GuiWorkerState GuiWorker::State() const {
   std::lock_guard lock(mutex_);
   return state_;
@@ -215,13 +256,13 @@ void GuiWorker::Run() {
   clip_->Prepare([this](const std::string& s) { SetStatus(s); });
 
   GuiControls c;
-  uint64_t applied_settings = 0, applied_seek = 0, applied_steps = 0;
+  uint64_t applied_settings = 0, applied_seek = 0, applied_steps = 0, applied_retarget = 0;
   bool first = true, ended = false;
-  uint64_t since_start = 0;
+  uint64_t since_start = 0, starts = 0;
   uint64_t current_frame = 0;
   std::string detector_key;
   std::unique_ptr<vision::FrameSource> source;
-  std::unique_ptr<vision::Detector> detector;
+  std::unique_ptr<vision::SilhouetteDetector> detector;
   std::unique_ptr<Tracker> tracker;
   Clock::time_point deadline = Clock::now();
   double fps = 30.0;
@@ -235,7 +276,7 @@ void GuiWorker::Run() {
       };
       auto runnable = [&] {
         return stop_ || first || controls_.seek_generation != applied_seek ||
-               controls_.settings_generation != applied_settings ||
+               controls_.settings_generation != applied_settings || controls_.retarget_generation != applied_retarget ||
                (!ended && (!held() || controls_.step_count != applied_steps));
       };
       if (!runnable())
@@ -250,6 +291,13 @@ void GuiWorker::Run() {
     }
     bool restart = first || c.seek_generation != applied_seek;
     int64_t restart_at = c.seek_generation != applied_seek ? c.seek_frame : 0;
+    if (!first && c.retarget_generation != applied_retarget) {
+      // A new target: the detector starts again at the frame it was chosen
+      // on, where the target point picks the nearest blob.
+      restart = true;
+      restart_at = static_cast<int64_t>(c.retarget_frame);
+    }
+    applied_retarget = c.retarget_generation;
     if (first || c.settings_generation != applied_settings) {
       tracker = MakeTracker(kind_, models_, c.settings.tracker);
       const std::string key = DetectorKey(c.settings.detector);
@@ -266,15 +314,15 @@ void GuiWorker::Run() {
       source = clip_->Open();
       const vision::FrameSourceInfo info = source->Info();
       fps = info.fps > 0.0 ? info.fps : 30.0;
+      detector = std::make_unique<vision::SilhouetteDetector>(c.settings.detector);
+      const std::string background = clip_->SeedDetector(detector.get(), info.frame_size);
       {
         std::lock_guard lock(mutex_);
         state_.frame_count = info.frame_count;
+        state_.frame_size = info.frame_size;
         state_.fps = fps;
+        state_.background = background;
       }
-      detector = vision::MakeSilhouetteDetector(c.settings.detector);
-      const cv::Mat empty = clip_->EmptyScene();
-      if (!empty.empty())
-        for (int i = 0; i < c.settings.detector.warmup_frames; ++i) detector->LearnEmptyScene(empty);
       tracker->Reset();
       // Skip to the frame; the detector warms up on the first frames it passes.
       vision::VideoFrame skipped;
@@ -284,6 +332,7 @@ void GuiWorker::Run() {
       }
       applied_seek = c.seek_generation;
       since_start = 0;
+      ++starts;
       ended = false;
       first = false;
       deadline = Clock::now();
@@ -315,8 +364,19 @@ void GuiWorker::Run() {
     TrackedFrame f = track.Process(detect.Process(std::move(frame)));
     r.detect_ms = detect_timing.total_ms;
     r.track_ms = track_timing.total_ms;
-    r.detection_status = f.detection.report.status;
+    const vision::DetectorReport& report = f.detection.report;
+    r.detection_status = report.status;
     r.observation = f.detection.observation;
+    r.num_blobs = report.num_blobs;
+    r.target_reason = report.target_reason;
+    if (report.status == vision::DetectionStatus::kOk || report.status == vision::DetectionStatus::kSeveralBlobs ||
+        report.status == vision::DetectionStatus::kTargetMerged) {
+      r.blob_box = report.blob_box;
+      r.centroid_px = report.centroid_px;
+    }
+    if (c.settings.detector.target_x_px >= 0.0 && c.settings.detector.target_y_px >= 0.0)
+      r.target_point_px = cv::Point2d(c.settings.detector.target_x_px, c.settings.detector.target_y_px);
+    r.starts = starts;
     r.estimate = f.estimate;
     r.tracked = r.estimate.started;
     if (r.tracked) {
@@ -325,7 +385,10 @@ void GuiWorker::Run() {
     }
     r.true_view = clip_->TrueView(r.frame_index);
     r.frames_since_start = ++since_start;
-    if (decoded && !f.detection.image.empty()) r.image = Annotate(f);
+    if (decoded && !f.detection.image.empty()) {
+      r.image = Annotate(f);
+      r.frame_size = f.detection.image.size();
+    }
     results_.Put(std::move(r));
     if (on_result_) on_result_();
 
@@ -335,10 +398,126 @@ void GuiWorker::Run() {
       if (deadline < Clock::now() - period) deadline = Clock::now();  // fell behind: do not race to catch up
       std::unique_lock lock(mutex_);
       changed_.wait_until(lock, deadline, [&] {
-        return stop_ || controls_.seek_generation != applied_seek || controls_.settings_generation != applied_settings;
+        return stop_ || controls_.seek_generation != applied_seek || controls_.settings_generation != applied_settings ||
+               controls_.retarget_generation != applied_retarget;
       });
     }
   }
+}
+
+PanelFit FitFrameInPanel(cv::Size frame, cv::Size2d panel) {
+  if (frame.width <= 0 || frame.height <= 0 || !(panel.width > 0.0) || !(panel.height > 0.0))
+    throw std::invalid_argument("FitFrameInPanel: empty frame or panel");
+  PanelFit fit;
+  fit.scale = std::min(panel.width / frame.width, panel.height / frame.height);
+  fit.drawn_size = cv::Size2d(frame.width * fit.scale, frame.height * fit.scale);
+  fit.offset = cv::Point2d(0.5 * (panel.width - fit.drawn_size.width), 0.5 * (panel.height - fit.drawn_size.height));
+  return fit;
+}
+
+std::optional<cv::Point2d> PanelToFramePx(const PanelFit& fit, cv::Size frame, cv::Point2d panel_point) {
+  const cv::Point2d edge = (panel_point - fit.offset) * (1.0 / fit.scale);  // from the frame's outer edge
+  if (!(edge.x >= 0.0 && edge.y >= 0.0 && edge.x <= frame.width && edge.y <= frame.height)) return std::nullopt;
+  return edge - cv::Point2d(0.5, 0.5);
+}
+
+cv::Point2d FrameToPanelPoint(const PanelFit& fit, cv::Point2d frame_px) {
+  return fit.offset + (frame_px + cv::Point2d(0.5, 0.5)) * fit.scale;
+}
+
+namespace {
+
+// The settings `current` with one field set to `value` (of the field's type) pass Check().
+bool Accepts(const OptionField<AppSettings>& field, const AppSettings& current, const OptionValue& value) {
+  AppSettings s = current;
+  field.set(s, value);
+  return s.Check(nullptr);
+}
+
+}  // namespace
+
+GuiFieldControl GuiControlOf(const OptionField<AppSettings>& field, const AppSettings& current, int frame_height_px) {
+  GuiFieldControl c;
+  const OptionGuiRange& range = field.gui;
+  if (field.type == OptionType::kBool) {
+    if (field.gui_checkbox) c.kind = GuiFieldControl::Kind::kCheckbox;
+    return c;
+  }
+  if (!(range.max > range.min) || (field.type != OptionType::kInt && field.type != OptionType::kDouble)) return c;
+  c.min = range.min;
+  c.max = range.max;
+  c.logarithmic = range.logarithmic;
+  if (field.type == OptionType::kDouble) {
+    c.kind = GuiFieldControl::Kind::kFloatSlider;
+    return c;
+  }
+  c.kind = GuiFieldControl::Kind::kIntSlider;
+  if (!current.Check(nullptr)) return c;  // nothing to measure against
+  // Every int of the table's range against Check() (at most a few thousand
+  // cheap calls): the slider keeps the run of accepted values, and a single
+  // accepted value below a rejected gap becomes the off checkbox.
+  const int lo = static_cast<int>(std::ceil(range.min)), hi = static_cast<int>(std::floor(range.max));
+  std::vector<int> accepted;
+  for (int v = lo; v <= hi; ++v)
+    if (Accepts(field, current, OptionValue(v))) accepted.push_back(v);
+  if (accepted.empty()) {
+    c.kind = GuiFieldControl::Kind::kNone;
+    return c;
+  }
+  size_t first = 0;
+  if (accepted.size() >= 2 && accepted[1] > accepted[0] + 1) {
+    c.has_off_value = true;
+    c.off_value = accepted[0];
+    c.off_label = field.key == "working_height_px" ? "full size" : "off";
+    first = 1;
+  }
+  // The slider is the run of consecutive accepted values from `first`; a
+  // second gap would need another control (the walk over the ranges in
+  // tests/pipeline/gui_worker_test.cc fails on it).
+  size_t last = first;
+  while (last + 1 < accepted.size() && accepted[last + 1] == accepted[last] + 1) ++last;
+  if (last + 1 != accepted.size()) {
+    c.kind = GuiFieldControl::Kind::kNone;
+    return c;
+  }
+  c.min = accepted[first];
+  c.max = accepted[last];
+  if (field.key == "working_height_px" && frame_height_px > 0) {
+    // A working height at or above the frame's is the full size: the slider
+    // ends at the frame height, or at the value set when that is taller.
+    const int value = std::get<int>(field.get(current));
+    c.max = std::clamp<double>(std::max(frame_height_px, value), c.min, c.max);
+  }
+  return c;
+}
+
+std::vector<double> GuiControlValues(const GuiFieldControl& control, int samples) {
+  std::vector<double> values;
+  switch (control.kind) {
+    case GuiFieldControl::Kind::kNone:
+      break;
+    case GuiFieldControl::Kind::kCheckbox:
+      values = {0.0, 1.0};
+      break;
+    case GuiFieldControl::Kind::kIntSlider:
+      if (control.has_off_value) values.push_back(control.off_value);
+      for (int v = static_cast<int>(control.min); v <= static_cast<int>(control.max); ++v) values.push_back(v);
+      break;
+    case GuiFieldControl::Kind::kFloatSlider: {
+      // ImGui's SliderFloat holds a float between float(min) and float(max).
+      const float lo = static_cast<float>(control.min), hi = static_cast<float>(control.max);
+      const int n = std::max(samples, 1);
+      for (int k = 0; k <= n; ++k) {
+        const double t = static_cast<double>(k) / n;
+        const float v = control.logarithmic && lo > 0.0f
+                            ? static_cast<float>(lo * std::pow(static_cast<double>(hi) / lo, t))
+                            : static_cast<float>(lo + t * (static_cast<double>(hi) - lo));
+        values.push_back(std::clamp(v, lo, hi));
+      }
+      break;
+    }
+  }
+  return values;
 }
 
 }  // namespace hgpt::pipeline

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "core/common/error.h"
 
@@ -105,6 +106,33 @@ void WritePng(const cv::Mat& image, const std::string& path) {
     throw InputError(path, std::string("cannot write PNG: ") + e.what());
   }
   if (!ok) throw InputError(path, "cannot write PNG");
+}
+
+MotionParticles ParticlesOfMotion(const ParticleSnapshot& snapshot, int motion) {
+  const size_t n = snapshot.x_all.size();
+  if (!snapshot.motion.empty() && snapshot.motion.size() != n)
+    throw std::invalid_argument("ParticlesOfMotion: " + std::to_string(snapshot.motion.size()) + " motion labels for " +
+                                std::to_string(n) + " particles");
+  if (!snapshot.weight.empty() && snapshot.weight.size() != n)
+    throw std::invalid_argument("ParticlesOfMotion: " + std::to_string(snapshot.weight.size()) + " weights for " +
+                                std::to_string(n) + " particles");
+  MotionParticles out;
+  for (size_t i = 0; i < n; ++i) {
+    const int label = snapshot.motion.empty() ? 0 : snapshot.motion[i];
+    const double w = snapshot.weight.empty() ? 0.0 : snapshot.weight[i];
+    if (label == motion) {
+      out.x_all.push_back(snapshot.x_all[i]);
+      if (!snapshot.weight.empty()) out.weight.push_back(w);
+    } else {
+      ++out.num_other;
+      out.other_weight += w;
+    }
+  }
+  if (!out.weight.empty()) {
+    const double factor = static_cast<double>(n) / static_cast<double>(out.weight.size());
+    for (double& w : out.weight) w *= factor;
+  }
+  return out;
 }
 
 }  // namespace hgpt::pipeline

@@ -1,7 +1,8 @@
 #pragma once
 // Panels of 3-D latent trajectories drawn with OpenCV (paper Fig. 2 and 3):
 // each point is projected by one fixed oblique (cabinet) projection, each
-// panel is scaled to its own points, and panels are laid out in rows.
+// panel is scaled to its own points, and panels are laid out in rows. Also
+// the choice of particles the GUI's latent panel draws for one motion.
 
 #include <opencv2/core.hpp>
 
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "core/common/eigen_types.h"
+#include "core/tracking/tracker.h"
 
 namespace hgpt::pipeline {
 
@@ -39,5 +41,24 @@ cv::Mat DrawLatentPanels(const std::vector<std::vector<LatentPanel>>& rows,
 
 // Writes an image as PNG; throws InputError naming the path on failure.
 void WritePng(const cv::Mat& image, const std::string& path);
+
+// The particles of one motion, in that motion's full-body latent space: each
+// particle's x_all is lifted by its own motion's models (docs/method.md:
+// Several motions), so the latent spaces of two motions are not comparable
+// and a plot shows one of them with only its particles.
+struct MotionParticles {
+  std::vector<LatentPoint> x_all;  // the particles labelled `motion`, in snapshot order
+  // Their weights times N / x_all.size() (N: every particle), so that a
+  // plot that sizes a particle by weight x (particles drawn) sizes it by
+  // weight x N, as when every particle is drawn; empty without weights.
+  std::vector<double> weight;
+  int num_other = 0;           // particles of other motions
+  double other_weight = 0.0;   // their summed weight (0 without weights)
+};
+
+// The particles of `snapshot` whose motion label is `motion`. A snapshot
+// without labels (an older tracker) counts every particle as motion 0.
+// Throws std::invalid_argument when the labels or weights are not one per particle.
+MotionParticles ParticlesOfMotion(const ParticleSnapshot& snapshot, int motion);
 
 }  // namespace hgpt::pipeline

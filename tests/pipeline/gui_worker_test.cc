@@ -1,13 +1,28 @@
 // The one reprojection of an estimate (track's overlay and the GUI), and the
 // GUI's compute thread without a window: an error on the worker reaches the
-// thread that stops it.
+// thread that stops it, a click's point chooses the target, the background
+// plate is checked as track checks it; the video panel's mapping from panel
+// to frame pixels, the controls' ranges against Check(), and the particles
+// the latent panel draws for one motion.
 #include "pipeline/gui_worker.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <condition_variable>
+#include <filesystem>
+#include <mutex>
+#include <random>
+#include <vector>
 
 #include "core/common/error.h"
 #include "core/geometry/view_sphere.h"
+#include "core/mocap/asf_amc.h"
+#include "pipeline/latent_plot.h"
 #include "pipeline/reprojection.h"
+#include "tests/test_data.h"
 
 namespace hgpt::pipeline {
 namespace {
@@ -76,6 +91,356 @@ TEST(GuiWorker, RejectsBadSettings) {
   GuiControls bad;
   bad.settings.tracker.num_particles = 0;
   EXPECT_THROW(GuiWorker(models, TrackerKind::kHierarchical, MakeVideoClip("/nonexistent.mp4"), bad), OptionsError);
+}
+
+// ---------------------------------------------------------------------------
+// The video panel's mapping (FitFrameInPanel, PanelToFramePx).
+
+// A 640 x 480 frame in a 1280 x 960 panel is drawn at twice its size from the
+// corner: panel (2 i + 1, 2 j + 1) is the centre of pixel (i, j).
+TEST(PanelMapping, ExactScaleTwoIsTheClosedForm) {
+  const cv::Size frame(640, 480);
+  const PanelFit fit = FitFrameInPanel(frame, cv::Size2d(1280.0, 960.0));
+  EXPECT_EQ(fit.scale, 2.0);
+  EXPECT_EQ(fit.offset, cv::Point2d(0.0, 0.0));
+  const std::optional<cv::Point2d> p = PanelToFramePx(fit, frame, cv::Point2d(7.0, 11.0));
+  ASSERT_TRUE(p.has_value());
+  EXPECT_EQ(*p, cv::Point2d(3.0, 5.0));
+  EXPECT_EQ(*PanelToFramePx(fit, frame, cv::Point2d(0.0, 0.0)), cv::Point2d(-0.5, -0.5));  // the outer corner
+  EXPECT_EQ(*PanelToFramePx(fit, frame, cv::Point2d(1280.0, 960.0)), cv::Point2d(639.5, 479.5));
+}
+
+// A wide panel letterboxes left and right, a tall one above and below: the
+// frame is centred, (u, v) = ((x - ox) / s - 0.5, (y - oy) / s - 0.5), and the
+// bars are not the frame.
+TEST(PanelMapping, LetterboxedPanelsMapByTheClosedForm) {
+  const cv::Size frame(640, 480);
+  struct Case {
+    cv::Size2d panel;
+    double scale, ox, oy;
+  };
+  for (const Case& c : {Case{{800.0, 400.0}, 400.0 / 480.0, (800.0 - 640.0 * 400.0 / 480.0) / 2.0, 0.0},
+                        Case{{320.0, 700.0}, 0.5, 0.0, (700.0 - 240.0) / 2.0},
+                        Case{{515.0, 381.0}, 381.0 / 480.0, (515.0 - 640.0 * 381.0 / 480.0) / 2.0, 0.0}}) {
+    const PanelFit fit = FitFrameInPanel(frame, c.panel);
+    EXPECT_NEAR(fit.scale, c.scale, 1e-12);
+    EXPECT_NEAR(fit.offset.x, c.ox, 1e-9);
+    EXPECT_NEAR(fit.offset.y, c.oy, 1e-9);
+    EXPECT_NEAR(fit.drawn_size.width, 640.0 * c.scale, 1e-9);
+    EXPECT_NEAR(fit.drawn_size.height, 480.0 * c.scale, 1e-9);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> ux(0.0, c.panel.width), uy(0.0, c.panel.height);
+    for (int k = 0; k < 200; ++k) {
+      const cv::Point2d q(ux(rng), uy(rng));
+      const double u = (q.x - c.ox) / c.scale - 0.5, v = (q.y - c.oy) / c.scale - 0.5;
+      const bool inside = u >= -0.5 && u <= 639.5 && v >= -0.5 && v <= 479.5;
+      const std::optional<cv::Point2d> p = PanelToFramePx(fit, frame, q);
+      ASSERT_EQ(p.has_value(), inside) << q;
+      if (!inside) continue;
+      EXPECT_NEAR(p->x, u, 1e-9);
+      EXPECT_NEAR(p->y, v, 1e-9);
+      // And back: the drawing of the target point lands where the click was.
+      const cv::Point2d back = FrameToPanelPoint(fit, *p);
+      EXPECT_NEAR(back.x, q.x, 1e-9);
+      EXPECT_NEAR(back.y, q.y, 1e-9);
+    }
+  }
+  EXPECT_THROW(FitFrameInPanel(cv::Size(0, 480), cv::Size2d(10, 10)), std::invalid_argument);
+  EXPECT_THROW(FitFrameInPanel(frame, cv::Size2d(0, 10)), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------
+// The controls' ranges (GuiControlOf) against Check().
+
+// The value of `field` as the type it holds, from a control's value.
+OptionValue Typed(const OptionField<AppSettings>& field, double v) {
+  switch (field.type) {
+    case OptionType::kBool: return OptionValue(v != 0.0);
+    case OptionType::kInt: return OptionValue(static_cast<int>(v));
+    default: return OptionValue(v);
+  }
+}
+
+// Every value that a control of the GUI can set passes Check(), for the
+// defaults of both kinds of input and frame heights unknown, small and HD;
+// every field the tables give a GUI range keeps a control. The tables' own
+// ranges do not all pass: the walk over them counts what the narrowing removed.
+TEST(GuiControls, EveryValueAControlOffersPassesCheck) {
+  int rejected_in_tables = 0;
+  for (const AppSettings& base : {AppSettings{}, DetectorInputDefaults()}) {
+    ASSERT_TRUE(base.Check(nullptr));
+    for (int frame_height : {0, 240, 480, 1080}) {
+      for (const OptionField<AppSettings>& f : SettingsFields().fields) {
+        const GuiFieldControl control = GuiControlOf(f, base, frame_height);
+        const bool has_range = f.type == OptionType::kBool ? f.gui_checkbox : f.gui.max > f.gui.min;
+        if (f.type != OptionType::kChoice) {
+          EXPECT_EQ(control.kind != GuiFieldControl::Kind::kNone, has_range) << f.Path();
+        }
+        for (double v : GuiControlValues(control)) {
+          AppSettings s = base;
+          f.set(s, Typed(f, v));
+          std::string error;
+          EXPECT_TRUE(s.Check(&error)) << f.Path() << " = " << v << " (frame height " << frame_height << "): " << error;
+        }
+        if (frame_height == 0 && f.type == OptionType::kInt && has_range) {
+          for (int v = static_cast<int>(f.gui.min); v <= static_cast<int>(f.gui.max); ++v) {
+            AppSettings s = base;
+            f.set(s, OptionValue(v));
+            rejected_in_tables += s.Check(nullptr) ? 0 : 1;
+          }
+        }
+      }
+    }
+  }
+  // working_height_px 1-119, for both bases.
+  EXPECT_EQ(rejected_in_tables, 2 * 119);
+}
+
+// The working height: a "full size" checkbox for 0 and a slider from 120 (the
+// smallest Check() takes) to the frame height; 1-119 are not offered.
+TEST(GuiControls, WorkingHeightIsFullSizeOrAtLeast120UpToTheFrame) {
+  const OptionField<AppSettings>* f = SettingsFields().Find("detector.working_height_px");
+  ASSERT_NE(f, nullptr);
+  AppSettings s = DetectorInputDefaults();
+  for (const auto& [frame_height, max] : std::vector<std::pair<int, double>>{{1080, 1080}, {0, 2160}, {480, 480}, {360, 480}}) {
+    const GuiFieldControl c = GuiControlOf(*f, s, frame_height);
+    ASSERT_EQ(c.kind, GuiFieldControl::Kind::kIntSlider);
+    EXPECT_TRUE(c.has_off_value);
+    EXPECT_EQ(c.off_value, 0);
+    EXPECT_EQ(c.off_label, "full size");
+    EXPECT_EQ(c.min, 120.0);
+    // A frame shorter than the value set (480) keeps the value on the slider.
+    EXPECT_EQ(c.max, max) << "frame height " << frame_height;
+    const std::vector<double> values = GuiControlValues(c);
+    EXPECT_EQ(values.front(), 0.0);
+    EXPECT_EQ(values[1], 120.0);
+    EXPECT_EQ(values.size(), static_cast<size_t>(max - 120 + 2));
+  }
+}
+
+// A range bounded by another field: predicted_frames <= max_track_gap_frames.
+TEST(GuiControls, PredictedFramesStopAtTheTrackGap) {
+  const OptionField<AppSettings>* f = SettingsFields().Find("detector.predicted_frames");
+  ASSERT_NE(f, nullptr);
+  AppSettings s;
+  s.detector.max_track_gap_frames = 2;
+  ASSERT_TRUE(s.Check(nullptr));
+  const GuiFieldControl c = GuiControlOf(*f, s, 480);
+  EXPECT_EQ(c.kind, GuiFieldControl::Kind::kIntSlider);
+  EXPECT_FALSE(c.has_off_value);
+  EXPECT_EQ(c.min, 0.0);
+  EXPECT_EQ(c.max, 2.0);
+  s.detector.max_track_gap_frames = 30;
+  EXPECT_EQ(GuiControlOf(*f, s, 480).max, f->gui.max);  // the table's 5
+}
+
+// ---------------------------------------------------------------------------
+// The latent panel's particles of one motion (ParticlesOfMotion).
+
+TEST(LatentParticles, OnlyTheMotionsOwnWithWeightsScaledToAllParticles) {
+  ParticleSnapshot s;
+  for (int i = 0; i < 5; ++i) s.x_all.push_back(LatentPoint(i, 10.0 * i, -i));
+  s.motion = {0, 1, 0, 2, 1};
+  s.weight = {0.1, 0.2, 0.3, 0.15, 0.25};
+  const MotionParticles jog = ParticlesOfMotion(s, 1);
+  ASSERT_EQ(jog.x_all.size(), 2u);
+  EXPECT_EQ(jog.x_all[0], s.x_all[1]);
+  EXPECT_EQ(jog.x_all[1], s.x_all[4]);
+  // weight x (particles drawn) = weight x N.
+  ASSERT_EQ(jog.weight.size(), 2u);
+  EXPECT_NEAR(jog.weight[0] * 2, 0.2 * 5, 1e-12);
+  EXPECT_NEAR(jog.weight[1] * 2, 0.25 * 5, 1e-12);
+  EXPECT_EQ(jog.num_other, 3);
+  EXPECT_NEAR(jog.other_weight, 0.55, 1e-12);
+  const MotionParticles none = ParticlesOfMotion(s, 3);
+  EXPECT_TRUE(none.x_all.empty());
+  EXPECT_TRUE(none.weight.empty());
+  EXPECT_EQ(none.num_other, 5);
+  EXPECT_NEAR(none.other_weight, 1.0, 1e-12);
+  // Without labels every particle is motion 0's.
+  ParticleSnapshot unlabelled = s;
+  unlabelled.motion.clear();
+  EXPECT_EQ(ParticlesOfMotion(unlabelled, 0).x_all.size(), 5u);
+  EXPECT_EQ(ParticlesOfMotion(unlabelled, 1).num_other, 5);
+  ParticleSnapshot bad = s;
+  bad.motion.pop_back();
+  EXPECT_THROW(ParticlesOfMotion(bad, 0), std::invalid_argument);
+  bad = s;
+  bad.weight.push_back(0.0);
+  EXPECT_THROW(ParticlesOfMotion(bad, 0), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------
+// A clip of two people (a red one on the left, a wider blue one on the
+// right, walking right) over a textured background, as an image folder, and
+// its clean plate.
+
+constexpr int kClipWidth = 320, kClipHeight = 240, kClipFrames = 10;
+
+cv::Point2d LeftPersonAt(int frame) { return {80.0 + 2.0 * frame, 130.0}; }
+cv::Point2d RightPersonAt(int frame) { return {230.0 + 2.0 * frame, 130.0}; }
+
+cv::Mat Background() {
+  cv::Mat plate(kClipHeight, kClipWidth, CV_8UC3);
+  cv::RNG rng(11);
+  rng.fill(plate, cv::RNG::UNIFORM, cv::Scalar(90, 100, 90), cv::Scalar(130, 140, 130));
+  cv::GaussianBlur(plate, plate, cv::Size(5, 5), 0);
+  return plate;
+}
+
+void DrawPerson(cv::Mat* image, cv::Point2d centre, cv::Size half, cv::Scalar colour) {
+  cv::ellipse(*image, cv::Point(cvRound(centre.x), cvRound(centre.y)), half, 0.0, 0.0, 360.0, colour, cv::FILLED);
+}
+
+struct TwoPeopleClip {
+  std::string folder;
+  std::string plate;
+};
+
+TwoPeopleClip WriteTwoPeopleClip(const std::filesystem::path& dir) {
+  const cv::Mat background = Background();
+  std::filesystem::create_directories(dir / "frames");
+  for (int k = 0; k < kClipFrames; ++k) {
+    cv::Mat f = background.clone();
+    DrawPerson(&f, LeftPersonAt(k), cv::Size(18, 60), cv::Scalar(40, 40, 220));
+    DrawPerson(&f, RightPersonAt(k), cv::Size(24, 62), cv::Scalar(220, 60, 40));
+    char name[32];
+    std::snprintf(name, sizeof name, "f%03d.png", k);
+    cv::imwrite((dir / "frames" / name).string(), f);
+  }
+  cv::imwrite((dir / "plate.png").string(), background);
+  return {(dir / "frames").string(), (dir / "plate.png").string()};
+}
+
+// A model set small enough to train in a fraction of a second: the tests
+// below look at the detector; the tracker only has to run.
+const HierarchicalModelSet& TinyModels() {
+  static const HierarchicalModelSet models = [] {
+    const Skeleton skeleton = ReadAsf(testing::DataPath("mocap/cmu/35.asf"));
+    Motion walk = ReadAmc(testing::DataPath("mocap/cmu/35_01.amc"), skeleton);
+    walk.frames.conservativeResize(160, Eigen::NoChange);  // 40 frames at 30 fps
+    ModelSetOptions mo;
+    mo.grid.theta_step_deg = 180.0;
+    mo.grid.phi_min_deg = mo.grid.phi_max_deg = 0.0;
+    mo.full_gpdm.minimize.max_iterations = 5;
+    mo.view_gpdm.minimize.max_iterations = 5;
+    mo.lift.num_restarts = 1;
+    mo.lift.minimize.max_iterations = 5;
+    return TrainModelSet({{"35_01", walk}}, mo);
+  }();
+  return models;
+}
+
+// Every result of a worker, collected on its thread as they are put.
+class ResultLog {
+ public:
+  void Attach(GuiWorker* worker) {
+    worker_ = worker;
+  }
+  std::function<void()> Callback() {
+    return [this] {
+      std::optional<GuiFrameResult> r = worker_->results().Take();
+      std::lock_guard lock(mutex_);
+      if (r) {
+        r->image.release();
+        results_.push_back(std::move(*r));
+      }
+      changed_.notify_all();
+    };
+  }
+  // Waits until the worker put `frames` results of its `starts`-th start or
+  // stopped (a generous bound on a hang, not a timing).
+  std::vector<GuiFrameResult> WaitFor(uint64_t starts, uint64_t frames) {
+    std::unique_lock lock(mutex_);
+    changed_.wait_for(lock, std::chrono::seconds(120), [&] {
+      if (worker_->Failed() || !worker_->State().running) return true;
+      return !results_.empty() && results_.back().starts == starts && results_.back().frames_since_start >= frames;
+    });
+    std::vector<GuiFrameResult> out;
+    for (const GuiFrameResult& r : results_)
+      if (r.starts == starts) out.push_back(r);
+    return out;
+  }
+
+ private:
+  GuiWorker* worker_ = nullptr;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::vector<GuiFrameResult> results_;
+};
+
+// The first target is the largest blob (the right person); Retarget at frame
+// 3 on a point beside the left person restarts the detector there, and from
+// that frame on the followed blob is the left person, chosen as the blob
+// nearest the point. The plate seeds the detector, so frame 0 already has
+// both people and no warm-up.
+TEST(GuiWorker, RetargetFollowsTheBlobNearestThePointFromThatFrame) {
+  const TwoPeopleClip clip = WriteTwoPeopleClip(testing::TempDir("clip"));
+  GuiControls controls;
+  controls.settings = DetectorInputDefaults();
+  controls.settings.tracker.num_particles = 20;
+  controls.realtime = false;
+  controls.pause_after_frames = 6;
+  GuiWorker worker(TinyModels(), TrackerKind::kHierarchical, MakeVideoClip(clip.folder, clip.plate), controls);
+  ResultLog log;
+  log.Attach(&worker);
+  worker.Start(log.Callback());
+
+  const std::vector<GuiFrameResult> before = log.WaitFor(1, 6);
+  ASSERT_FALSE(worker.Failed());
+  ASSERT_EQ(before.size(), 6u);
+  EXPECT_NE(worker.State().background.find("plate.png"), std::string::npos) << worker.State().background;
+  for (const GuiFrameResult& r : before) {
+    EXPECT_EQ(r.frame_size, cv::Size(kClipWidth, kClipHeight));
+    EXPECT_EQ(r.num_blobs, 2) << "frame " << r.frame_index;
+    EXPECT_LT(cv::norm(r.centroid_px - RightPersonAt(static_cast<int>(r.frame_index))), 3.0)
+        << "frame " << r.frame_index << ": " << r.target_reason;
+    EXPECT_FALSE(r.target_point_px.has_value());
+  }
+  EXPECT_EQ(before.front().frame_index, 0u);
+  EXPECT_EQ(before.front().target_reason, "the largest blob (no target yet)");
+
+  // Nearer the left person (80 + 6 = 86 at frame 3) than the right (236).
+  const cv::Point2d click(120.0, 100.0);
+  worker.Retarget(click, 3);
+  const std::vector<GuiFrameResult> after = log.WaitFor(2, 6);
+  ASSERT_FALSE(worker.Failed());
+  ASSERT_EQ(after.size(), 6u);
+  EXPECT_EQ(after.front().frame_index, 3u);
+  EXPECT_EQ(after.front().target_reason, "the blob nearest the target point (120, 100)");
+  for (const GuiFrameResult& r : after) {
+    EXPECT_LT(cv::norm(r.centroid_px - LeftPersonAt(static_cast<int>(r.frame_index))), 3.0)
+        << "frame " << r.frame_index << ": " << r.target_reason;
+    ASSERT_TRUE(r.target_point_px.has_value());
+    EXPECT_EQ(*r.target_point_px, click);
+  }
+  EXPECT_EQ(worker.Controls().settings.detector.target_x_px, 120.0);
+  EXPECT_EQ(worker.Controls().settings.detector.target_y_px, 100.0);
+  worker.Stop();
+}
+
+// --background's errors are track's (vision::SeedBackgroundForSource), at
+// once: a missing plate and one of another size name the file.
+TEST(GuiWorker, BackgroundPlateErrorsNameTheFile) {
+  const std::filesystem::path dir = testing::TempDir("plates");
+  const TwoPeopleClip clip = WriteTwoPeopleClip(dir);
+  const std::string missing = (dir / "missing.png").string();
+  try {
+    MakeVideoClip(clip.folder, missing);
+    FAIL() << "no error for a missing plate";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(missing), std::string::npos) << e.what();
+  }
+  const std::string small = (dir / "small.png").string();
+  cv::imwrite(small, cv::Mat(80, 100, CV_8UC3, cv::Scalar(0, 0, 0)));
+  try {
+    MakeVideoClip(clip.folder, small);
+    FAIL() << "no error for a plate of another size";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(small + ": the background image is 100x80 but the frames of"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(MakeVideoClip(clip.folder, clip.plate));
 }
 
 }  // namespace
