@@ -1,6 +1,7 @@
 // hgptrack gui: the tracking pipeline in a window with live tuning
 // (docs/method.md: 6. The product and its pipeline). With no VIDEO it renders its own demo clip.
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -12,6 +13,8 @@
 #include "pipeline/settings_io.h"
 #include "pipeline/trials.h"
 #include "core/common/error.h"
+#include "core/mocap/asf_amc.h"
+#include "core/mocap/bvh.h"
 #include "core/tracking/model_set_io.h"
 #include "render/osmesa_context.h"
 
@@ -28,6 +31,10 @@ struct GuiArgs {
   std::string trial = "07_01";
   std::vector<double> demo_view{90.0, 10.0};
   std::vector<double> view;
+  std::vector<double> target;  // X Y: the first target is the blob nearest that image point
+  std::string background;      // a clean plate of the video's scene (docs/detector.md: Background)
+  std::string skeleton;        // the user's ASF or BVH: the bone lengths of the 3-D view and the overlay
+  std::vector<double> click;   // screenshot mode: frame pixel U V clicked after --frames frames
   std::shared_ptr<SettingsFlags> flags;
   int width = 1600;
   int height = 900;
@@ -36,9 +43,24 @@ struct GuiArgs {
   CLI::App* cmd = nullptr;
 };
 
+// The user's bone lengths on the model's joints and axes, as `track
+// --skeleton` does (docs/method.md: Several motions, "Errors that compare
+// across subjects"); the angles stay the model's.
+void UseBoneLengthsOf(const std::string& path, HierarchicalModelSet* models) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  const Skeleton body = ext == ".bvh" || ext == ".BVH" ? ReadBvh(path).skeleton : ReadAsf(path);
+  models->skeleton = WithBoneLengthsOf(models->skeleton, body, path);
+  for (HierarchicalModelSet& m : models->other_motions) m.skeleton = models->skeleton;
+}
+
 int RunGui(const GuiArgs& a) {
   if (!a.screenshot.empty() && a.frames < 1) throw OptionsError("--frames must be >= 1 (got " + std::to_string(a.frames) + ")");
-  const HierarchicalModelSet models = LoadModelSet(a.model);
+  if (!a.click.empty() && a.screenshot.empty()) throw OptionsError("--click needs --screenshot");
+  if (!a.background.empty() && a.video.empty())
+    throw OptionsError("--background needs a VIDEO (the demo clip renders its own empty scene)");
+  HierarchicalModelSet loaded = LoadModelSet(a.model);
+  if (!a.skeleton.empty()) UseBoneLengthsOf(a.skeleton, &loaded);
+  const HierarchicalModelSet& models = loaded;
   const TrackerKind kind = a.tracker == "baseline" ? TrackerKind::kBaseline : TrackerKind::kHierarchical;
 
   // Defaults < settings file < explicit command-line options.
@@ -56,12 +78,16 @@ int RunGui(const GuiArgs& a) {
     settings.tracker.focal_px = demo.FocalPx();
     clip = MakeDemoClip(demo);
   } else {
-    clip = MakeVideoClip(a.video);
+    clip = MakeVideoClip(a.video, a.background);
   }
   ExplicitSettings given = a.flags->Explicit();
   if (!a.view.empty()) {
     given.Set("view_prior.theta_deg", a.view[0]);
     given.Set("view_prior.phi_deg", a.view[1]);
+  }
+  if (a.target.size() == 2) {
+    given.Set("detector.target_x_px", a.target[0]);
+    given.Set("detector.target_y_px", a.target[1]);
   }
   settings = ResolveSettings(settings, a.settings, given);
 
@@ -87,12 +113,22 @@ int RunGui(const GuiArgs& a) {
   if (screenshot) {
     app.screenshot_frames = a.frames;
     app.screenshot_path = a.screenshot;
+    if (a.click.size() == 2) app.screenshot_click_px = cv::Point2d(a.click[0], a.click[1]);
   }
   worker.Start(&gui::GuiWindow::Wake);
-  RunGuiApp(models, &worker, app);
-  if (screenshot)
+  const GuiAppResult shown = RunGuiApp(models, &worker, app);
+  if (screenshot) {
     std::printf("screenshot after %lld frames (%d particles, sigma %.3g px): %s\n", static_cast<long long>(a.frames),
                 settings.tracker.num_particles, settings.tracker.likelihood.sigma_px, a.screenshot.c_str());
+    if (shown.clicked_px)
+      std::printf("click: target point (%.1f, %.1f)\n", shown.clicked_px->x, shown.clicked_px->y);
+    if (shown.have_frame) {
+      std::printf("frame %llu: ", static_cast<unsigned long long>(shown.frame_index));
+      if (shown.target_point_px) std::printf("target point (%.1f, %.1f), ", shown.target_point_px->x, shown.target_point_px->y);
+      std::printf("followed blob at (%.1f, %.1f): %s\n", shown.centroid_px.x, shown.centroid_px.y,
+                  shown.target_reason.c_str());
+    }
+  }
   return 0;
 }
 
@@ -116,6 +152,19 @@ void RegisterGuiCommand(CLI::App& app, CommandRunner* run) {
       ->capture_default_str();
   cmd->add_option("--view", a->view, "initial view THETA PHI in degrees (default: the demo's view, or 0 0)")
       ->expected(2);
+  cmd->add_option("--target", a->target,
+                  "X Y in pixels: follow the person whose blob is nearest this image point (default: the largest "
+                  "blob of the first frame with someone in it; a click on the video chooses again; docs/detector.md)")
+      ->expected(2)
+      ->check(CLI::Range(0.0, 1e6));
+  cmd->add_option("--background", a->background,
+                  "a clean plate: an image of the scene without people, of the VIDEO's size (default for a file: "
+                  "the mode of frames sampled over the clip; a camera warms up on its first frames)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--skeleton", a->skeleton,
+                  "your subject's ASF or BVH: the 3-D view and the overlay get their bone lengths (the model's joint "
+                  "angles and axes)")
+      ->check(CLI::ExistingFile);
   a->flags = std::make_shared<SettingsFlags>(cmd, DetectorInputDefaults(),
                                              std::vector<std::string>{"tracker", "view_prior", "detector"});
   cmd->add_option("--data", a->data, "demo: folder holding mocap/cmu/ (default: the repository's assets/)");
@@ -127,6 +176,11 @@ void RegisterGuiCommand(CLI::App& app, CommandRunner* run) {
   cmd->add_option("--height", a->height, "window height")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--screenshot", a->screenshot, "run --frames frames, save the window as this PNG and exit");
   cmd->add_option("--frames", a->frames, "frames to process before --screenshot")->capture_default_str();
+  cmd->add_option("--click", a->click,
+                  "with --screenshot: after --frames frames, click the video where frame pixel U V is drawn (the "
+                  "blob nearest it becomes the target), then process --frames more frames before saving")
+      ->expected(2)
+      ->check(CLI::Range(-0.5, 1e6));
   cmd->callback([run, a] { *run = [a] { return RunGui(*a); }; });
 }
 
