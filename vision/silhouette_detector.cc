@@ -200,8 +200,6 @@ Detection SilhouetteDetector::FromMaskAtWorkingSize(const cv::Mat& raw_mask, con
     const TargetChoice choice = target_.Choose(bgr, blobs, scale);
     reason = choice.reason;
     target_id = choice.target_id;
-    // A new person: the extremities' filters knew the last one's limbs.
-    if (choice.new_target) labeller_.Reset();
     if (choice.merged) {
       // The blob holds someone else too: its star skeleton would give their
       // limbs. No points; the tracker predicts (docs/detector.md: One person, followed).
