@@ -1,7 +1,6 @@
 // hgptrack gui: the tracking pipeline in a window with live tuning
 // (docs/method.md: 6. The product and its pipeline). With no VIDEO it renders its own demo clip.
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,8 +12,6 @@
 #include "pipeline/settings_io.h"
 #include "pipeline/trials.h"
 #include "core/common/error.h"
-#include "core/mocap/asf_amc.h"
-#include "core/mocap/bvh.h"
 #include "core/tracking/model_set_io.h"
 #include "render/osmesa_context.h"
 
@@ -43,16 +40,6 @@ struct GuiArgs {
   CLI::App* cmd = nullptr;
 };
 
-// The user's bone lengths on the model's joints and axes, as `track
-// --skeleton` does (docs/method.md: Several motions, "Errors that compare
-// across subjects"); the angles stay the model's.
-void UseBoneLengthsOf(const std::string& path, HierarchicalModelSet* models) {
-  const std::string ext = std::filesystem::path(path).extension().string();
-  const Skeleton body = ext == ".bvh" || ext == ".BVH" ? ReadBvh(path).skeleton : ReadAsf(path);
-  models->skeleton = WithBoneLengthsOf(models->skeleton, body, path);
-  for (HierarchicalModelSet& m : models->other_motions) m.skeleton = models->skeleton;
-}
-
 int RunGui(const GuiArgs& a) {
   if (!a.screenshot.empty() && a.frames < 1) throw OptionsError("--frames must be >= 1 (got " + std::to_string(a.frames) + ")");
   if (!a.click.empty() && a.screenshot.empty()) throw OptionsError("--click needs --screenshot");
@@ -63,8 +50,11 @@ int RunGui(const GuiArgs& a) {
   const HierarchicalModelSet& models = loaded;
   const TrackerKind kind = a.tracker == "baseline" ? TrackerKind::kBaseline : TrackerKind::kHierarchical;
 
-  // Defaults < settings file < explicit command-line options.
-  AppSettings settings = DetectorInputDefaults();  // both clips track the detector's output
+  // Defaults < settings file < explicit command-line options. Both clips
+  // track the detector's output; a video with no --view starts as `track`
+  // does (the automatic start and the motion cue, docs/method.md 4.1), the
+  // demo clip from its known camera.
+  AppSettings settings = a.video.empty() ? DetectorInputDefaults() : TrackCommandDefaults(true);
   std::unique_ptr<GuiClip> clip;
   if (a.video.empty()) {
     DemoClipOptions demo;
@@ -81,10 +71,7 @@ int RunGui(const GuiArgs& a) {
     clip = MakeVideoClip(a.video, a.background);
   }
   ExplicitSettings given = a.flags->Explicit();
-  if (!a.view.empty()) {
-    given.Set("view_prior.theta_deg", a.view[0]);
-    given.Set("view_prior.phi_deg", a.view[1]);
-  }
+  if (!a.view.empty()) SetTypedView(&given, a.view[0], a.view[1]);
   if (a.target.size() == 2) {
     given.Set("detector.target_x_px", a.target[0]);
     given.Set("detector.target_y_px", a.target[1]);

@@ -6,13 +6,10 @@
 #include <csignal>
 #include <cstdio>
 #include <memory>
-#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "app/commands.h"
-#include "core/mocap/bvh.h"
-#include "core/mocap/asf_amc.h"
 #include "app/log.h"
 #include "app/option_cli.h"
 #include "app/progress_bar.h"
@@ -22,6 +19,7 @@
 #include "pipeline/output_files.h"
 #include "pipeline/points_sink.h"
 #include "pipeline/settings_io.h"
+#include "pipeline/trials.h"
 #include "pipeline/video_pipeline.h"
 #include "render/osmesa_context.h"
 #include "vision/clip_background.h"
@@ -113,15 +111,8 @@ int RunTrack(const TrackArgs& a) {
   const AppSettings settings = ResolveSettings(TrackCommandDefaults(detected), a.settings, given);
 
   HierarchicalModelSet loaded = LoadModelSet(a.model);
-  if (!a.skeleton.empty()) {
-    // The user's bone lengths on the model's joints and axes (docs/method.md:
-    // Several motions, "Errors that compare across subjects"): the BVH, the
-    // JSON joints and the overlay show their body; the angles stay the model's.
-    const std::string ext = std::filesystem::path(a.skeleton).extension().string();
-    const Skeleton body = ext == ".bvh" || ext == ".BVH" ? ReadBvh(a.skeleton).skeleton : ReadAsf(a.skeleton);
-    loaded.skeleton = WithBoneLengthsOf(loaded.skeleton, body, a.skeleton);
-    for (HierarchicalModelSet& m : loaded.other_motions) m.skeleton = loaded.skeleton;
-  }
+  // The BVH, the JSON joints and the overlay show the user's body.
+  if (!a.skeleton.empty()) UseBoneLengthsOf(a.skeleton, &loaded);
   const HierarchicalModelSet& models = loaded;
   const std::string input = a.video.empty() ? a.points : a.video;
   std::unique_ptr<vision::FrameSource> source;

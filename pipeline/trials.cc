@@ -46,4 +46,11 @@ std::string DefaultDataDir() {
   throw InputError("assets", "no default data folder (looked in " + looked + "); give --data");
 }
 
+void UseBoneLengthsOf(const std::string& path, HierarchicalModelSet* models) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  const Skeleton body = ext == ".bvh" || ext == ".BVH" ? ReadBvh(path).skeleton : ReadAsf(path);
+  models->skeleton = WithBoneLengthsOf(models->skeleton, body, path);
+  for (HierarchicalModelSet& m : models->other_motions) m.skeleton = models->skeleton;
+}
+
 }  // namespace hgpt::pipeline

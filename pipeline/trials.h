@@ -12,6 +12,12 @@ namespace hgpt::pipeline {
 // Each trial is named after its file. Throws InputError.
 std::vector<TrainingTrial> LoadTrials(const std::string& asf, const std::vector<std::string>& motions);
 
+// The user's ASF or BVH (by its extension) gives the bone lengths of every
+// motion's output skeleton; the joints, axes and angles stay the model's
+// (WithBoneLengthsOf; docs/method.md: Several motions, "Errors that compare
+// across subjects"). `track`, `gui` --skeleton. Throws InputError.
+void UseBoneLengthsOf(const std::string& path, HierarchicalModelSet* models);
+
 // A file under a data folder (empty: DefaultDataDir()), e.g.
 // DataFile(data, "mocap/cmu/35.asf"); throws InputError naming the path when
 // it does not exist.
