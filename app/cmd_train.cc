@@ -39,6 +39,9 @@ struct TrainArgs {
   double phi_max = 90.0;
   int full_iterations = 400;
   int view_iterations = 150;
+  double view_anchor_step = 0.0;   // 0: no warm starts
+  double checkpoint_seconds = 30.0;  // --resume loses at most this much work
+  int view_refine_iterations = ModelSetOptions{}.view_refine_iterations;
   std::string view_init = "full";
   bool balanced = false;
   bool partial_angles = false;
@@ -68,6 +71,9 @@ int RunTrain(const TrainArgs& a) {
   o.grid.phi_max_deg = a.phi_max;
   o.full_gpdm.minimize.max_iterations = a.full_iterations;
   o.view_gpdm.minimize.max_iterations = a.view_iterations;
+  o.view_anchor_step_deg = a.view_anchor_step;
+  o.view_refine_iterations = a.view_refine_iterations;
+  o.checkpoint_seconds = a.checkpoint_seconds;
   o.full_gpdm.balanced = o.view_gpdm.balanced = a.balanced;
   o.full_gpdm.seed = o.view_gpdm.seed = o.lift.seed = a.seed;
   o.view_init = a.view_init == "pca" ? ViewLatentInit::kPca : ViewLatentInit::kFullLatent;
@@ -225,7 +231,9 @@ int RunTrain(const TrainArgs& a) {
     doc["trials"] = motions[0]["trials"];
     doc["fps"] = set.fps;
     doc["frames"] = set.NumFrames();
-    doc["grid"] = {{"step_deg", a.grid_step}, {"phi_min_deg", a.phi_min}, {"phi_max_deg", a.phi_max}};
+    doc["grid"] = {{"step_deg", a.grid_step}, {"phi_min_deg", a.phi_min}, {"phi_max_deg", a.phi_max},
+                   {"view_anchor_step_deg", a.view_anchor_step},
+                   {"view_refine_iterations", a.view_anchor_step > 0.0 ? a.view_refine_iterations : 0}};
     doc["full_gpdm"] = motions[0]["full_gpdm"];
     doc["views"] = motions[0]["views"];
     doc["motions"] = motions;
@@ -263,6 +271,15 @@ void RegisterTrainCommand(CLI::App& app, CommandRunner* run) {
       ->capture_default_str();
   cmd->add_option("--view-iterations", args->view_iterations, "L-BFGS iterations of each view GPDM")
       ->capture_default_str();
+  cmd->add_option("--view-anchor-step", args->view_anchor_step,
+                  "warm-started views: train the views of this coarser grid in full first, then start every view "
+                  "from its nearest one (docs/method.md: Warm-started views); 0: every view from X_all")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--view-refine-iterations", args->view_refine_iterations,
+                  "L-BFGS iterations of a warm-started view GPDM (with --view-anchor-step)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--view-init", args->view_init, "start of each view latent space: full (X_all) or pca")
       ->check(CLI::IsMember({"full", "pca"}))
       ->capture_default_str();
@@ -274,6 +291,11 @@ void RegisterTrainCommand(CLI::App& app, CommandRunner* run) {
       ->capture_default_str();
   cmd->add_option("--threads", args->threads, "training threads (0: all cores)")->capture_default_str();
   cmd->add_option("--seed", args->seed, "seed of every random choice")->capture_default_str();
+  cmd->add_option("--checkpoint-seconds", args->checkpoint_seconds,
+                  "save the views trained so far at most this often (for --resume; the end of each motion is "
+                  "always saved); 0: after every 64 views")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_flag("--resume", args->resume,
                 "continue an interrupted training: keep the views already in --output (same trials and settings)");
   cmd->add_option("--inducing", args->inducing,

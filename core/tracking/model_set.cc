@@ -6,7 +6,10 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <cmath>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 
@@ -25,6 +28,17 @@ ModelSetOptions::ModelSetOptions() {
   lift.minimize.max_iterations = 200;
 }
 
+namespace {
+
+// The coarser grid of the anchors (ModelSetOptions::view_anchor_step_deg).
+ViewGridOptions AnchorGridOptions(const ModelSetOptions& options) {
+  ViewGridOptions g = options.grid;
+  g.theta_step_deg = g.phi_step_deg = options.view_anchor_step_deg;
+  return g;
+}
+
+}  // namespace
+
 bool ModelSetOptions::Check(std::string* error) const {
   const OptionFailure fail(error);
   if (!(fps > 0.0)) return fail("fps must be > 0 (got " + std::to_string(fps) + ")");
@@ -34,8 +48,17 @@ bool ModelSetOptions::Check(std::string* error) const {
                 std::to_string(sparse_above_frames) + ", " + std::to_string(sparse_inducing_points) + ")");
   if (checkpoint_views <= 0)
     return fail("checkpoint_views must be > 0 (got " + std::to_string(checkpoint_views) + ")");
+  if (!(checkpoint_seconds >= 0.0) || !std::isfinite(checkpoint_seconds))
+    return fail("checkpoint_seconds must be >= 0 (got " + std::to_string(checkpoint_seconds) + ")");
   std::string sub;
   if (!grid.Check(&sub)) return fail("grid: " + sub);
+  if (!(view_anchor_step_deg >= 0.0) || !std::isfinite(view_anchor_step_deg))
+    return fail("view_anchor_step_deg must be >= 0 (got " + std::to_string(view_anchor_step_deg) + ")");
+  if (view_anchor_step_deg > 0.0) {
+    if (!AnchorGridOptions(*this).Check(&sub)) return fail("view_anchor_step_deg: the anchor grid: " + sub);
+    if (view_refine_iterations <= 0)
+      return fail("view_refine_iterations must be > 0 (got " + std::to_string(view_refine_iterations) + ")");
+  }
   if (!full_gpdm.Check(&sub)) return fail("full_gpdm: " + sub);
   if (!view_gpdm.Check(&sub)) return fail("view_gpdm: " + sub);
   if (!lift.Check(&sub)) return fail("lift: " + sub);
@@ -221,22 +244,85 @@ HierarchicalModelSet TrainModelSet(const std::vector<TrainingTrial>& trials, con
   std::mutex progress_mutex;
   std::exception_ptr failure;
   std::mutex failure_mutex;
+  // One view's models at `view`; `start` (warm start, docs/method.md:
+  // Warm-started views): begin at that model's latent points and kernel
+  // parameters and run view_refine_iterations; `lift_seed` seeds r_V's restarts.
+  const auto fit_view = [&](const ViewAngles& view, const ViewModel* start, uint64_t lift_seed, ViewModel* m) {
+    GpdmOptions vo = view_options;
+    if (start != nullptr) {
+      vo.initial_latent = start->gpdm.latent();
+      const VecX& a = start->gpdm.dynamics_kernel().log_params();  // ln alpha1..4
+      const VecX& b = start->gpdm.observation_kernel().log_params();  // ln beta1..3
+      vo.init_alpha1 = std::exp(a(0));
+      vo.init_alpha2 = std::exp(a(1));
+      vo.init_alpha3 = std::exp(a(2));
+      vo.init_alpha4 = std::exp(a(3));
+      vo.init_beta1 = std::exp(b(0));
+      vo.init_beta2 = std::exp(b(1));
+      vo.init_beta3 = std::exp(b(2));
+      vo.minimize.max_iterations = options.view_refine_iterations;
+    } else if (options.view_init == ViewLatentInit::kFullLatent) {
+      vo.initial_latent = set.full.latent();
+    }
+    m->gpdm = TrainGpdm(ViewTrainingSequences(set, view), vo);
+    GpRegressionOptions lo = lift_options;
+    lo.seed = lift_seed;
+    m->lift = FitGpRegression(m->gpdm.latent(), set.full.latent(), lo).model;
+    m->mean_step = MeanLatentStep(m->gpdm);
+    // The tracker uses the means only (eq. 21, 22, 24): keep O(N) per view.
+    m->gpdm.ReleaseVariance();
+    m->lift.ReleaseVariance();
+  };
+  const auto record_failure = [&] {
+    std::lock_guard<std::mutex> lock(failure_mutex);
+    if (!failure) failure = std::current_exception();
+  };
+  tbb::task_arena arena(options.max_threads > 0 ? options.max_threads : tbb::task_arena::automatic);
+
+  // The anchors first, each as a view is trained without warm starts; every
+  // view then depends on its nearest anchor only, so neither the order nor
+  // the thread count changes a result.
+  std::vector<ViewModel> anchors;
+  std::unique_ptr<ViewGrid> anchor_grid;
+  if (options.view_anchor_step_deg > 0.0 && !todo.empty()) {
+    anchor_grid = std::make_unique<ViewGrid>(AnchorGridOptions(options));
+    anchors.resize(static_cast<size_t>(anchor_grid->Size()));
+    std::atomic<int> anchors_done{0};
+    arena.execute([&] {
+      ParallelFor(size_t{0}, anchors.size(), [&](size_t a) {
+        try {
+          // The seed a grid view at the same place would get (set below).
+          const ViewAngles at = anchor_grid->View(static_cast<int>(a));
+          fit_view(at, nullptr, options.lift.seed + static_cast<uint64_t>(grid.Nearest(at)), &anchors[a]);
+        } catch (...) {
+          record_failure();
+        }
+        const int d = ++anchors_done;
+        if (progress) {
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          progress({"anchor views", d, anchor_grid->Size(), 0.0, ""});
+        }
+      });
+    });
+    if (failure) std::rethrow_exception(failure);
+  }
+
   auto train_view = [&](int v) {
     try {
-      GpdmOptions vo = view_options;
-      if (options.view_init == ViewLatentInit::kFullLatent) vo.initial_latent = set.full.latent();
-      ViewModel& m = set.views[v];
-      m.gpdm = TrainGpdm(ViewTrainingSequences(set, grid.View(v)), vo);
-      GpRegressionOptions lo = lift_options;
-      lo.seed = options.lift.seed + static_cast<uint64_t>(v);
-      m.lift = FitGpRegression(m.gpdm.latent(), set.full.latent(), lo).model;
-      m.mean_step = MeanLatentStep(m.gpdm);
-      // The tracker uses the means only (eq. 21, 22, 24): keep O(N) per view.
-      m.gpdm.ReleaseVariance();
-      m.lift.ReleaseVariance();
+      const ViewAngles view = grid.View(v);
+      const uint64_t lift_seed = options.lift.seed + static_cast<uint64_t>(v);
+      if (anchor_grid == nullptr) {
+        fit_view(view, nullptr, lift_seed, &set.views[v]);
+      } else {
+        const int a = anchor_grid->Nearest(view);
+        const ViewModel& anchor = anchors[static_cast<size_t>(a)];
+        if (ViewDistanceDeg(view, anchor_grid->View(a)) < 1e-9 && grid.Nearest(anchor_grid->View(a)) == v)
+          set.views[v] = anchor;  // the anchor is this view, trained in full
+        else
+          fit_view(view, &anchor, lift_seed, &set.views[v]);
+      }
     } catch (...) {
-      std::lock_guard<std::mutex> lock(failure_mutex);
-      if (!failure) failure = std::current_exception();
+      record_failure();
     }
     const int d = ++done;
     if (progress) {
@@ -244,14 +330,20 @@ HierarchicalModelSet TrainModelSet(const std::vector<TrainingTrial>& trials, con
       progress({"view models", d, grid.Size(), 0.0, ""});
     }
   };
-  tbb::task_arena arena(options.max_threads > 0 ? options.max_threads : tbb::task_arena::automatic);
+  auto last_checkpoint = std::chrono::steady_clock::now();
   for (size_t begin = 0; begin < todo.size(); begin += options.checkpoint_views) {
     const size_t end = std::min(todo.size(), begin + static_cast<size_t>(options.checkpoint_views));
     arena.execute([&] {
       ParallelFor(begin, end, [&](size_t k) { train_view(todo[k]); });
     });
     if (failure) std::rethrow_exception(failure);
-    if (checkpoint) checkpoint(set);
+    const auto now = std::chrono::steady_clock::now();
+    const bool due = end == todo.size() ||
+                     std::chrono::duration<double>(now - last_checkpoint).count() >= options.checkpoint_seconds;
+    if (checkpoint && due) {
+      checkpoint(set);
+      last_checkpoint = std::chrono::steady_clock::now();
+    }
   }
   return set;
 }

@@ -49,6 +49,21 @@ struct ModelSetOptions {
   int max_threads = 0;
   // Views trained between two checkpoints (see TrainModelSet).
   int checkpoint_views = 64;
+  // A chunk's checkpoint is skipped unless this many seconds (>= 0) passed
+  // since the last one; the last chunk of a motion always checkpoints. Saving
+  // a 5-degree sphere (hundreds of MB) after every 64 views cost minutes of a
+  // single thread; the models do not depend on it.
+  double checkpoint_seconds = 0.0;
+  // Warm-started views (docs/method.md: Warm-started views). With
+  // view_anchor_step_deg > 0 (it must divide 360 and the elevation range of
+  // `grid`), the views of the coarser grid of that step, the anchors, are
+  // trained first as every view is without it; every view of `grid` then
+  // starts from its nearest anchor's latent points and kernel parameters and
+  // runs view_refine_iterations (> 0) L-BFGS iterations. A view where an
+  // anchor is takes the anchor's model. 0: every view starts from the
+  // full-body latent and runs view_gpdm's iterations.
+  double view_anchor_step_deg = 0.0;
+  int view_refine_iterations = 40;
   ModelSetOptions();
   bool Check(std::string* error) const;
 };

@@ -256,6 +256,104 @@ TEST(ModelSetTraining, InterruptedTrainingResumesToTheSameModels) {
   EXPECT_THROW(TrainModelSet(trials, other, {}, {}, &partial), InputError);
 }
 
+// docs/method.md: Warm-started views.
+ModelSetOptions WarmStartTestOptions() {
+  ModelSetOptions o;
+  o.grid.theta_step_deg = 30.0;
+  o.grid.phi_min_deg = o.grid.phi_max_deg = 0.0;
+  o.full_gpdm.minimize.max_iterations = 30;
+  o.view_gpdm.minimize.max_iterations = 20;
+  o.lift.num_restarts = 1;
+  o.lift.minimize.max_iterations = 30;
+  return o;
+}
+
+TEST(ModelSetTraining, WarmStartedViewsRefineTheirNearestAnchorWhateverTheThreadCount) {
+  const Skeleton sk = ReadAsf(testing::DataPath("mocap/cmu/35.asf"));
+  Motion walk = ReadAmc(testing::DataPath("mocap/cmu/35_01.amc"), sk);
+  walk.frames = walk.frames.topRows(160).eval();
+  const std::vector<TrainingTrial> trials = {{"35_01", walk}};
+  const ModelSetOptions cold = WarmStartTestOptions();
+  const HierarchicalModelSet plain = TrainModelSet(trials, cold);
+
+  // Every view an anchor: exactly the cold-started set.
+  ModelSetOptions same = cold;
+  same.view_anchor_step_deg = 30.0;
+  const HierarchicalModelSet all_anchors = TrainModelSet(trials, same);
+  for (size_t k = 0; k < plain.views.size(); ++k) {
+    EXPECT_EQ(all_anchors.views[k].gpdm.latent(), plain.views[k].gpdm.latent()) << k;
+    EXPECT_EQ(all_anchors.views[k].lift.alpha(), plain.views[k].lift.alpha()) << k;
+  }
+
+  // Anchors every 90 degrees: views at 0, 90, 180, 270 are the cold models;
+  // the others start at their anchor and stop within the refine budget, with
+  // an objective no worse than where they started.
+  ModelSetOptions warm = cold;
+  warm.view_anchor_step_deg = 90.0;
+  warm.view_refine_iterations = 5;
+  warm.max_threads = 1;
+  const HierarchicalModelSet one = TrainModelSet(trials, warm);
+  const ViewGrid grid(cold.grid);
+  for (int v = 0; v < grid.Size(); ++v) {
+    const double theta = grid.View(v).theta_deg;
+    const GpdmTrainingSummary& t = one.views[v].gpdm.training();
+    if (std::fmod(theta, 90.0) == 0.0) {
+      EXPECT_EQ(one.views[v].gpdm.latent(), plain.views[v].gpdm.latent()) << theta;
+    } else {
+      EXPECT_LE(t.iterations, 5) << theta;
+      EXPECT_LE(t.objective, t.initial_objective) << theta;
+      EXPECT_NE(one.views[v].gpdm.latent(), plain.views[v].gpdm.latent()) << theta;
+    }
+  }
+  warm.max_threads = 2;
+  const HierarchicalModelSet two = TrainModelSet(trials, warm);
+  for (size_t k = 0; k < one.views.size(); ++k) {
+    EXPECT_EQ(two.views[k].gpdm.latent(), one.views[k].gpdm.latent()) << k;
+    EXPECT_EQ(two.views[k].lift.alpha(), one.views[k].lift.alpha()) << k;
+  }
+}
+
+TEST(ModelSetTraining, CheckpointSecondsSkipsChunksButNeverAMotionsLast) {
+  const Skeleton sk = ReadAsf(testing::DataPath("mocap/cmu/35.asf"));
+  Motion walk = ReadAmc(testing::DataPath("mocap/cmu/35_01.amc"), sk);
+  walk.frames = walk.frames.topRows(160).eval();
+  ModelSetOptions o = WarmStartTestOptions();
+  o.checkpoint_views = 2;  // 12 views: 6 chunks
+  int calls = 0;
+  const auto count = [&](const HierarchicalModelSet&) { ++calls; };
+  const HierarchicalModelSet every = TrainModelSet({{"35_01", walk}}, o, {}, count);
+  EXPECT_EQ(calls, 6);
+  o.checkpoint_seconds = 1e9;
+  calls = 0;
+  int last_trained = 0;
+  const HierarchicalModelSet rare = TrainModelSet({{"35_01", walk}}, o, {}, [&](const HierarchicalModelSet& p) {
+    ++calls;
+    last_trained = p.NumTrainedViews();
+  });
+  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(last_trained, 12);  // the end is saved
+  for (size_t k = 0; k < every.views.size(); ++k)
+    EXPECT_EQ(rare.views[k].gpdm.latent(), every.views[k].gpdm.latent()) << k;
+  o.checkpoint_seconds = -1.0;
+  std::string error;
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_NE(error.find("checkpoint_seconds"), std::string::npos) << error;
+}
+
+TEST(ModelSetTraining, BadWarmStartOptionsAreNamed) {
+  ModelSetOptions o = WarmStartTestOptions();
+  std::string error;
+  o.view_anchor_step_deg = 7.0;  // does not divide 360
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_NE(error.find("view_anchor_step_deg"), std::string::npos) << error;
+  o.view_anchor_step_deg = 90.0;
+  o.view_refine_iterations = 0;
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_NE(error.find("view_refine_iterations"), std::string::npos) << error;
+  o.view_anchor_step_deg = -1.0;
+  EXPECT_FALSE(o.Check(&error));
+}
+
 // docs/method.md 4.1: no view given. A static camera 5 m away (focal 1000 px)
 // sees the training walk; the filter starts from the grid search, keeps the
 // mirror views alive and lets the motion cue choose.
