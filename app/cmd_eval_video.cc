@@ -62,10 +62,7 @@ int RunEvalVideo(const EvalVideoArgs& a) {
   ExplicitSettings given = a.flags->Explicit();
   const bool view_given = a.cmd->count("--view") > 0;
   if (view_given) SetTypedView(&given, a.view[0], a.view[1]);
-  if (a.target.size() == 2) {
-    given.Set("detector.target_x_px", a.target[0]);
-    given.Set("detector.target_y_px", a.target[1]);
-  }
+  if (a.target.size() == 2) SetTargetPoint(&given, a.target[0], a.target[1]);
   // The run `track VIDEO` makes: with no --view, the automatic start and the
   // motion cue (docs/method.md 4.1).
   const AppSettings settings = ResolveSettings(TrackCommandDefaults(true), a.settings, given);
@@ -150,12 +147,7 @@ void RegisterEvalVideoCommand(CLI::App& eval, CommandRunner* run) {
                 "start the tracker afresh when the detector follows a new person, as `track` does; "
                 "--restart-on-new-target=false keeps one track")
       ->capture_default_str();
-  cmd->add_option("--background", a->background,
-                  "a clean plate of the scene, as for `track` (default for a file: the clip's own background)")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--target", a->target, "X Y in pixels: follow the person nearest this point, as for `track`")
-      ->expected(2)
-      ->check(CLI::Range(0.0, 1e6));
+  AddTargetAndBackgroundOptions(cmd, &a->target, &a->background);
   cmd->add_option("--pck-fraction", a->pck_fraction, "a point is correct within this fraction of the body height")
       ->check(CLI::Range(1e-6, 1.0))
       ->capture_default_str();

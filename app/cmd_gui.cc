@@ -72,10 +72,7 @@ int RunGui(const GuiArgs& a) {
   }
   ExplicitSettings given = a.flags->Explicit();
   if (!a.view.empty()) SetTypedView(&given, a.view[0], a.view[1]);
-  if (a.target.size() == 2) {
-    given.Set("detector.target_x_px", a.target[0]);
-    given.Set("detector.target_y_px", a.target[1]);
-  }
+  if (a.target.size() == 2) SetTargetPoint(&given, a.target[0], a.target[1]);
   settings = ResolveSettings(settings, a.settings, given);
 
   GuiControls controls;
@@ -139,15 +136,7 @@ void RegisterGuiCommand(CLI::App& app, CommandRunner* run) {
       ->capture_default_str();
   cmd->add_option("--view", a->view, "initial view THETA PHI in degrees (default: the demo's view, or 0 0)")
       ->expected(2);
-  cmd->add_option("--target", a->target,
-                  "X Y in pixels: follow the person whose blob is nearest this image point (default: the largest "
-                  "blob of the first frame with someone in it; a click on the video chooses again; docs/detector.md)")
-      ->expected(2)
-      ->check(CLI::Range(0.0, 1e6));
-  cmd->add_option("--background", a->background,
-                  "a clean plate: an image of the scene without people, of the VIDEO's size (default for a file: "
-                  "the mode of frames sampled over the clip; a camera warms up on its first frames)")
-      ->check(CLI::ExistingFile);
+  AddTargetAndBackgroundOptions(cmd, &a->target, &a->background, "; a click on the video chooses again");
   cmd->add_option("--skeleton", a->skeleton,
                   "your subject's ASF or BVH: the 3-D view and the overlay get their bone lengths (the model's joint "
                   "angles and axes)")

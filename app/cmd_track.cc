@@ -102,10 +102,7 @@ int RunTrack(const TrackArgs& a) {
   const bool detected = a.points.empty();
   ExplicitSettings given = a.flags->Explicit();
   if (a.cmd->count("--view") > 0) SetTypedView(&given, a.view[0], a.view[1]);
-  if (a.target.size() == 2) {
-    given.Set("detector.target_x_px", a.target[0]);
-    given.Set("detector.target_y_px", a.target[1]);
-  }
+  if (a.target.size() == 2) SetTargetPoint(&given, a.target[0], a.target[1]);
   // No view typed in: track starts from the grid search and weighs views by
   // the image motion (docs/method.md: 4.1 Finding the view without a prior); --view or a settings file change it.
   const AppSettings settings = ResolveSettings(TrackCommandDefaults(detected), a.settings, given);
@@ -261,15 +258,7 @@ void RegisterTrackCommand(CLI::App& app, CommandRunner* run) {
       ->capture_default_str();
   cmd->add_option("--save-points", args->save_points,
                   "write every frame's detections to FILE (.json or .csv, hgptrack-points schema) for --points");
-  cmd->add_option("--background", args->background,
-                  "a clean plate: an image of the scene without people, of the video's size (default for a file: "
-                  "the per-pixel mode of frames sampled over the clip; a camera warms up on its first frames)")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--target", args->target,
-                  "X Y in pixels: follow the person whose blob is nearest this image point (default: the largest "
-                  "blob of the first frame with someone in it; docs/detector.md)")
-      ->expected(2)
-      ->check(CLI::Range(0.0, 1e6));
+  AddTargetAndBackgroundOptions(cmd, &args->target, &args->background);
   cmd->add_option("--model", args->model, "model set file from `hgptrack train`")->required()->check(CLI::ExistingFile);
   cmd->add_option("--skeleton", args->skeleton,
                   "your subject's ASF or BVH: the output's bone lengths become theirs (the model's joint angles and axes)")

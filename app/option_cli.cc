@@ -65,6 +65,19 @@ CLI::Option* SettingsFlags::OptionOf(const std::string& path) const {
   return nullptr;
 }
 
+void AddTargetAndBackgroundOptions(CLI::App* cmd, std::vector<double>* target, std::string* background,
+                                   const std::string& target_note) {
+  cmd->add_option("--background", *background,
+                  "a clean plate: an image of the scene without people, of the video's size (default for a file: "
+                  "the per-pixel mode of frames sampled over the clip; a camera warms up on its first frames)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--target", *target,
+                  "X Y in pixels: follow the person whose blob is nearest this image point (default: the largest "
+                  "blob of the first frame with someone in it" + target_note + "; docs/detector.md)")
+      ->expected(2)
+      ->check(CLI::Range(0.0, 1e6));
+}
+
 void AddOutputFormatOptions(CLI::App* cmd, double* bvh_unit_m, std::string* video_codec) {
   cmd->add_option("--bvh-unit-m", *bvh_unit_m,
                   "metres per BVH unit: 0.01 writes centimetres, 1 metres (Blender imports 1 unit as 1 m)")

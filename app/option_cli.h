@@ -47,4 +47,10 @@ class SettingsFlags {
 // share (docs/formats.md: Track output BVH, Overlay video (MP4)).
 void AddOutputFormatOptions(CLI::App* cmd, double* bvh_unit_m, std::string* video_codec);
 
+// --target X Y and --background IMAGE, the detector's input options that
+// track, eval video and gui share (docs/detector.md: One person, followed;
+// Background); `target_note` is appended to --target's help.
+void AddTargetAndBackgroundOptions(CLI::App* cmd, std::vector<double>* target, std::string* background,
+                                   const std::string& target_note = "");
+
 }  // namespace hgpt::app

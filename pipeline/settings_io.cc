@@ -158,6 +158,11 @@ void SetTypedView(ExplicitSettings* given, double theta_deg, double phi_deg) {
   given->Set("view_prior.automatic", false);
 }
 
+void SetTargetPoint(ExplicitSettings* given, double x_px, double y_px) {
+  given->Set("detector.target_x_px", x_px);
+  given->Set("detector.target_y_px", y_px);
+}
+
 std::string FormatSettingsJson(const AppSettings& s) {
   ordered_json j;
   j["schema"] = "hgptrack-settings";

@@ -60,6 +60,9 @@ struct ExplicitSettings;
 // A view typed in (--view THETA PHI): the centre of the view prior, and the
 // automatic start off.
 void SetTypedView(ExplicitSettings* given, double theta_deg, double phi_deg);
+// A target point given (--target X Y, frame pixels): the first target is the
+// blob nearest it (docs/detector.md: One person, followed).
+void SetTargetPoint(ExplicitSettings* given, double x_px, double y_px);
 
 // The JSON document of `settings` (pretty-printed, keys in table order).
 std::string FormatSettingsJson(const AppSettings& settings);
