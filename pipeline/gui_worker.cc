@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <utility>
 #include <variant>
@@ -264,6 +265,11 @@ void GuiWorker::Run() {
   std::unique_ptr<vision::FrameSource> source;
   std::unique_ptr<vision::SilhouetteDetector> detector;
   std::unique_ptr<Tracker> tracker;
+  // Lives across frames, as in the video pipeline: it remembers the person
+  // followed and restarts the tracker for a new one (docs/detector.md: A new
+  // person). Made again with each new tracker and each detector restart.
+  std::unique_ptr<TrackStage> track;
+  StageTiming track_timing;
   Clock::time_point deadline = Clock::now();
   double fps = 30.0;
 
@@ -300,6 +306,7 @@ void GuiWorker::Run() {
     applied_retarget = c.retarget_generation;
     if (first || c.settings_generation != applied_settings) {
       tracker = MakeTracker(kind_, models_, c.settings.tracker);
+      track.reset();
       const std::string key = DetectorKey(c.settings.detector);
       if (!first && key != detector_key && !restart) {
         // A new background model must learn again: restart where we are.
@@ -324,6 +331,7 @@ void GuiWorker::Run() {
         state_.background = background;
       }
       tracker->Reset();
+      track.reset();  // the new detector numbers its people from 0 again
       // Skip to the frame; the detector warms up on the first frames it passes.
       vision::VideoFrame skipped;
       for (int64_t k = 0; k < restart_at; ++k) {
@@ -358,12 +366,14 @@ void GuiWorker::Run() {
     // waits for the first frame that shows enough of the person
     // (TrackerOptions::min_points_to_start), then steps on every frame
     // (prediction only when nothing is seen).
-    StageTiming detect_timing, track_timing;
+    StageTiming detect_timing;
     DetectStage detect(detector.get(), &detect_timing);
-    TrackStage track(tracker.get(), models_, &track_timing);
-    TrackedFrame f = track.Process(detect.Process(std::move(frame)));
+    if (!track) track = std::make_unique<TrackStage>(tracker.get(), models_, &track_timing);
+    TrackedFrame f = track->Process(detect.Process(std::move(frame)));
     r.detect_ms = detect_timing.total_ms;
-    r.track_ms = track_timing.total_ms;
+    r.track_ms = f.track_ms;
+    r.target_id = f.detection.report.target_id;
+    r.tracker_restarted = f.tracker_restarted;
     const vision::DetectorReport& report = f.detection.report;
     r.detection_status = report.status;
     r.observation = f.detection.observation;

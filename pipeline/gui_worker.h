@@ -116,6 +116,8 @@ struct GuiFrameResult {
   cv::Rect blob_box;
   cv::Point2d centroid_px;
   std::string target_reason;
+  int target_id = -1;              // the person followed (DetectorReport::target_id)
+  bool tracker_restarted = false;  // the tracker started afresh here, for a new person
   // The target point of the detector settings this frame ran with, when set
   // (detector.target_x_px, target_y_px >= 0).
   std::optional<cv::Point2d> target_point_px;

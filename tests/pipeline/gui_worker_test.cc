@@ -419,6 +419,51 @@ TEST(GuiWorker, RetargetFollowsTheBlobNearestThePointFromThatFrame) {
   worker.Stop();
 }
 
+// docs/detector.md: A new person. One person walks through frames 0-3, the
+// scene is empty on 4-8 (the target is lost after target_max_missed_frames
+// = 3 of them), and someone in other clothes comes in on 9-12: the GUI's
+// tracker restarts at frame 9, as the video pipeline's does, and only there.
+TEST(GuiWorker, ANewPersonRestartsTheTrackerOnce) {
+  const std::filesystem::path dir = testing::TempDir("newcomer");
+  const cv::Mat background = Background();
+  std::filesystem::create_directories(dir / "frames");
+  constexpr int kFrames = 13;
+  for (int k = 0; k < kFrames; ++k) {
+    cv::Mat f = background.clone();
+    if (k <= 3) DrawPerson(&f, LeftPersonAt(k), cv::Size(18, 60), cv::Scalar(40, 40, 220));
+    if (k >= 9) DrawPerson(&f, RightPersonAt(k), cv::Size(24, 62), cv::Scalar(220, 60, 40));
+    char name[32];
+    std::snprintf(name, sizeof name, "f%03d.png", k);
+    cv::imwrite((dir / "frames" / name).string(), f);
+  }
+  cv::imwrite((dir / "plate.png").string(), background);
+  GuiControls controls;
+  controls.settings = DetectorInputDefaults();
+  controls.settings.tracker.num_particles = 20;
+  controls.settings.detector.target_max_missed_frames = 3;
+  controls.realtime = false;
+  controls.pause_after_frames = kFrames;
+  GuiWorker worker(TinyModels(), TrackerKind::kHierarchical,
+                   MakeVideoClip((dir / "frames").string(), (dir / "plate.png").string()), controls);
+  ResultLog log;
+  log.Attach(&worker);
+  worker.Start(log.Callback());
+  const std::vector<GuiFrameResult> results = log.WaitFor(1, kFrames);
+  ASSERT_FALSE(worker.Failed());
+  ASSERT_EQ(results.size(), static_cast<size_t>(kFrames));
+  for (const GuiFrameResult& r : results) {
+    const int k = static_cast<int>(r.frame_index);
+    EXPECT_EQ(r.tracker_restarted, k == 9) << "frame " << k << ": " << r.target_reason;
+    if (k <= 3) {
+      EXPECT_EQ(r.target_id, 0) << "frame " << k;
+    }
+    if (k >= 9) {
+      EXPECT_EQ(r.target_id, 1) << "frame " << k << ": " << r.target_reason;
+    }
+  }
+  worker.Stop();
+}
+
 // --background's errors are track's (vision::SeedBackgroundForSource), at
 // once: a missing plate and one of another size name the file.
 TEST(GuiWorker, BackgroundPlateErrorsNameTheFile) {
