@@ -1,6 +1,6 @@
 // hgptrack train: mocap trials -> a hierarchical model set (full-body GPDM,
 // per-view partial GPDMs and lifts on the view sphere; optionally the
-// extremity-angle partial GPDM of docs/method.md: 3.3).
+// extremity-angle partial GPDM of docs/method.md: The hierarchical model set).
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -264,7 +264,7 @@ void RegisterTrainCommand(CLI::App& app, CommandRunner* run) {
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->output, "model set file to write")->capture_default_str();
   cmd->add_option("--fps", args->fps, "training frame rate (CMU is 120 fps)")->capture_default_str();
-  cmd->add_option("--grid-step", args->grid_step, "view-sphere spacing in degrees (docs/method.md: 3.3 uses 5)")->capture_default_str();
+  cmd->add_option("--grid-step", args->grid_step, "view-sphere spacing in degrees (docs/method.md: The hierarchical model set uses 5)")->capture_default_str();
   cmd->add_option("--phi-min", args->phi_min, "lowest elevation of the view sphere")->capture_default_str();
   cmd->add_option("--phi-max", args->phi_max, "highest elevation of the view sphere")->capture_default_str();
   cmd->add_option("--full-iterations", args->full_iterations, "L-BFGS iterations of the full-body GPDM")
@@ -285,7 +285,7 @@ void RegisterTrainCommand(CLI::App& app, CommandRunner* run) {
       ->capture_default_str();
   cmd->add_flag("--balanced", args->balanced, "balanced GPDM (dynamics weighted by D/q)");
   cmd->add_flag("--partial-angles", args->partial_angles,
-                "also learn the extremity-angle partial GPDM (docs/method.md: 3.3) and store it as record partial_angles/gpdm");
+                "also learn the extremity-angle partial GPDM (docs/method.md: The hierarchical model set) and store it as record partial_angles/gpdm");
   cmd->add_option("--partial-iterations", args->partial_iterations,
                   "L-BFGS iterations of the extremity-angle GPDM (with --partial-angles)")
       ->capture_default_str();

@@ -52,17 +52,10 @@ AppSettings DetectorInputDefaults();
 // The defaults of a command that tracks a clip with no view typed in (`track`,
 // `eval video`): DetectorInputDefaults() for the detector's output, else the
 // library's, with the automatic view start and the motion cue on
-// (docs/method.md: 4.1 Finding the view without a prior). One function, so
+// (docs/method.md: Finding the view without a prior). One function, so
 // that `eval video` scores the run `track` would make.
 AppSettings TrackCommandDefaults(bool detector_input);
 
-struct ExplicitSettings;
-// A view typed in (--view THETA PHI): the centre of the view prior, and the
-// automatic start off.
-void SetTypedView(ExplicitSettings* given, double theta_deg, double phi_deg);
-// A target point given (--target X Y, frame pixels): the first target is the
-// blob nearest it (docs/detector.md: One person, followed).
-void SetTargetPoint(ExplicitSettings* given, double x_px, double y_px);
 
 // The JSON document of `settings` (pretty-printed, keys in table order).
 std::string FormatSettingsJson(const AppSettings& settings);
@@ -95,5 +88,12 @@ struct ExplicitSettings {
 // `explicit_settings.given`.
 AppSettings ResolveSettings(const AppSettings& defaults, const std::string& settings_path,
                             const ExplicitSettings& explicit_settings);
+
+// A view typed in (--view THETA PHI): the centre of the view prior, and the
+// automatic start off.
+void SetTypedView(ExplicitSettings* given, double theta_deg, double phi_deg);
+// A target point given (--target X Y, frame pixels): the first target is the
+// blob nearest it (docs/detector.md: One person, followed).
+void SetTargetPoint(ExplicitSettings* given, double x_px, double y_px);
 
 }  // namespace hgpt::pipeline
