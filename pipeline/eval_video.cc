@@ -25,7 +25,19 @@ std::optional<std::array<Vec2, kNumTrackedPoints>> ReprojectedTrackedPoints(cons
   return out;
 }
 
-StagePointsSink::StagePointsSink(const HierarchicalModelSet& models) : joints_(FindExtremityJoints(models.skeleton)) {}
+std::optional<Vec2> ReprojectedMidHipPx(const TrackedFrame& frame, const HipJoints& hips) {
+  const PoseEstimate& e = frame.estimate;
+  if (!e.started || !(e.scale_px_per_m > 0.0) || frame.pose.position_m.empty()) return std::nullopt;
+  const std::optional<Vec2> anchor = PelvisAnchorPx(frame.detection);
+  if (!anchor) return std::nullopt;
+  return *anchor + ProjectWeakPerspective(e.view, e.scale_px_per_m, MidHipPosition(frame.pose, hips),
+                                          frame.pose.position_m[0]);
+}
+
+StagePointsSink::StagePointsSink(const HierarchicalModelSet& models)
+    : joints_(FindExtremityJoints(models.skeleton)), hips_(FindHipJoints(models.skeleton)) {
+  detector_.pelvis_shift_height = Vec2(0.0, RestMidHipDropFraction(models.skeleton));
+}
 
 void StagePointsSink::Write(const TrackedFrame& frame) {
   const FrameObservation& obs = frame.detection.observation;
@@ -38,6 +50,7 @@ void StagePointsSink::Write(const TrackedFrame& frame) {
   e.frame = obs.frame_index;
   if (const auto points = ReprojectedTrackedPoints(frame, joints_)) {
     e.points_px = *points;
+    e.points_px[static_cast<int>(Extremity::kPelvis)] = *ReprojectedMidHipPx(frame, hips_);
     e.visible.fill(true);
   }
   if (frame.estimate.started) {
@@ -137,7 +150,7 @@ nlohmann::json EvalVideoJson(const VideoScore& score, const EvalVideoInfo& info,
                            : json();
   json stages = json::array();
   for (const StageScore& s : score.stages) {
-    json st = {{"name", s.name}};
+    json st = {{"name", s.name}, {"pelvis_shift_height", {s.pelvis_shift_height.x(), s.pelvis_shift_height.y()}}};
     st["all"] = TallyJson(s.all);
     st["head_top"] = TallyJson(s.head_top);
     st["hands"] = TallyJson(s.hands);

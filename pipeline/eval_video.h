@@ -31,9 +31,17 @@ namespace hgpt::pipeline {
 std::optional<std::array<Vec2, kNumTrackedPoints>> ReprojectedTrackedPoints(const TrackedFrame& frame,
                                                                             const ExtremityJoints& joints);
 
+// The middle of the estimate's hip joints in the image, reprojected as the
+// points above: where hand marks put the pelvis (docs/formats.md: Marks
+// JSON). Empty when ReprojectedTrackedPoints is.
+std::optional<Vec2> ReprojectedMidHipPx(const TrackedFrame& frame, const HipJoints& hips);
+
 // A sink that keeps, per frame, the detector's points ("detector") and the
 // reprojected estimate with its view ("estimate"): 2 x 6 points a frame, no
-// image.
+// image. Both pelvises are scored as the marks', the middle of the hips:
+// the estimate's is its pose's mid-hip (ReprojectedMidHipPx), the
+// detector's, which aims at the root, is moved down by the model skeleton's
+// RestMidHipDropFraction (StagePoints::pelvis_shift_height).
 class StagePointsSink : public FrameSink {
  public:
   explicit StagePointsSink(const HierarchicalModelSet& models);
@@ -44,6 +52,7 @@ class StagePointsSink : public FrameSink {
 
  private:
   ExtremityJoints joints_;
+  HipJoints hips_;
   StagePoints detector_{"detector", {}};
   StagePoints estimate_{"estimate", {}};
 };

@@ -146,6 +146,13 @@ TrialTruth RenderMocapTrial(const Motion& motion, int source_step, const RenderT
   }
   SkeletonPose second_pose;
 
+  // Hand marks put the pelvis at the middle of the hips, not at the root
+  // (docs/formats.md: Marks JSON); a skeleton without named hips gets none.
+  std::optional<HipJoints> hips;
+  try {
+    hips = FindHipJoints(skeleton);
+  } catch (const InputError&) {
+  }
   SkeletonPose pose;
   cv::Mat image;
   cv::Mat depth;
@@ -162,6 +169,7 @@ TrialTruth RenderMocapTrial(const Motion& motion, int source_step, const RenderT
     t.points_world = ExtremityPositions(pose, extremity_joints);
     t.joint_positions_m = pose.position_m;
     t.joint_angles = frame;
+    if (hips) t.mid_hip_px = t.camera.Project(MidHipPosition(pose, *hips));
     BodyDrawList draw = BuildBodyDrawList(pose, topology, options.style);
     const int g = f - options.first_frame - options.second.delay_frames;
     if (second != nullptr && g >= 0 && g < second->NumFrames()) {
@@ -205,6 +213,9 @@ VideoMarks MarksFromTruth(const TrialTruth& truth, int every) {
   VideoMarks marks;
   marks.image_width = truth.options.rig.width;
   marks.image_height = truth.options.rig.height;
+  auto inside = [&](const Vec2& px) {
+    return px.x() >= -0.5 && px.x() <= marks.image_width - 0.5 && px.y() >= -0.5 && px.y() <= marks.image_height - 0.5;
+  };
   auto mark = [&](const TrackedPointTruth& p) -> std::optional<Vec2> {
     const bool inside = p.visible && p.px.x() >= -0.5 && p.px.x() <= marks.image_width - 0.5 &&
                         p.px.y() >= -0.5 && p.px.y() <= marks.image_height - 0.5;
@@ -220,7 +231,8 @@ VideoMarks MarksFromTruth(const TrialTruth& truth, int every) {
     FrameMarks m;
     m.frame = t.frame;
     m.head_top = mark(t.points[kHeadIndex]);
-    m.pelvis = mark(t.points[kPelvisIndex]);
+    // The marks' pelvis is the middle of the hips, where the root is in view.
+    if (t.mid_hip_px && mark(t.points[kPelvisIndex]) && inside(*t.mid_hip_px)) m.pelvis = *t.mid_hip_px;
     m.hands = {mark(t.points[kLeftHandIndex]), mark(t.points[kRightHandIndex])};
     m.foot_tips = {mark(t.points[kLeftFootIndex]), mark(t.points[kRightFootIndex])};
     marks.frames.push_back(m);

@@ -116,6 +116,7 @@ struct FrameTruth {
   Camera camera;                // the camera that rendered it
   TrackedPoints3D points_world; // the six points, world
   TrackedPointsTruth points;    // their pixels, depth, visibility, occlusion
+  std::optional<Vec2> mid_hip_px;  // the middle of the hip joints in the image (a marks pelvis); empty: no hip joints
   std::vector<Vec3> joint_positions_m;
   VecX joint_angles;            // the frame vector
 };

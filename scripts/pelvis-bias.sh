@@ -10,12 +10,10 @@
 # FRAMES (90), RENDER=0 to reuse OUT_DIR/views, REAL=1 to score the real clip
 # (../shared/data/video/intel_one_by_one_person_detection.mp4 with
 # assets/marks/intel_one_by_one_person_detection.marks.json) as well.
-# The real clip's marks put the pelvis between the hip joints; the renders'
-# truth (and the models) at the skeleton's root, 0.063 of the height above
-# them on the renders (docs/detector.md: Pelvis from the shape), so the real
-# clip is scored twice: against its marks, and against a copy
-# (OUT_DIR/real_root.marks.json) with each pelvis mark moved up by
-# ROOT_OFFSET (0.063) of that frame's height.
+# Marks put the pelvis between the hip joints (the renders' marks too); the
+# detector aims at the skeleton's root, and `eval video` moves its pelvis down
+# by the model skeleton's rest drop before scoring it (docs/formats.md: Video
+# evaluation JSON), so both are scored at the marks' point.
 # Prints one line per view and the summaries; writes OUT_DIR/*.eval.json.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -39,25 +37,9 @@ for phi in 0 30; do
   done
 done
 if [[ "${REAL:-0}" != 0 ]]; then
-  marks=assets/marks/intel_one_by_one_person_detection.marks.json
-  python3 - "$marks" "$out/real_root.marks.json" "${ROOT_OFFSET:-0.063}" <<'MARKS'
-import json, statistics, sys
-doc = json.load(open(sys.argv[1]))
-offset = float(sys.argv[3])
-def height(m):
-    feet = [f for f in (m.get("foot_tips") or []) if f]
-    return max(f[1] for f in feet) - m["head_top"][1] if m.get("head_top") and feet else None
-median = statistics.median(h for h in map(height, doc["frames"].values()) if h)
-for m in doc["frames"].values():
-    if m.get("pelvis"):
-        m["pelvis"][1] = round(m["pelvis"][1] - offset * (height(m) or median), 1)
-doc["notes"] = "pelvis marks moved up by %.3f of the height: the skeleton's root (scripts/pelvis-bias.sh)" % offset
-json.dump(doc, open(sys.argv[2], "w"))
-MARKS
-  for m in real:"$marks" real_root:"$out/real_root.marks.json"; do
-    "$hgptrack" eval video ../shared/data/video/intel_one_by_one_person_detection.mp4 \
-      --marks "${m#*:}" --model "$model" -q -o "$out/${m%%:*}.eval.json" "$@" >/dev/null
-  done
+  "$hgptrack" eval video ../shared/data/video/intel_one_by_one_person_detection.mp4 \
+    --marks assets/marks/intel_one_by_one_person_detection.marks.json --model "$model" -q \
+    -o "$out/real.eval.json" "$@" >/dev/null
 fi
 python3 - "$out" <<'EOF'
 import glob, json, os, sys
@@ -83,7 +65,7 @@ for g, ds in groups.items():
     pck = sum(d["all"]["correct"] for d in ds) / marked
     worst = max(d["pelvis"]["mean_error_height"] for d in ds)
     print(f"{g}: pelvis {pel:.4f} of the height (worst view {worst:.4f}), PCK@0.1h of all points {pck:.3f}")
-for name, what in (("real", "its marks"), ("real_root", "the marks moved to the root")):
+for name, what in (("real", "its marks"),):
     path = os.path.join(out, name + ".eval.json")
     if not os.path.exists(path):
         continue

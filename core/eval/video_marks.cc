@@ -130,6 +130,7 @@ VideoScore ScoreAgainstMarks(const VideoMarks& marks, const std::vector<StagePoi
         throw std::invalid_argument("ScoreAgainstMarks: stage " + stage.name + " frames out of order");
     StageScore s;
     s.name = stage.name;
+    s.pelvis_shift_height = stage.pelvis_shift_height;
     double view_sum = 0.0;
     for (const FrameMarks& m : marks.frames) {
       const auto it = std::lower_bound(stage.frames.begin(), stage.frames.end(), m.frame,
@@ -140,10 +141,11 @@ VideoScore ScoreAgainstMarks(const VideoMarks& marks, const std::vector<StagePoi
       const std::optional<double> own = FeetHeight(m);
       fs.height_px = own ? *own : score.median_height_px;
       fs.height_source = own ? HeightSource::kFeet : HeightSource::kClipMedian;
-      auto single = [&](const std::optional<Vec2>& mark, int index, const char* name, PointTally* kind) {
+      auto single = [&](const std::optional<Vec2>& mark, int index, const char* name, PointTally* kind,
+                        const Vec2& shift_px) {
         if (!mark) return;
         std::optional<double> e;
-        if (p != nullptr && p->visible[index]) e = (p->points_px[index] - *mark).norm();
+        if (p != nullptr && p->visible[index]) e = (p->points_px[index] + shift_px - *mark).norm();
         Tally(e, fs.height_px, pck_fraction, kind, &s.all);
         fs.points.push_back({name, e});
       };
@@ -156,10 +158,10 @@ VideoScore ScoreAgainstMarks(const VideoMarks& marks, const std::vector<StagePoi
           fs.points.push_back({name, errors[i]});
         }
       };
-      single(m.head_top, kHeadIndex, "head_top", &s.head_top);
+      single(m.head_top, kHeadIndex, "head_top", &s.head_top, Vec2::Zero());
       pair(m.hands, kLeftHandIndex, kRightHandIndex, "hand", &s.hands);
       pair(m.foot_tips, kLeftFootIndex, kRightFootIndex, "foot_tip", &s.foot_tips);
-      single(m.pelvis, kPelvisIndex, "pelvis", &s.pelvis);
+      single(m.pelvis, kPelvisIndex, "pelvis", &s.pelvis, stage.pelvis_shift_height * fs.height_px);
       if (marks.view && p != nullptr && p->has_view) {
         fs.view_error_deg = ViewRangeDistanceDeg(p->view, *marks.view);
         ++s.view_frames;

@@ -64,9 +64,15 @@ struct StageFramePoints {
 // A stage's points over the clip ("detector": what the detector saw;
 // "estimate": the tracker's pose reprojected), frames in increasing order.
 // A marked frame the stage has no entry for counts as nothing reported.
+// `pelvis_shift_height` moves the stage's pelvis before it is scored, in
+// units of the frame's body height (+v down): for a stage whose pelvis is
+// another point than the marks' middle of the hip joints, such as the
+// detector's, which aims at the CMU root (docs/formats.md: Video evaluation
+// JSON).
 struct StagePoints {
   std::string name;
   std::vector<StageFramePoints> frames;
+  Vec2 pelvis_shift_height = Vec2::Zero();
 };
 
 // Where a frame's body height came from (docs/formats.md: Video evaluation JSON).
@@ -101,6 +107,7 @@ struct PointTally {
 
 struct StageScore {
   std::string name;
+  Vec2 pelvis_shift_height = Vec2::Zero();  // as given in StagePoints
   PointTally all;
   PointTally head_top, hands, foot_tips, pelvis;
   int view_frames = 0;          // marked frames with a view error
@@ -122,7 +129,8 @@ struct VideoScore {
 // without head_top or without a foot tip takes the median over the frames
 // that have both. Hands and foot tips are matched with the better of the two
 // left/right assignments (more matched points first, then the smaller sum of
-// errors). A point is correct when its error is at most pck_fraction x the
+// errors). A stage's pelvis is moved by its pelvis_shift_height x the
+// frame's height first. A point is correct when its error is at most pck_fraction x the
 // frame's height. Throws InputError naming marks.path when no frame gives a
 // height; std::invalid_argument for pck_fraction <= 0 or stage frames out of
 // order.

@@ -32,4 +32,23 @@ ExtremityJoints FindExtremityJoints(const Skeleton& skeleton);
 Eigen::Matrix<double, 3, kNumTrackedPoints> ExtremityPositions(const SkeletonPose& pose,
                                                               const ExtremityJoints& joints);
 
+// The two hip joints (their positions are the hip centres): CMU `lfemur`
+// and `rfemur`, BVH `LeftUpLeg`/`RightUpLeg` and common variants, compared
+// without case. Hand marks put the pelvis at the middle of these, not at the
+// root (docs/formats.md: Marks JSON). Throws InputError naming the skeleton
+// when either is missing.
+struct HipJoints {
+  int left = -1;
+  int right = -1;
+};
+HipJoints FindHipJoints(const Skeleton& skeleton);
+
+// The middle of the hip centres of a posed skeleton (world, metres).
+Vec3 MidHipPosition(const SkeletonPose& pose, const HipJoints& hips);
+
+// How far the middle of the hips lies below the root in the rest pose (every
+// channel 0), as a fraction of the rest pose's height (head top above the
+// lower foot tip). CMU subject 35: about 0.07.
+double RestMidHipDropFraction(const Skeleton& skeleton);
+
 }  // namespace hgpt

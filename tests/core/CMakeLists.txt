@@ -9,6 +9,7 @@ target_sources(core_test PRIVATE
   mocap/asf_amc_test.cc
   mocap/bvh_test.cc
   mocap/concatenate_test.cc
+  mocap/extremities_test.cc
   mocap/features_test.cc
   mocap/skeleton_test.cc
   gp/kernels_test.cc

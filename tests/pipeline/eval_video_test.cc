@@ -56,6 +56,32 @@ TEST(EvalVideo, EstimatePointsAreTheOverlaysBoneTips) {
   EXPECT_LT((*points)[kHeadIndex].y(), 200.0 - 60.0);  // the head top ~0.6 m above the pelvis at 120 px/m
 }
 
+TEST(EvalVideo, BothStagesAreScoredAtTheMiddleOfTheHipsAsTheMarksAre) {
+  const Posed p = RestPose();
+  const HipJoints hips = FindHipJoints(p.skeleton);
+  TrackedFrame f = Frame(p.pose, true);
+  // The estimate: the middle of the drawn starts of lfemur and rfemur.
+  const ReprojectedBones bones = ReprojectPose(f.pose, f.estimate.view, f.estimate.scale_px_per_m, Vec2(300.0, 200.0));
+  const Vec2 drawn = 0.5 * (bones.start_px[hips.left] + bones.start_px[hips.right]);
+  const auto mid = ReprojectedMidHipPx(f, hips);
+  ASSERT_TRUE(mid.has_value());
+  EXPECT_NEAR((*mid - drawn).norm(), 0.0, 1e-9);
+  EXPECT_GT(mid->y(), 200.0 + 8.0);  // ~0.1 m below the root at 120 px/m, seen from 10 degrees up
+  EXPECT_FALSE(ReprojectedMidHipPx(Frame(p.pose, false), hips).has_value());
+  // The sink puts it in the estimate's pelvis slot and keeps the detector's
+  // root, to be moved down by the rest pose's drop when scored.
+  HierarchicalModelSet models;
+  models.skeleton = p.skeleton;
+  StagePointsSink sink(models);
+  sink.Write(f);
+  ASSERT_EQ(sink.estimate().frames.size(), 1u);
+  EXPECT_NEAR((sink.estimate().frames[0].points_px[kPelvisIndex] - drawn).norm(), 0.0, 1e-9);
+  EXPECT_EQ(sink.estimate().pelvis_shift_height, Vec2::Zero());
+  EXPECT_EQ(sink.detector().frames[0].points_px[kPelvisIndex], Vec2(300.0, 200.0));
+  EXPECT_DOUBLE_EQ(sink.detector().pelvis_shift_height.y(), RestMidHipDropFraction(p.skeleton));
+  EXPECT_DOUBLE_EQ(sink.detector().pelvis_shift_height.x(), 0.0);
+}
+
 TEST(EvalVideo, NoEstimatePointsBeforeTheStartOrWithoutAnAnchor) {
   const Posed p = RestPose();
   const ExtremityJoints joints = FindExtremityJoints(p.skeleton);
@@ -161,6 +187,11 @@ TEST(EvalVideo, MarksFromRenderedTruth) {
   EXPECT_DOUBLE_EQ(marks.view->theta_hi_deg, 3.0);
   EXPECT_DOUBLE_EQ(marks.view->phi_lo_deg, 9.0);
   EXPECT_DOUBLE_EQ(marks.view->phi_hi_deg, 11.0);
+  EXPECT_FALSE(marks.frames[0].pelvis.has_value());  // no hips in this truth
+  truth.frames[0].mid_hip_px = Vec2(104.0, 110.0);     // the marks' pelvis is the middle of the hips
+  EXPECT_EQ(*MarksFromTruth(truth, 2).frames[0].pelvis, Vec2(104.0, 110.0));
+  truth.frames[0].points[kPelvisIndex].visible = false;  // the root out of view: no pelvis mark
+  EXPECT_FALSE(MarksFromTruth(truth, 2).frames[0].pelvis.has_value());
   EXPECT_THROW(MarksFromTruth(truth, 0), std::invalid_argument);
 }
 

@@ -147,6 +147,30 @@ TEST(VideoMarksScore, PckThresholdIsAParameter) {
   EXPECT_THROW(ScoreAgainstMarks(Marks(), {Detector()}, 0.0), std::invalid_argument);
 }
 
+TEST(VideoMarksScore, APelvisShiftMovesOnlyThePelvisByAFractionOfTheHeight) {
+  // The detector's pelvis is 30 px below its mark at h 200; a shift of
+  // -0.15 h moves it onto the mark (error 0); +0.05 h makes it 40 px.
+  StagePoints up = Detector();
+  up.pelvis_shift_height = Vec2(0.0, -0.15);
+  StagePoints down = Detector();
+  down.pelvis_shift_height = Vec2(0.0, 0.05);
+  StagePoints side = Detector();
+  side.pelvis_shift_height = Vec2(0.2, -0.15);  // 40 px to the right
+  const VideoScore score = ScoreAgainstMarks(Marks(), {up, down, side});
+  EXPECT_NEAR(score.stages[0].pelvis.MeanPx(), 0.0, 1e-12);
+  EXPECT_EQ(score.stages[0].pelvis.correct, 1);
+  EXPECT_NEAR(score.stages[1].pelvis.MeanPx(), 40.0, 1e-12);
+  EXPECT_NEAR(score.stages[2].pelvis.MeanPx(), 40.0, 1e-12);
+  EXPECT_EQ(score.stages[2].pelvis_shift_height, Vec2(0.2, -0.15));
+  // Every other point is scored as without a shift.
+  const VideoScore plain = ScoreAgainstMarks(Marks(), {Detector()});
+  for (const VideoScore* s : {&score}) {
+    EXPECT_DOUBLE_EQ(s->stages[0].head_top.MeanPx(), plain.stages[0].head_top.MeanPx());
+    EXPECT_DOUBLE_EQ(s->stages[0].hands.MeanPx(), plain.stages[0].hands.MeanPx());
+    EXPECT_DOUBLE_EQ(s->stages[0].foot_tips.MeanPx(), plain.stages[0].foot_tips.MeanPx());
+  }
+}
+
 TEST(VideoMarksScore, NoHeightIsAnInputErrorNamingTheMarks) {
   VideoMarks m = Marks();
   for (FrameMarks& f : m.frames) f.foot_tips = {std::nullopt, std::nullopt};
