@@ -215,15 +215,20 @@ cv::Mat MatchExposure(const cv::Mat& bgr, const cv::Mat& reference_bgr) {
   constexpr int kBins = 32;
   constexpr int kMinSamples = 12;
   const int step = std::max(1, std::min(bgr.cols, bgr.rows) / 96);
-  std::array<std::array<std::vector<uchar>, kBins>, 3> frame_values;
-  std::array<std::array<double, kBins>, 3> reference_sum{};
+  // Per channel and bin, a histogram of the frame's values (a median without
+  // storing or sorting the samples) and the sum of the background's.
+  std::vector<std::array<int, 256>> frame_hist(3 * kBins);
+  for (auto& h : frame_hist) h.fill(0);
+  std::array<std::array<int, kBins>, 3> bin_count{};
+  std::array<std::array<int64_t, kBins>, 3> reference_sum{};
   for (int y = step / 2; y < bgr.rows; y += step) {
     const cv::Vec3b* f = bgr.ptr<cv::Vec3b>(y);
     const cv::Vec3b* r = reference_bgr.ptr<cv::Vec3b>(y);
     for (int x = step / 2; x < bgr.cols; x += step) {
       for (int c = 0; c < 3; ++c) {
         const int bin = r[x][c] * kBins / 256;
-        frame_values[c][bin].push_back(f[x][c]);
+        ++frame_hist[static_cast<size_t>(c * kBins + bin)][f[x][c]];
+        ++bin_count[c][bin];
         reference_sum[c][bin] += r[x][c];
       }
     }
@@ -240,12 +245,16 @@ cv::Mat MatchExposure(const cv::Mat& bgr, const cv::Mat& reference_bgr) {
     // channel of a real clip went from 126 to 44).
     std::vector<double> medians, references, counts;
     for (int b = 0; b < kBins; ++b) {
-      std::vector<uchar>& v = frame_values[c][b];
-      if (static_cast<int>(v.size()) < kMinSamples) continue;
-      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-      medians.push_back(v[v.size() / 2]);
-      references.push_back(reference_sum[c][b] / static_cast<double>(v.size()));
-      counts.push_back(static_cast<double>(v.size()));
+      const int count = bin_count[c][b];
+      if (count < kMinSamples) continue;
+      // The value of rank count / 2 (from 0) in increasing order.
+      const std::array<int, 256>& h = frame_hist[static_cast<size_t>(c * kBins + b)];
+      int value = 0;
+      for (int below = h[0]; below <= count / 2; below += h[++value]) {
+      }
+      medians.push_back(value);
+      references.push_back(static_cast<double>(reference_sum[c][b]) / count);
+      counts.push_back(static_cast<double>(count));
     }
     const size_t n = medians.size();
     std::vector<double> best(n);
