@@ -44,7 +44,8 @@ cv::Mat SceneFrame(const cv::Mat& background, double x, double phase, cv::RNG& r
 }
 
 // Background subtraction + silhouette + star skeleton + labels per 640x480
-// frame (MOG2 or KNN), after a 30-frame warm-up.
+// frame (MOG2 or KNN), after a 30-frame warm-up; the second argument is the
+// background model's scale in percent (background_scale).
 void BM_DetectorFrame640x480(benchmark::State& state) {
   cv::RNG rng(7);
   cv::Mat background(480, 640, CV_8UC3);
@@ -55,6 +56,7 @@ void BM_DetectorFrame640x480(benchmark::State& state) {
   hgpt::vision::DetectorOptions options;
   options.background_method =
       state.range(0) == 0 ? hgpt::vision::BackgroundMethod::kMog2 : hgpt::vision::BackgroundMethod::kKnn;
+  options.background_scale = static_cast<double>(state.range(1)) / 100.0;
   hgpt::vision::SilhouetteDetector detector(options);
   for (int i = 0; i < options.warmup_frames; ++i) detector.LearnBackground(background);
   size_t i = 0;
@@ -67,7 +69,12 @@ void BM_DetectorFrame640x480(benchmark::State& state) {
   state.counters["head_found"] = benchmark::Counter(found, benchmark::Counter::kAvgIterations);
   state.SetLabel(state.range(0) == 0 ? "MOG2" : "KNN");
 }
-BENCHMARK(BM_DetectorFrame640x480)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DetectorFrame640x480)
+    ->Args({0, 100})
+    ->Args({1, 100})
+    ->Args({0, 50})
+    ->Args({1, 50})
+    ->Unit(benchmark::kMillisecond);
 
 // The same per 1920x1080 frame (the 640x480 scene drawn 2.25 times as
 // large on a 1920x1080 background), at the working height of the argument

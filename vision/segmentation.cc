@@ -33,6 +33,8 @@ bool SegmentationOptions::Check(std::string* error) const {
   if (!ValidRate(warmup_learning_rate))
     return Fail(error, "warmup_learning_rate", "-1 or in [0, 1]", warmup_learning_rate);
   if (!ValidRate(learning_rate)) return Fail(error, "learning_rate", "-1 or in [0, 1]", learning_rate);
+  if (!(background_scale >= 0.25 && background_scale <= 1.0))
+    return Fail(error, "background_scale", "in [0.25, 1]", background_scale);
   if (clip_background_frames < 3 || clip_background_frames > 200)
     return Fail(error, "clip_background_frames", "in [3, 200]", clip_background_frames);
   if (!(clip_background_clean_threshold > 0.0 && clip_background_clean_threshold <= 255.0))
@@ -329,6 +331,15 @@ bool BackgroundModel::EnsureModel(const cv::Mat& bgr) {
   return true;
 }
 
+cv::Mat BackgroundModel::ToModelSize(const cv::Mat& bgr) const {
+  if (options_.background_scale == 1.0) return bgr;
+  const cv::Size size(std::max(1, static_cast<int>(std::lround(bgr.cols * options_.background_scale))),
+                      std::max(1, static_cast<int>(std::lround(bgr.rows * options_.background_scale))));
+  cv::Mat small;
+  cv::resize(bgr, small, size, 0.0, 0.0, cv::INTER_AREA);
+  return small;
+}
+
 bool BackgroundModel::Learn(const cv::Mat& image, double learning_rate) {
   if (image.empty()) throw std::invalid_argument("BackgroundModel::Learn: empty image");
   if (!ValidRate(learning_rate))
@@ -337,7 +348,7 @@ bool BackgroundModel::Learn(const cv::Mat& image, double learning_rate) {
   const cv::Mat bgr = ToBgr8(image);
   const bool restarted = EnsureModel(bgr);
   cv::Mat unused;
-  model_->apply(bgr, unused, learning_rate);
+  model_->apply(ToModelSize(bgr), unused, learning_rate);
   ++frames_learned_;
   return restarted;
 }
@@ -351,7 +362,7 @@ void BackgroundModel::Seed(const cv::Mat& plate, const std::vector<cv::Mat>& sam
   // Learning rate 1 makes the plate the model's one mode; the samples then
   // give each pixel the spread of the scene's noise and compression (a model
   // of the plate alone has MOG2's initial variance everywhere and flickers).
-  model_->apply(plate_bgr, unused, 1.0);
+  model_->apply(ToModelSize(plate_bgr), unused, 1.0);
   frames_learned_ = 1;
   const double threshold = options_.clip_background_clean_threshold;
   for (const cv::Mat& sample : samples) {
@@ -371,7 +382,7 @@ void BackgroundModel::Seed(const cv::Mat& plate, const std::vector<cv::Mat>& sam
     cv::Mat cleaned = bgr.clone();
     plate_bgr.copyTo(cleaned, moving);
     ++frames_learned_;
-    model_->apply(cleaned, unused, 1.0 / frames_learned_);
+    model_->apply(ToModelSize(cleaned), unused, 1.0 / frames_learned_);
   }
   frames_learned_ = std::max(frames_learned_, options_.warmup_frames);
 }
@@ -382,14 +393,16 @@ BackgroundResult BackgroundModel::Apply(const cv::Mat& image) {
   BackgroundResult result;
   result.restarted = EnsureModel(bgr);
   cv::Mat raw;
+  const cv::Mat model_bgr = ToModelSize(bgr);
   if (frames_learned_ < options_.warmup_frames) {
-    model_->apply(bgr, raw, options_.warmup_learning_rate);
+    model_->apply(model_bgr, raw, options_.warmup_learning_rate);
     ++frames_learned_;
     result.warming_up = true;
     return result;
   }
-  const cv::Mat matched = options_.compensate_exposure ? CompensateExposure(bgr) : bgr;
+  const cv::Mat matched = options_.compensate_exposure ? CompensateExposure(model_bgr) : model_bgr;
   model_->apply(matched, raw, options_.learning_rate);
+  if (raw.size() != bgr.size()) cv::resize(raw, raw, bgr.size(), 0.0, 0.0, cv::INTER_NEAREST);
   result.raw_mask = raw;
   return result;
 }

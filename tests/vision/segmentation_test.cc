@@ -329,6 +329,50 @@ TEST_P(BackgroundModelTest, ExposureCompensationKeepsABrighterSceneBackground) {
   }
 }
 
+// A model at half the working size gives a mask of the frame's size, with
+// only the model's labels, that matches the full-size mask but for a band
+// of about one model pixel (two frame pixels) along the object's edge;
+// seeded from a plate the same.
+TEST_P(BackgroundModelTest, AScaledModelGivesTheFramesMaskAtACoarserEdge) {
+  const cv::Mat scene = Scene();
+  cv::Mat frame = scene.clone();
+  const cv::Rect object(101, 51, 49, 119);  // odd corners: not on the half-size grid
+  cv::rectangle(frame, object, cv::Scalar(20, 200, 20), cv::FILLED);
+  for (const bool seeded : {false, true}) {
+    SCOPED_TRACE(seeded ? "seeded" : "learned");
+    std::array<cv::Mat, 2> fg;
+    for (int k = 0; k < 2; ++k) {
+      SegmentationOptions o = Options();
+      o.background_scale = k == 0 ? 1.0 : 0.5;
+      BackgroundModel model(o);
+      if (seeded) {
+        model.Seed(scene, {scene, scene});
+      } else {
+        for (int i = 0; i < 10; ++i) model.Apply(scene);
+      }
+      const BackgroundResult r = model.Apply(frame);
+      ASSERT_EQ(r.raw_mask.size(), kSize);
+      ASSERT_EQ(r.raw_mask.type(), CV_8UC1);
+      cv::Mat other;  // anything but 0, 127 and 255
+      cv::Mat is0 = r.raw_mask == 0, is127 = r.raw_mask == 127, is255 = r.raw_mask == 255;
+      cv::bitwise_not(is0 | is127 | is255, other);
+      EXPECT_EQ(Count(other), 0);
+      cv::compare(r.raw_mask, o.foreground_threshold, fg[k], cv::CMP_GE);
+    }
+    EXPECT_GT(Count(fg[0](object)), 0.95 * object.area());
+    cv::Mat differ;
+    cv::bitwise_xor(fg[0], fg[1], differ);
+    // Away from the edge (2 px inside and outside) the two agree.
+    cv::Mat band = cv::Mat::zeros(kSize, CV_8UC1);
+    cv::rectangle(band, cv::Rect(object.x - 2, object.y - 2, object.width + 4, object.height + 4), 255, cv::FILLED);
+    cv::rectangle(band, cv::Rect(object.x + 2, object.y + 2, object.width - 4, object.height - 4), 0, cv::FILLED);
+    cv::Mat outside_band;
+    cv::bitwise_and(differ, ~band, outside_band);
+    EXPECT_LT(Count(outside_band), 50);
+    EXPECT_GT(Count(fg[1](object)), 0.9 * object.area());
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Methods, BackgroundModelTest,
                          ::testing::Values(BackgroundMethod::kMog2, BackgroundMethod::kKnn));
 
@@ -350,6 +394,12 @@ TEST(SegmentationOptions, BadFieldsAreNamed) {
   o = {};
   o.learning_rate = -0.5;
   expect_bad(o, "learning_rate");
+  o = {};
+  o.background_scale = 0.2;
+  expect_bad(o, "background_scale");
+  o = {};
+  o.background_scale = 1.5;
+  expect_bad(o, "background_scale");
   o = {};
   o.foreground_threshold = 256;
   expect_bad(o, "foreground_threshold");
