@@ -67,10 +67,34 @@ SyntheticClip MakeSyntheticClip(const Motion& motion, int first, int count, cons
   const Vec2 centre = ImageCentrePx(options.image_width, options.image_height);
 
   if (options.camera == SyntheticCameraKind::kStaticCamera) {
-    const Vec3 pelvis0 = f.root[0].position_m;
-    const Vec3 dir = RotY(f.root[0].heading_deg) * ViewDirection(options.view);
-    clip.camera = PinholeCamera::LookAt(pelvis0 + options.distance_m * dir, pelvis0, Vec3::UnitY(), options.focal_px,
-                                        options.image_width, options.image_height);
+    const int anchor = options.static_anchor == StaticAnchor::kPathMiddle ? count / 2 : 0;
+    const Vec3 pelvis0 = f.root[anchor].position_m;
+    const Vec3 dir = RotY(f.root[anchor].heading_deg) * ViewDirection(options.view);
+    const auto place = [&](double distance) {
+      return PinholeCamera::LookAt(pelvis0 + distance * dir, pelvis0, Vec3::UnitY(), options.focal_px,
+                                   options.image_width, options.image_height);
+    };
+    clip.camera = place(options.distance_m);
+    if (options.frame_whole_path) {
+      SkeletonPose pose;
+      const auto frames_everything = [&](const PinholeCamera& camera) {
+        for (int n = 0; n < count; ++n) {
+          part.skeleton.ForwardKinematics(part.frames.row(n).transpose(), &pose);
+          const Eigen::Matrix<double, 3, kNumTrackedPoints> p = ExtremityPositions(pose, joints);
+          for (int j = 0; j < kNumTrackedPoints; ++j) {
+            if (camera.ToCamera(p.col(j)).z() < 0.05) return false;
+            const Vec2 q = camera.Project(p.col(j));
+            if (q.x() < -0.5 || q.y() < -0.5 || q.x() > options.image_width - 0.5 || q.y() > options.image_height - 0.5)
+              return false;
+          }
+        }
+        return true;
+      };
+      // 60 steps of 5 % reach 18.7 times distance_m; a path that does not fit
+      // then keeps its unseen frames.
+      double distance = options.distance_m;
+      for (int k = 0; k < 60 && !frames_everything(clip.camera); ++k) clip.camera = place(distance *= 1.05);
+    }
   }
 
   ObservationSequence& seq = clip.observations;
@@ -102,6 +126,17 @@ SyntheticClip MakeSyntheticClip(const Motion& motion, int first, int count, cons
     for (int j = 0; j < kNumTrackedPoints; ++j) {
       obs.visible[j] = true;
       obs.confidence[j] = 1.0;
+      if (options.camera == SyntheticCameraKind::kStaticCamera) {
+        const Vec2& q = obs.points_px[j];
+        const bool seen = clip.camera.ToCamera(p.col(j)).z() >= 0.05 && q.x() >= -0.5 && q.y() >= -0.5 &&
+                          q.x() <= options.image_width - 0.5 && q.y() <= options.image_height - 0.5;
+        if (!seen) {
+          obs.visible[j] = false;
+          obs.confidence[j] = 0.0;
+          obs.points_px[j] = Vec2::Zero();
+          continue;
+        }
+      }
       if (options.noise_px > 0) obs.points_px[j] += options.noise_px * Vec2(rng.Normal(), rng.Normal());
       const bool droppable = j < kNumExtremities || options.drop_pelvis;
       if (droppable && rng.Uniform() < options.drop_fraction) {

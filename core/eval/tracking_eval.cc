@@ -139,6 +139,8 @@ void SetE4Scene(TrackingScenario* s) {
   s->observations.distance_m = 4.0;
   s->observations.focal_px = 800.0;
   s->observations.turn_rate_deg_per_s = 20.0;
+  s->observations.static_anchor = StaticAnchor::kPathMiddle;
+  s->observations.frame_whole_path = true;
   s->tracker.initial_view = s->observations.view;
   s->tracker.focal_px = s->observations.focal_px;
 }

@@ -32,4 +32,5 @@ target_sources(core_test PRIVATE
   eval/metrics_test.cc
   eval/regression_eval_test.cc
   eval/video_marks_test.cc
+  eval/synthetic_test.cc
 )

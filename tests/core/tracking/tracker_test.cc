@@ -408,20 +408,25 @@ TEST_F(TrackerTest, GridSearchScoresTheTrueViewBest) {
 }
 
 TEST_F(TrackerTest, AutomaticStartFindsTheViewAtEightAzimuths) {
-  // Bounds on the mean error of the last 10 frames, the goals plus a
-  // margin for the front: 12 deg from the sides and obliques, 25 deg front
-  // and back (measured at seed 5: at most 5.0 deg, and 20.1 deg at theta = 0,
-  // where the walker comes within 2.3 m of the camera and weak perspective
-  // fails; 2.1 deg at 180).
+  // Bounds on the mean error of the last 10 frames in which the pelvis is
+  // seen (the static camera at 5 m sees the crossing walkers leave its image
+  // from frame 40 or so; until this stop its observations went on outside
+  // the image), the goals plus a margin for the front: 12 deg from
+  // the sides and obliques, 25 deg front and back. Measured at seed 5: 1.0
+  // to 5.4 deg over the eight views (docs/method.md: E2-E4: tracking).
   for (double theta = 0.0; theta < 360.0; theta += 45.0) {
     const SyntheticClip clip = StaticCameraClip(*motion_, theta, 60);
     const TrackingRun run = RunTracker(FineRing(), clip, TrackerKind::kHierarchical, AutoViewOptionsForTest());
+    int end = 60;
+    while (end > 10 && !clip.observations.frames[end - 1].visible[kPelvisIndex]) --end;
+    ASSERT_GE(end, 30) << "theta " << theta << ": the walker leaves the image too soon";
     double last = 0.0;
-    for (int i = 50; i < 60; ++i) last += ViewDistanceDeg(run.estimates[i].view, clip.true_views[i]) / 10.0;
-    std::printf("theta %5.1f: mean view error of the last 10 frames %.1f deg\n", theta, last);
+    for (int i = end - 10; i < end; ++i) last += ViewDistanceDeg(run.estimates[i].view, clip.true_views[i]) / 10.0;
+    std::printf("theta %5.1f: mean view error of the last 10 frames seen (to frame %d) %.1f deg\n", theta, end, last);
     const bool front_or_back = theta == 0.0 || theta == 180.0;
-    EXPECT_LT(last, front_or_back ? 25.0 : 12.0) << "theta " << theta << ": the view at the end " << run.estimates.back().view.theta_deg
-                          << ", true " << clip.true_views.back().theta_deg;
+    EXPECT_LT(last, front_or_back ? 25.0 : 12.0) << "theta " << theta << ": the view at the end "
+                                                  << run.estimates[end - 1].view.theta_deg << ", true "
+                                                  << clip.true_views[end - 1].theta_deg;
     ASSERT_FALSE(run.estimates.back().view_modes.empty());
     EXPECT_NEAR(run.estimates.back().view.theta_deg, run.estimates.back().view_modes[0].view.theta_deg, 1e-12);
   }
