@@ -383,6 +383,13 @@ class ParticleTracker : public Tracker {
         // docs/method.md 4.1: keep both mirrors alive until the motion cue decides.
         CounterRng rj(options_.seed, step_, i, RandomStream::kViewJump);
         if (rj.Uniform() < options_.auto_view.mirror_jump_probability) v = LeftRightMirror(v);
+        // docs/method.md: The elevation prior. A camera below the floor has a
+        // front/back mirror above it that fits alike: the prior prefers it,
+        // and the jump lets a population that settled below reach it.
+        const AutoViewOptions& av = options_.auto_view;
+        if (av.elevation_sigma_deg > 0.0 && v.phi_deg < av.elevation_floor_deg &&
+            rj.Uniform() < av.mirror_jump_probability)
+          v = FrontBackMirror(v);
       }
       if (AutoStart()) {
         // No prior holds phi: keep it within the grid's range (half a step
@@ -416,7 +423,8 @@ class ParticleTracker : public Tracker {
     const LikelihoodTerm t = pelvis_known ? EvaluateLikelihood(pred, obs, pelvis, options_.likelihood)
                                           : EvaluateLikelihoodFreePelvis(pred, obs, options_.likelihood);
     return ShapeTemper() * t.log_likelihood +
-           (UseMotionCue() ? motion_cue_.LogFactor(view_[i], std::exp(log_scale_[i])) : 0.0);
+           (UseMotionCue() ? motion_cue_.LogFactor(view_[i], std::exp(log_scale_[i])) : 0.0) +
+           (AutoStart() ? ElevationLogPrior(options_.auto_view, view_[i]) : 0.0);
   }
 
   LatentPoint LiftToFull(int i) const {

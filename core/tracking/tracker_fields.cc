@@ -80,6 +80,12 @@ OptionTable<TrackerOptions> BuildTrackerFields() {
   add(MakeOptionField<O>(vp, "mirror_jump_probability", "view-mirror-jump",
                          "per-frame probability of that jump to the left/right mirror (360 - theta)",
                          [](auto& o) -> auto& { return o.auto_view.mirror_jump_probability; }, {0.0, 0.5}));
+  add(MakeOptionField<O>(vp, "elevation_floor_deg", "view-elevation-floor",
+                         "automatic start: views with the camera lower than this elevation are penalised, degrees",
+                         [](auto& o) -> auto& { return o.auto_view.elevation_floor_deg; }, {-90.0, 90.0}));
+  add(MakeOptionField<O>(vp, "elevation_sigma_deg", "view-elevation-sigma",
+                         "std of that penalty below the floor, degrees (0: no elevation prior)",
+                         [](auto& o) -> auto& { return o.auto_view.elevation_sigma_deg; }, {0.0, 45.0}));
   add(MakeOptionField<O>(vp, "motion_cue", "motion-cue",
                          "weigh views by the pelvis's image motion and the change of scale (static camera only)",
                          [](auto& o) -> auto& { return o.motion_cue.enabled; }, {0, 1}));

@@ -20,7 +20,17 @@ bool AutoViewOptions::Check(std::string* error) const {
   if (hold_frames < 0) return fail("hold_frames must be >= 0 (got " + std::to_string(hold_frames) + ")");
   if (!(mirror_jump_probability >= 0.0 && mirror_jump_probability <= 1.0))
     return fail("mirror_jump_probability must be in [0, 1] (got " + std::to_string(mirror_jump_probability) + ")");
+  if (!(elevation_floor_deg >= -90.0 && elevation_floor_deg <= 90.0))
+    return fail("elevation_floor_deg must be in [-90, 90] (got " + std::to_string(elevation_floor_deg) + ")");
+  if (!(elevation_sigma_deg >= 0.0) || !std::isfinite(elevation_sigma_deg))
+    return fail("elevation_sigma_deg must be >= 0 (got " + std::to_string(elevation_sigma_deg) + ")");
   return true;
+}
+
+double ElevationLogPrior(const AutoViewOptions& options, const ViewAngles& view) {
+  if (!(options.elevation_sigma_deg > 0.0) || view.phi_deg >= options.elevation_floor_deg) return 0.0;
+  const double z = (options.elevation_floor_deg - view.phi_deg) / options.elevation_sigma_deg;
+  return -0.5 * z * z;
 }
 
 bool MotionCueOptions::Check(std::string* error) const {

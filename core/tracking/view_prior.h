@@ -46,9 +46,23 @@ struct AutoViewOptions {
   // (180 - theta) scores exactly as well in the search, so both are seeded;
   // jumping there too let a walker seen at 252 deg flip to 288 deg once the
   // hold had let the weak depth cue be outvoted (synthetic 35_01, 60 frames).
+  // Only a particle below elevation_floor_deg jumps to its front/back mirror
+  // (with the elevation prior on), with the same probability.
   double mirror_jump_probability = 0.05;
+  // A prior on the camera's elevation (docs/method.md: The elevation prior):
+  // the front/back mirror of (theta, phi) is (180 - theta, -phi), so views
+  // that fit the points alike differ in the sign of phi, and cameras look at
+  // people from about hip height or above. Each frame a particle whose phi
+  // is below elevation_floor_deg gets the log-factor -0.5 ((floor - phi) /
+  // elevation_sigma_deg)^2; at or above it, 0. Off when elevation_sigma_deg
+  // is 0 (> 0 or 0; floor in [-90, 90]).
+  double elevation_floor_deg = -5.0;
+  double elevation_sigma_deg = 10.0;
   bool Check(std::string* error) const;
 };
+
+// The elevation prior's per-frame log-factor for `view` (0 when off).
+double ElevationLogPrior(const AutoViewOptions& options, const ViewAngles& view);
 
 struct MotionCueOptions {
   // Weigh particles by the image motion of the pelvis and of the scale

@@ -81,6 +81,32 @@ TEST(ViewPrior, MirrorsAreTheViewsThatLookAlike) {
   EXPECT_NEAR(a(0, 2), b(0, 2), 1e-12);   // ... u of the forward axis stays
 }
 
+TEST(ViewPrior, TheElevationPriorTellsAFrontBackMirrorPairApart) {
+  AutoViewOptions o;  // floor -5 deg, sigma 10 deg
+  // At or above the floor: no penalty; below: the half-Gaussian's log.
+  EXPECT_EQ(ElevationLogPrior(o, {180.0, 15.0}), 0.0);
+  EXPECT_EQ(ElevationLogPrior(o, {10.0, -5.0}), 0.0);
+  EXPECT_NEAR(ElevationLogPrior(o, {0.0, -15.0}), -0.5 * 1.0 * 1.0, 1e-12);
+  EXPECT_NEAR(ElevationLogPrior(o, {0.0, -35.0}), -0.5 * 3.0 * 3.0, 1e-12);
+  // A mirror pair (theta, phi), (180 - theta, -phi) with the camera above:
+  // the view with the camera above wins, whichever side it is.
+  for (const ViewAngles v : {ViewAngles{180.0, 15.0}, ViewAngles{40.0, 20.0}, ViewAngles{135.0, 30.0}}) {
+    EXPECT_GT(ElevationLogPrior(o, v), ElevationLogPrior(o, FrontBackMirror(v))) << v.theta_deg;
+  }
+  // Off: sigma 0.
+  o.elevation_sigma_deg = 0.0;
+  EXPECT_EQ(ElevationLogPrior(o, {0.0, -60.0}), 0.0);
+  // Options are checked.
+  std::string error;
+  o.elevation_sigma_deg = -1.0;
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_NE(error.find("elevation_sigma_deg"), std::string::npos) << error;
+  o.elevation_sigma_deg = 10.0;
+  o.elevation_floor_deg = 95.0;
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_NE(error.find("elevation_floor_deg"), std::string::npos) << error;
+}
+
 TEST(ViewPrior, LeastSquaresSlopeOfALine) {
   EXPECT_NEAR(LeastSquaresSlope({{0.0, 3.0}, {1.0, 5.0}, {2.0, 7.0}, {4.0, 11.0}}), 2.0, 1e-12);
   EXPECT_EQ(LeastSquaresSlope({{1.0, 3.0}}), 0.0);
