@@ -64,7 +64,7 @@ int RunEvalVideo(const EvalVideoArgs& a) {
   if (view_given) SetTypedView(&given, a.view[0], a.view[1]);
   if (a.target.size() == 2) SetTargetPoint(&given, a.target[0], a.target[1]);
   // The run `track VIDEO` makes: with no --view, the automatic start and the
-  // motion cue (docs/method.md: Finding the view without a prior).
+  // motion cue (docs/design.md: Finding the view without a prior).
   const AppSettings settings = ResolveSettings(TrackCommandDefaults(true), a.settings, given);
   std::unique_ptr<vision::FrameSource> source = vision::OpenFrameSource(a.video);
   CheckMarksAgainstSource(marks, source->Info(), a.video);
@@ -138,7 +138,7 @@ void RegisterEvalVideoCommand(CLI::App& eval, CommandRunner* run) {
   cmd->add_option("--model", a->model, "model set file from `hgptrack train`")->required()->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", a->output, "write the evaluation JSON (hgptrack-eval-video) to FILE");
   cmd->add_option("--overlay", a->overlay, "also write the run's overlay video (MP4) to FILE");
-  cmd->add_option("--tracker", a->tracker, "hierarchical (docs/method.md: The hierarchical model set) or baseline (conventional GPDM)")
+  cmd->add_option("--tracker", a->tracker, "hierarchical (docs/design.md: The hierarchical model set) or baseline (conventional GPDM)")
       ->check(CLI::IsMember({"hierarchical", "baseline"}))
       ->capture_default_str();
   cmd->add_option("--view", a->view, "initial view THETA PHI in degrees (0 = front, 90 = left side, 180 = back)")

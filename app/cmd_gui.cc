@@ -1,5 +1,5 @@
 // hgptrack gui: the tracking pipeline in a window with live tuning
-// (docs/method.md: The product and its pipeline). With no VIDEO it renders its own demo clip.
+// (docs/design.md: The product and its pipeline). With no VIDEO it renders its own demo clip.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -52,7 +52,7 @@ int RunGui(const GuiArgs& a) {
 
   // Defaults < settings file < explicit command-line options. Both clips
   // track the detector's output; a video with no --view starts as `track`
-  // does (the automatic start and the motion cue, docs/method.md: Finding the view without a prior), the
+  // does (the automatic start and the motion cue, docs/design.md: Finding the view without a prior), the
   // demo clip from its known camera.
   AppSettings settings = a.video.empty() ? DetectorInputDefaults() : TrackCommandDefaults(true);
   std::unique_ptr<GuiClip> clip;
@@ -131,7 +131,7 @@ void RegisterGuiCommand(CLI::App& app, CommandRunner* run) {
   cmd->add_option("--settings", a->settings,
                   "settings JSON (tracker, view prior, detector); also the file of the Save/Load buttons")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--tracker", a->tracker, "hierarchical (docs/method.md: The hierarchical model set) or baseline (conventional GPDM)")
+  cmd->add_option("--tracker", a->tracker, "hierarchical (docs/design.md: The hierarchical model set) or baseline (conventional GPDM)")
       ->check(CLI::IsMember({"hierarchical", "baseline"}))
       ->capture_default_str();
   cmd->add_option("--view", a->view, "initial view THETA PHI in degrees (default: the demo's view, or 0 0)")

@@ -1,6 +1,6 @@
 // `hgptrack mocap info` and `hgptrack mocap convert`: look at and convert
 // motion capture files (ASF/AMC, BVH) and write the feature vectors y_all
-// with the root motion (docs/method.md: Data).
+// with the root motion (docs/design.md: Data).
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 

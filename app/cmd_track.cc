@@ -104,7 +104,7 @@ int RunTrack(const TrackArgs& a) {
   if (a.cmd->count("--view") > 0) SetTypedView(&given, a.view[0], a.view[1]);
   if (a.target.size() == 2) SetTargetPoint(&given, a.target[0], a.target[1]);
   // No view typed in: track starts from the grid search and weighs views by
-  // the image motion (docs/method.md: Finding the view without a prior); --view or a settings file change it.
+  // the image motion (docs/design.md: Finding the view without a prior); --view or a settings file change it.
   const AppSettings settings = ResolveSettings(TrackCommandDefaults(detected), a.settings, given);
 
   HierarchicalModelSet loaded = LoadModelSet(a.model);
@@ -268,7 +268,7 @@ void RegisterTrackCommand(CLI::App& app, CommandRunner* run) {
                   "`hgptrack recover PREFIX` finishes the files of a run that was killed) and PREFIX.mp4")
       ->capture_default_str();
   AddOutputFormatOptions(cmd, &args->bvh_unit_m, &args->video_codec);
-  cmd->add_option("--tracker", args->tracker, "hierarchical (docs/method.md: The hierarchical model set) or baseline (conventional GPDM)")
+  cmd->add_option("--tracker", args->tracker, "hierarchical (docs/design.md: The hierarchical model set) or baseline (conventional GPDM)")
       ->check(CLI::IsMember({"hierarchical", "baseline"}))
       ->capture_default_str();
   cmd->add_option("--view", args->view, "view prior THETA PHI in degrees (0 = front, 180 = back); without it the view is found (--auto-view)")

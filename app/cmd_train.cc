@@ -1,6 +1,6 @@
 // hgptrack train: mocap trials -> a hierarchical model set (full-body GPDM,
 // per-view partial GPDMs and lifts on the view sphere; optionally the
-// extremity-angle partial GPDM of docs/method.md: The hierarchical model set).
+// extremity-angle partial GPDM of docs/design.md: The hierarchical model set).
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -264,7 +264,7 @@ void RegisterTrainCommand(CLI::App& app, CommandRunner* run) {
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->output, "model set file to write")->capture_default_str();
   cmd->add_option("--fps", args->fps, "training frame rate (CMU is 120 fps)")->capture_default_str();
-  cmd->add_option("--grid-step", args->grid_step, "view-sphere spacing in degrees (docs/method.md: The hierarchical model set uses 5)")->capture_default_str();
+  cmd->add_option("--grid-step", args->grid_step, "view-sphere spacing in degrees (docs/design.md: The hierarchical model set uses 5)")->capture_default_str();
   cmd->add_option("--phi-min", args->phi_min, "lowest elevation of the view sphere")->capture_default_str();
   cmd->add_option("--phi-max", args->phi_max, "highest elevation of the view sphere")->capture_default_str();
   cmd->add_option("--full-iterations", args->full_iterations, "L-BFGS iterations of the full-body GPDM")
@@ -273,7 +273,7 @@ void RegisterTrainCommand(CLI::App& app, CommandRunner* run) {
       ->capture_default_str();
   cmd->add_option("--view-anchor-step", args->view_anchor_step,
                   "warm-started views: train the views of this coarser grid in full first, then start every view "
-                  "from its nearest one (docs/method.md: Warm-started views); 0: every view from X_all")
+                  "from its nearest one (docs/design.md: Warm-started views); 0: every view from X_all")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--view-refine-iterations", args->view_refine_iterations,
@@ -285,7 +285,7 @@ void RegisterTrainCommand(CLI::App& app, CommandRunner* run) {
       ->capture_default_str();
   cmd->add_flag("--balanced", args->balanced, "balanced GPDM (dynamics weighted by D/q)");
   cmd->add_flag("--partial-angles", args->partial_angles,
-                "also learn the extremity-angle partial GPDM (docs/method.md: The hierarchical model set) and store it as record partial_angles/gpdm");
+                "also learn the extremity-angle partial GPDM (docs/design.md: The hierarchical model set) and store it as record partial_angles/gpdm");
   cmd->add_option("--partial-iterations", args->partial_iterations,
                   "L-BFGS iterations of the extremity-angle GPDM (with --partial-angles)")
       ->capture_default_str();
@@ -299,20 +299,20 @@ void RegisterTrainCommand(CLI::App& app, CommandRunner* run) {
   cmd->add_flag("--resume", args->resume,
                 "continue an interrupted training: keep the views already in --output (same trials and settings)");
   cmd->add_option("--inducing", args->inducing,
-                  "inducing points of every GPDM and lift (sparse DTC, docs/method.md: Sparse approximation); 0: exact; "
+                  "inducing points of every GPDM and lift (sparse DTC, docs/design.md: Sparse approximation); 0: exact; "
                   "default: exact up to 400 training frames, else 64")
       ->check(CLI::Range(-1, 1 << 20));
   cmd->add_option("--max-noise-precision", args->max_noise_precision,
-                  "soft upper bound on the GPDM noise precisions alpha4 and beta3 (docs/method.md: Convergence); 0: none")
+                  "soft upper bound on the GPDM noise precisions alpha4 and beta3 (docs/design.md: Convergence); 0: none")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--max-inverse-width", args->max_inverse_width,
                   "soft upper bound on the GPDM RBF inverse widths alpha2 and beta2, in X's unit scale "
-                  "(docs/method.md: Convergence); 0: none")
+                  "(docs/design.md: Convergence); 0: none")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--min-variance", args->min_variance,
-                  "soft lower bound on the GPDM kernel variances alpha1, alpha3 and beta1 (docs/method.md: "
+                  "soft lower bound on the GPDM kernel variances alpha1, alpha3 and beta1 (docs/design.md: "
                   "Convergence); 0: none")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();

@@ -1,4 +1,4 @@
-// The overlay's cost per frame at HD input sizes (issue 11): OverlayStage
+// The overlay's cost per frame at HD input sizes (docs/detector.md: Working size): OverlayStage
 // (the video panel with its marks beside the OSMesa 3-D panel) and the MP4
 // encode of its image, at the input's size (max height 0, what track did
 // before --overlay-height) and at the default bound of 540 rows.

@@ -1,4 +1,4 @@
-// Particle-filter step time (issue 4): hierarchical and baseline trackers on
+// Particle-filter step time (docs/design.md 4): hierarchical and baseline trackers on
 // a model set learned from CMU 35_01 at 30 fps (a ring of 12 views), for
 // N = 100, 1000, 10000 particles, on every core.
 #include <benchmark/benchmark.h>

@@ -43,7 +43,7 @@ cv::Mat DrawLatentPanels(const std::vector<std::vector<LatentPanel>>& rows,
 void WritePng(const cv::Mat& image, const std::string& path);
 
 // The particles of one motion, in that motion's full-body latent space: each
-// particle's x_all is lifted by its own motion's models (docs/method.md:
+// particle's x_all is lifted by its own motion's models (docs/design.md:
 // Several motions), so the latent spaces of two motions are not comparable
 // and a plot shows one of them with only its particles.
 struct MotionParticles {

@@ -29,7 +29,7 @@ std::vector<MocapItem> LoadMocapItems(const std::vector<std::string>& files, dou
 //  duration_s, extremities: {point: {joint, use_tip}} or extremities_missing}.
 nlohmann::json MocapItemJson(const MocapItem& item);
 
-// y_all with its column names, then the root motion (docs/method.md 2):
+// y_all with its column names, then the root motion (docs/design.md 2):
 // frame,time_s,<y_all columns>,heading_deg,d_heading_deg,d_ground_left_m,
 // d_ground_forward_m,height_m,root_x_m,root_y_m,root_z_m. InputError when the
 // file cannot be written.

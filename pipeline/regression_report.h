@@ -1,6 +1,6 @@
 #pragma once
 // The parts of `hgptrack eval regression`'s report (experiment E1,
-// docs/method.md 5; docs/formats.md): the JSON of matrices and GPDMs, and the
+// docs/design.md 5; docs/formats.md): the JSON of matrices and GPDMs, and the
 // latent-space panels of paper Fig. 2 and 3.
 
 #include <nlohmann/json.hpp>

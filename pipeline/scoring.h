@@ -1,6 +1,6 @@
 #pragma once
 // Scoring a tracked rendered clip against its truth: what the demo reports
-// and the end-to-end tests bound (docs/method.md 5, "beyond the paper").
+// and the end-to-end tests bound (docs/design.md 5, "beyond the paper").
 
 #include <vector>
 

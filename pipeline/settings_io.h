@@ -52,7 +52,7 @@ AppSettings DetectorInputDefaults();
 // The defaults of a command that tracks a clip with no view typed in (`track`,
 // `eval video`): DetectorInputDefaults() for the detector's output, else the
 // library's, with the automatic view start and the motion cue on
-// (docs/method.md: Finding the view without a prior). One function, so
+// (docs/design.md: Finding the view without a prior). One function, so
 // that `eval video` scores the run `track` would make.
 AppSettings TrackCommandDefaults(bool detector_input);
 

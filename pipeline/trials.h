@@ -14,7 +14,7 @@ std::vector<TrainingTrial> LoadTrials(const std::string& asf, const std::vector<
 
 // The user's ASF or BVH (by its extension) gives the bone lengths of every
 // motion's output skeleton; the joints, axes and angles stay the model's
-// (WithBoneLengthsOf; docs/method.md: Several motions, "Errors that compare
+// (WithBoneLengthsOf; docs/design.md: Several motions, "Errors that compare
 // across subjects"). `track`, `gui` --skeleton. Throws InputError.
 void UseBoneLengthsOf(const std::string& path, HierarchicalModelSet* models);
 

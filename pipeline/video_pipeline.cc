@@ -99,7 +99,7 @@ vision::Detection ScaleDetectionForDrawing(const vision::Detection& d, const cv:
     throw std::invalid_argument("ScaleDetectionForDrawing: the sizes must be positive");
   const double sx = static_cast<double>(to.width) / from.width;
   const double sy = static_cast<double>(to.height) / from.height;
-  // Pixel centres are integers (docs/method.md 6), so the centre
+  // Pixel centres are integers (docs/design.md 6), so the centre
   // u of the resized image's pixel is at (u + 0.5) / s - 0.5 in the source.
   const auto map = [&](double x, double y) { return cv::Point2d((x + 0.5) * sx - 0.5, (y + 0.5) * sy - 0.5); };
   vision::Detection out;
@@ -197,7 +197,7 @@ TrackedFrame OverlayStage::Process(TrackedFrame f) {
   for (auto& q : standing.tip_m) q += lift;
   cv::Mat right = renderer_->Render(BuildBodyDrawList(standing, topology_), cam);
   if (models_.NumMotions() > 1) {
-    // The motion posterior (docs/method.md: Several motions), most probable first.
+    // The motion posterior (docs/design.md: Several motions), most probable first.
     std::string text = "motion";
     std::vector<int> order(models_.NumMotions());
     for (int m = 0; m < models_.NumMotions(); ++m) order[m] = m;

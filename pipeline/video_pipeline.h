@@ -1,5 +1,5 @@
 #pragma once
-// The frame path of the product (docs/method.md 6, docs/architecture.md):
+// The frame path of the product (docs/design.md 6, docs/architecture.md):
 // frame source -> detector (any vision::Detector) -> tracker, which
 // reconstructs each frame's pose once -> overlay -> sinks, each stage on its
 // own thread with bounded hand-offs (vision/pipeline.h), frame index and
@@ -83,7 +83,7 @@ vision::Detection ScaleDetectionForDrawing(const vision::Detection& detection, c
 // A frame taller than max_height_px (> 0) is first downscaled (INTER_AREA) to
 // OverlayPanelSize, the marks drawn in the scaled coordinates and the 3-D
 // panel rendered at that size, so the cost of drawing, rendering and
-// encoding is bounded whatever the input's size (docs/method.md 6, the
+// encoding is bounded whatever the input's size (docs/design.md 6, the
 // throughput at HD sizes); a frame at or below the bound is drawn as it is.
 // Disabled: frames pass through untouched.
 class OverlayStage {
@@ -123,7 +123,7 @@ class WriteStage {
 // The pipeline's last stage when the run writes images (the overlay MP4, the
 // PNG): its sinks get every frame in order on a thread of their own, so the
 // video encoding overlaps the drawing of the next frames and the track files
-// (docs/method.md 6). It comes after the write stage, so the track files
+// (docs/design.md 6). It comes after the write stage, so the track files
 // hold every frame the video holds, also when the video fails.
 class EncodeStage {
  public:

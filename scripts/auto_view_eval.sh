@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The automatic view start on renders (docs/method.md 4.6): renders CMU 35_01
+# The automatic view start on renders (docs/design.md 4.6): renders CMU 35_01
 # at 8 azimuths x 2 elevations (kept in OUT and reused), tracks each rendering's
 # true points with no --view, and prints the view error against the truth.
 #

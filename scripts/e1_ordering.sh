@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The E1 kernel-ordering study (docs/method.md 5, issue 3): reruns
+# The E1 kernel-ordering study (docs/design.md 5): reruns
 # `hgptrack eval regression` for start frames 0, 5, 10 under several
 # partial-latent initialisations and settings, and prints per setting the
 # mean [min-max] E1 error per kernel, the R^2 of the best linear map

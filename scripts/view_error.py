@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""View error of a track against a render's truth (docs/method.md 4.5).
+"""View error of a track against a render's truth (docs/design.md 4.5).
 
 usage: view_error.py TRACK.json TRUTH.json
 Prints the great-circle error between the tracked and the true view at the

@@ -1,5 +1,5 @@
 #pragma once
-// The 2-D detector stage of method.md 6 as an extension point: what every
+// The 2-D detector stage of docs/design.md 6 as an extension point: what every
 // detector hands downstream (Detection: the six points as a core
 // FrameObservation, a report and the frame) and the Detector interface that
 // the pipeline and the GUI hold. The detectors:

@@ -1,5 +1,5 @@
 #pragma once
-// Which star-skeleton peak is which extremity (method.md 6): the head above
+// Which star-skeleton peak is which extremity (docs/design.md 6): the head above
 // the centroid near the body axis, the feet the lowest peaks, the hands the
 // most prominent of the rest, each with a confidence from its prominence; the
 // pelvis from the silhouette's shape (docs/detector.md: Pelvis from the

@@ -2,7 +2,7 @@
 // The person's silhouette in a frame of a static camera: a background model
 // (MOG2 or KNN, with a warm-up on the empty scene and exposure compensation)
 // gives a raw foreground mask; the mask is cleaned (threshold, opening,
-// closing) and its largest blob is the person (method.md 6). The result is a
+// closing) and its largest blob is the person (docs/design.md 6). The result is a
 // DetectorReport without star-skeleton peaks.
 
 #include <opencv2/core.hpp>
@@ -96,7 +96,7 @@ struct SegmentationOptions {
 // (docs/detector.md: Working size): the frame, scaled down by `x` and `y`
 // (frame pixels per working pixel, >= 1), is the working image, so working
 // pixel i covers frame pixels [i * x, (i + 1) * x). Integer coordinates are
-// pixel centres (docs/method.md 6: Rendering), hence the half pixels.
+// pixel centres (docs/design.md 6: Rendering), hence the half pixels.
 struct WorkingScale {
   double x = 1.0;
   double y = 1.0;

@@ -1,5 +1,5 @@
 #pragma once
-// The silhouette detector of method.md 6: the frame scaled down to a
+// The silhouette detector of docs/design.md 6: the frame scaled down to a
 // bounded working size (docs/detector.md: Working size) -> background
 // subtraction (MOG2 or KNN) -> cleaned silhouette -> largest person blob -> star skeleton
 // (Fujiyoshi & Lipton 1998: local maxima of the contour's distance from the

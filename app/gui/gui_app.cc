@@ -240,7 +240,7 @@ bool DrawControls(const HierarchicalModelSet& models, GuiWorker* worker, const G
                     ViewDistanceDeg(e.view, *last->true_view));
       ImGui::Text("log evidence %.2f  nearest training frame %d", e.log_evidence, e.nearest_training_frame);
       if (models.NumMotions() > 1) {
-        // The motion posterior (docs/method.md: 4. Tracking, Several motions), with a bar per motion.
+        // The motion posterior (docs/design.md: 4. Tracking, Several motions), with a bar per motion.
         ImGui::Text("motion: %s", models.MotionModels(e.motion).motion_label.c_str());
         for (int m = 0; m < models.NumMotions(); ++m) {
           const double p = m < static_cast<int>(e.motion_posterior.size()) ? e.motion_posterior[m] : 0.0;
@@ -321,7 +321,7 @@ GuiAppResult RunGuiApp(const HierarchicalModelSet& models, GuiWorker* worker, co
     cs.edit = worker->Controls().settings;
     std::snprintf(cs.settings_path, sizeof(cs.settings_path), "%s", options.settings_path.c_str());
     gui::OrbitView orbit;
-    // Every motion's own latent space (docs/method.md: Several motions): its
+    // Every motion's own latent space (docs/design.md: Several motions): its
     // projections, its training sequences.
     const int num_motions = models.NumMotions();
     std::vector<std::array<gui::LatentProjection, 4>> projections;

@@ -1,5 +1,5 @@
 #pragma once
-// Eigen aliases used across modules (docs/style.md, section "Eigen").
+// Eigen aliases used across modules (docs/code-style.md, section "Eigen").
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -15,7 +15,7 @@ using Mat23 = Eigen::Matrix<double, 2, 3>;
 // A latent point of a GPDM (q = 3, paper section 3.1).
 using LatentPoint = Eigen::Vector3d;
 
-// Number of tracked points: five extremities and the pelvis (docs/method.md, section 2 "Data").
+// Number of tracked points: five extremities and the pelvis (docs/design.md, section 2 "Data").
 inline constexpr int kNumExtremities = 5;
 inline constexpr int kNumTrackedPoints = 6;
 // Five extremities relative to the pelvis, as 2-D points (columns).

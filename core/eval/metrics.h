@@ -1,5 +1,5 @@
 #pragma once
-// Error measures of the experiments (docs/method.md section 5).
+// Error measures of the experiments (docs/design.md section 5).
 
 #include <vector>
 
@@ -32,7 +32,7 @@ double MeanPointErrorM(const Eigen::Matrix3Xd& estimate, const Eigen::Matrix3Xd&
 // estimate onto the truth. At least 3 points.
 double ProcrustesPointErrorM(const Eigen::Matrix3Xd& estimate, const Eigen::Matrix3Xd& truth);
 
-// How well a tracker's motion labels follow the truth (docs/method.md:
+// How well a tracker's motion labels follow the truth (docs/design.md:
 // Several motions). Frames with a truth label < 0 are not scored.
 struct MotionLabelScore {
   int scored = 0;             // frames with a truth label

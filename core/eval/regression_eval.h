@@ -1,5 +1,5 @@
 #pragma once
-// Experiment E1 (paper 4.1.3, Fig. 2 and 3; docs/method.md section 5): how well a
+// Experiment E1 (paper 4.1.3, Fig. 2 and 3; docs/design.md section 5): how well a
 // GP regression r: x_part -> x_all lifts partial latent points to the
 // full-body latent space, for the three kernels of paper 4.1.2.
 //
@@ -26,7 +26,7 @@ namespace hgpt {
 
 // How the partial model's latent space starts before GPDM optimisation. The
 // kernel ordering of E1 depends on how (non)linearly the two learned latent
-// spaces are related (docs/method.md 5), which this controls.
+// spaces are related (docs/design.md 5), which this controls.
 enum class PartialLatentInit {
   kPca,             // PCA of the partial data (the paper's GPDM default)
   kPcaNoise,        // PCA plus Gaussian noise of std partial_init_noise

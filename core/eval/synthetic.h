@@ -1,6 +1,6 @@
 #pragma once
 // Synthetic 2-D observations from motion capture, for the tracking
-// experiments (docs/method.md 5: E2-E4 and beyond): the five extremities and the
+// experiments (docs/design.md 5: E2-E4 and beyond): the five extremities and the
 // pelvis seen by a camera, with optional pixel noise and dropped points, and
 // the ground truth to score against.
 

@@ -1,5 +1,5 @@
 #pragma once
-// The tracking experiments (docs/method.md 5: E2, E3, E4 and beyond the paper):
+// The tracking experiments (docs/design.md 5: E2, E3, E4 and beyond the paper):
 // synthetic observations of a test clip, both trackers, several trials, and
 // the error against the truth.
 
@@ -86,12 +86,12 @@ struct TrackingTableEntry {
   TrackingScenario scenario;
 };
 
-// E4's scene (docs/method.md 5): a static camera 4 m away at view (60, 10),
+// E4's scene (docs/design.md 5): a static camera 4 m away at view (60, 10),
 // focal 800 px, the walker turning 20 degrees/s; the tracker's prior and
 // focal follow it. Sets those fields of *s and leaves the rest.
 void SetE4Scene(TrackingScenario* s);
 
-// The rows of `hgptrack eval tracking` (docs/method.md 5): E2 (one known
+// The rows of `hgptrack eval tracking` (docs/design.md 5): E2 (one known
 // view), E3 (theta = 180, phi = 0), E4 (static camera, turning walker), then
 // the held-out trial and subject, dropped points, pixel noise and E4 on the
 // held-out trial.

@@ -1,6 +1,6 @@
 #pragma once
 // The view sphere around the pelvis (paper section 5.1, Fig. 6) and the weak
-// perspective projection of docs/method.md section 2.
+// perspective projection of docs/design.md section 2.
 //
 // Frames. World: CMU's, metres, +Y up, ground plane XZ. Body heading frame:
 // the pelvis at the origin, +Y up, the person facing +Z (CMU's rest facing),
@@ -35,7 +35,7 @@ Vec3 ViewDirection(const ViewAngles& view);
 // vector gives (0, 0).
 ViewAngles ViewFromDirection(const Vec3& direction);
 
-// Weak perspective (docs/method.md 2): u = S * P_V (p - pelvis), S in px per metre.
+// Weak perspective (docs/design.md 2): u = S * P_V (p - pelvis), S in px per metre.
 Vec2 ProjectWeakPerspective(const ViewAngles& view, double scale_px_per_m,
                             const Vec3& point_in_heading, const Vec3& pelvis_in_heading);
 

@@ -172,7 +172,7 @@ GpRegression::GpRegression(const Kernel& kernel, const MatX& inputs, const MatX&
   if (!inducing_.empty()) {
     if (!ValidInducing(inducing_, inputs.rows()))
       throw std::invalid_argument("GpRegression: inducing rows must be strictly increasing rows of inputs");
-    // DTC (docs/method.md: Sparse approximation).
+    // DTC (docs/design.md: Sparse approximation).
     const MatX xu = GatherInputRows(inputs_, inducing_);
     MatX kuf, kuu;
     kernel_.CrossMatrix(xu, inputs_, &kuf);

@@ -22,7 +22,7 @@ namespace hgpt {
 
 struct GpRegressionOptions {
   // Kernel of paper 4.1.2 (kLinear, kRbf or kLinearRbf; the GPDM kernels are
-  // accepted too). docs/method.md section 3 uses RBF for r.
+  // accepted too). docs/design.md section 3 uses RBF for r.
   KernelType kernel = KernelType::kRbf;
   // Initialisations tried (>= 1): the first from the data's scales, the others
   // drawn uniformly within +-restart_spread (log space) around it.
@@ -39,7 +39,7 @@ struct GpRegressionOptions {
   // a noise-free linear map from diverging (min < max).
   double min_log_param = -18.0;
   double max_log_param = 18.0;
-  // Sparse approximation (docs/method.md: Sparse approximation): 0 = exact;
+  // Sparse approximation (docs/design.md: Sparse approximation): 0 = exact;
   // M > 0 fits and predicts with DTC on M inducing inputs, an evenly spaced
   // fixed subset of the training inputs (all of them when M >= N). >= 0.
   int inducing_points = 0;

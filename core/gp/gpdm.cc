@@ -194,7 +194,7 @@ double GpdmObjective::Evaluate(const VecX& p, VecX* grad) const {
   // Priors: 1/2 x_1^T x_1 per sequence, sum ln alpha_i + sum ln beta_i.
   for (int f : first_index_) value += 0.5 * x.row(f).squaredNorm();
   value += log_alpha.sum() + log_beta.sum();
-  // Soft box on the noise precisions (docs/method.md: Convergence).
+  // Soft box on the noise precisions (docs/design.md: Convergence).
   const double box_weight = static_cast<double>(n) * d;
   // Excess of each log hyperparameter beyond its bounds (0 inside):
   // alpha = (RBF variance, inverse width, linear variance, noise precision),
@@ -316,7 +316,7 @@ GpdmModel::GpdmModel(const MatX& latent, const std::vector<int>& sequence_length
   if (inducing_x_.empty() != inducing_y_.empty())
     throw std::invalid_argument("GpdmModel: give inducing rows for both mappings or neither");
   if (!inducing_y_.empty()) {
-    // DTC (docs/method.md: Sparse approximation): A = (s2 K_uu + K_uf K_fu)^-1 K_uf T.
+    // DTC (docs/design.md: Sparse approximation): A = (s2 K_uu + K_uf K_fu)^-1 K_uf T.
     for (int r : inducing_x_)
       if (r < 0 || r >= latent.rows()) throw std::invalid_argument("GpdmModel: inducing row out of range");
     for (int r : inducing_y_)
@@ -623,7 +623,7 @@ GpdmModel TrainGpdm(const std::vector<MatX>& sequences, const GpdmOptions& optio
 
   const double weight = options.balanced ? static_cast<double>(d) / q : 1.0;
   // Sparse: a fixed, evenly spaced subset of the frames (of X_in for the
-  // dynamics), chosen once; docs/method.md: Sparse approximation says why.
+  // dynamics), chosen once; docs/design.md: Sparse approximation says why.
   std::vector<int> inducing_y, inducing_x;
   if (options.inducing_points > 0) {
     std::vector<int> in, out;

@@ -1,6 +1,6 @@
 #pragma once
 // Gaussian Process Dynamical Model (paper 3.1, eq. 6-9; prediction eq. 19-22;
-// the objective exactly as docs/method.md section 3 states it).
+// the objective exactly as docs/design.md section 3 states it).
 //
 // Data: one or more sequences, each N_s x D (frames are rows). Latent points
 // X: N x q, N = sum N_s, in the order of the sequences. Dynamics pairs
@@ -53,18 +53,18 @@ struct GpdmOptions {
   MatX initial_latent;
   // Seed of init_noise; the same seed gives the same model.
   uint64_t seed = 1;
-  // Sparse approximation (docs/method.md: Sparse approximation): 0 = exact;
+  // Sparse approximation (docs/design.md: Sparse approximation): 0 = exact;
   // M > 0 learns both mappings with DTC on M inducing inputs, a fixed evenly
   // spaced subset of the latent points (for the dynamics, of X_in). M >= N
   // is the exact model computed the sparse way. >= 0.
   int inducing_points = 0;
   // Soft upper bounds on the noise precisions, ln alpha4 and ln beta3
-  // (docs/method.md: Convergence): beyond one, L gains N D/2 (excess)^2.
+  // (docs/design.md: Convergence): beyond one, L gains N D/2 (excess)^2.
   // Without them alpha4 grows without end and L-BFGS stops at its
   // iteration limit. +inf disables a bound.
   double max_log_alpha4 = std::numeric_limits<double>::infinity();
   double max_log_beta3 = std::numeric_limits<double>::infinity();
-  // The same soft box on the kernels' shape (docs/method.md: Convergence):
+  // The same soft box on the kernels' shape (docs/design.md: Convergence):
   // an upper bound on the RBF inverse widths ln alpha2 and ln beta2, a lower
   // bound on the variances ln alpha1, ln alpha3 and ln beta1. Without them
   // beta2 grows without end (an ever narrower observation RBF) and a
@@ -83,7 +83,7 @@ struct GpdmOptions {
   bool Check(std::string* error) const;
 };
 
-// The GPDM objective L of docs/method.md section 3 (paper eq. 7, negated log of
+// The GPDM objective L of docs/design.md section 3 (paper eq. 7, negated log of
 // eq. 6) over the parameter vector p = [vec(X) (column-major N x q),
 // ln alpha_1..4, ln beta_1..3, ln w_1..D], with analytic gradient.
 class GpdmObjective {
@@ -92,7 +92,7 @@ class GpdmObjective {
   // each >= 2. dynamics_weight is 1 (standard) or D/q (balanced).
   // inducing_y / inducing_x (rows of X, strictly increasing; empty = exact):
   // the inducing inputs of the observation and of the dynamics mapping,
-  // which then use DTC (docs/method.md: Sparse approximation).
+  // which then use DTC (docs/design.md: Sparse approximation).
   GpdmObjective(const MatX& y, const std::vector<int>& sequence_lengths, int latent_dim,
                 double dynamics_weight, const JitterOptions& jitter = {},
                 std::vector<int> inducing_y = {}, std::vector<int> inducing_x = {});
@@ -142,7 +142,7 @@ class GpdmObjective {
 };
 
 struct GpdmTrainingSummary {
-  double objective = 0.0;      // final L (docs/method.md 3)
+  double objective = 0.0;      // final L (docs/design.md 3)
   double initial_objective = 0.0;
   int iterations = 0;
   int evaluations = 0;
@@ -167,7 +167,7 @@ class GpdmModel {
   // cannot be factored.
   // With inducing_x / inducing_y (rows of latent; empty = exact) the
   // mappings are DTC and A_X, A_Y hold M_x and M_y rows:
-  // A = (s2 K_uu + K_uf K_fu)^-1 K_uf T (docs/method.md: Sparse approximation).
+  // A = (s2 K_uu + K_uf K_fu)^-1 K_uf T (docs/design.md: Sparse approximation).
   GpdmModel(const MatX& latent, const std::vector<int>& sequence_lengths,
             const Kernel& dynamics, const Kernel& observation, const VecX& log_w,
             const VecX& data_mean, const std::vector<int>& kept_columns,
@@ -201,7 +201,7 @@ class GpdmModel {
 
   const Kernel& dynamics_kernel() const { return dynamics_; }
   const Kernel& observation_kernel() const { return observation_; }
-  // ln w_d of the kept columns (W = diag(w), docs/method.md 3).
+  // ln w_d of the kept columns (W = diag(w), docs/design.md 3).
   const VecX& log_w() const { return log_w_; }
   // Mean of every data column (constant columns predict exactly this).
   const VecX& data_mean() const { return data_mean_; }

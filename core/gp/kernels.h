@@ -106,7 +106,7 @@ class Kernel {
   // adds dL/dX (N x q) into *dx.
   void AddInputGradient(const MatX& x, const MatX& g, MatX* dx) const;
 
-  // Chain rule through a cross matrix K(A, B) (no noise; docs/method.md:
+  // Chain rule through a cross matrix K(A, B) (no noise; docs/design.md:
   // Sparse approximation): given G = dL/dK (A.rows() x B.rows()), returns
   // dL/d ln(params); the noise parameter gets 0.
   VecX CrossLogParamGradient(const MatX& a, const MatX& b, const MatX& g) const;

@@ -46,7 +46,7 @@ bool DtcEvaluate(const MatX& k_uf, const MatX& k_uu, double noise, const MatX& t
   //   dL/dK_uu = -1/2 (P (K_uu^-1 - s2 A^-1) - E E^T)
   //            = -1/2 L^-T (P (I - s2 A'^-1) - (V B)(V B)^T) L^-1
   //   dL/ds2   = 1/2 (P ((N - M)/s2 + tr(A'^-1)) - |B|^2)
-  // (docs/method.md: Sparse approximation); no N x N matrix is formed.
+  // (docs/design.md: Sparse approximation); no N x N matrix is formed.
   const MatX& b = out->q_inv_t;
   const MatX vb = v * b;  // M x P
   MatX inner = llt_a.solve(v);

@@ -1,6 +1,6 @@
 #pragma once
 // The DTC sparse approximation shared by the GPDM (both mappings) and the GP
-// regression lift (docs/method.md: Sparse approximation). M inducing inputs
+// regression lift (docs/design.md: Sparse approximation). M inducing inputs
 // X_u replace the N x N covariance K_ff + s2 I by
 //   Q = K_fu K_uu^-1 K_uf + s2 I,
 // whose likelihood and gradient cost O(N M^2 + N M P) through the M x M

@@ -1,6 +1,6 @@
 #pragma once
 // One motion from several trials of one skeleton, e.g. a walk, then a jog,
-// then a walk (docs/method.md: Several motions, "walk -> jog -> walk"): each
+// then a walk (docs/design.md: Several motions, "walk -> jog -> walk"): each
 // trial after the first is turned and moved on the ground so that it starts
 // where the motion so far leaves off, and the junction is cross-faded.
 

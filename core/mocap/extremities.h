@@ -1,5 +1,5 @@
 #pragma once
-// The five extremity points and the pelvis (docs/method.md section 2), located by
+// The five extremity points and the pelvis (docs/design.md section 2), located by
 // joint name so that CMU ASF skeletons and common BVH conversions both work.
 
 #include <array>

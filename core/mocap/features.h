@@ -1,5 +1,5 @@
 #pragma once
-// Feature vectors for learning (docs/method.md section 2).
+// Feature vectors for learning (docs/design.md section 2).
 //
 // y_all(n): every rotational channel in degrees; the root's rotation has its
 // heading (yaw about +Y) removed and is re-expressed in the root's own
@@ -51,7 +51,7 @@ VecX HeadingFrameFromFeatures(const Skeleton& skeleton, const FeatureSet& layout
                               const VecX& y_all_row);
 
 // Column indices of y_all holding the extremity bones' angles (paper 4.1:
-// head, hands, feet and toes; docs/method.md section 2).
+// head, hands, feet and toes; docs/design.md section 2).
 std::vector<int> ExtremityAngleColumns(const FeatureSet& features);
 
 // The five extremities relative to the pelvis in the body heading frame for
@@ -59,7 +59,7 @@ std::vector<int> ExtremityAngleColumns(const FeatureSet& features);
 // foot).
 MatX ExtremitiesInHeadingFrame(const Motion& motion, const FeatureSet& features);
 
-// Weak-perspective projection (docs/method.md 2) of ExtremitiesInHeadingFrame rows
+// Weak-perspective projection (docs/design.md 2) of ExtremitiesInHeadingFrame rows
 // for one view: N x 10 (u, v of each extremity), pixels at scale S.
 MatX ProjectExtremities(const MatX& extremities_in_heading, const ViewAngles& view,
                         double scale_px_per_m);

@@ -139,7 +139,7 @@ struct Motion {
 // the other.
 bool SameSkeleton(const Skeleton& a, const Skeleton& b);
 
-// The model's skeleton with another body's bone lengths (docs/method.md:
+// The model's skeleton with another body's bone lengths (docs/design.md:
 // Several motions, "Errors that compare across subjects"): every joint of
 // `model` keeps its hierarchy, channels, axes and offset direction, and takes
 // the length of the offset (and of the bone tip) of the joint of the same

@@ -1,5 +1,5 @@
 #pragma once
-// Moving a particle between view models (docs/method.md section 4): the latent
+// Moving a particle between view models (docs/design.md section 4): the latent
 // spaces of two per-view GPDMs are different spaces, but both are learned on
 // the same training frames. A point of model A is projected onto A's training
 // trajectory (nearest segment between consecutive frames of one sequence) and

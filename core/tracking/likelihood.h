@@ -15,7 +15,7 @@ struct LikelihoodOptions {
   bool swap_feet = true;   // also try the left/right swap of the feet
   // Each visible point's squared residual is weighted by its confidence c
   // raised to this power, i.e. its sigma is sigma_px / c^(p/2)
-  // (docs/method.md: Point confidences). 0 weighs every point alike, as the
+  // (docs/design.md: Point confidences). 0 weighs every point alike, as the
   // paper's eq. 23 does; 1 treats c as the point's precision relative to a
   // sure point.
   double confidence_power = 1.0;

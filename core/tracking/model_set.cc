@@ -178,7 +178,7 @@ HierarchicalModelSet TrainModelSet(const std::vector<TrainingTrial>& trials, con
   set.grid_options = options.grid;
   set.skeleton = trials.front().motion.skeleton;
 
-  // Features of every trial at the training rate (docs/method.md 2).
+  // Features of every trial at the training rate (docs/design.md 2).
   std::vector<MatX> y_seqs;
   std::vector<MatX> ext_seqs;
   int total = 0;
@@ -199,7 +199,7 @@ HierarchicalModelSet TrainModelSet(const std::vector<TrainingTrial>& trials, con
       set.layout.channel_of_column = f.channel_of_column;
     }
   }
-  // The sparse default (docs/method.md: Sparse approximation).
+  // The sparse default (docs/design.md: Sparse approximation).
   GpdmOptions full_options = options.full_gpdm, view_options = options.view_gpdm;
   GpRegressionOptions lift_options = options.lift;
   if (options.sparse_above_frames > 0 && total > options.sparse_above_frames) {
@@ -244,7 +244,7 @@ HierarchicalModelSet TrainModelSet(const std::vector<TrainingTrial>& trials, con
   std::mutex progress_mutex;
   std::exception_ptr failure;
   std::mutex failure_mutex;
-  // One view's models at `view`; `start` (warm start, docs/method.md:
+  // One view's models at `view`; `start` (warm start, docs/design.md:
   // Warm-started views): begin at that model's latent points and kernel
   // parameters and run view_refine_iterations; `lift_seed` seeds r_V's restarts.
   const auto fit_view = [&](const ViewAngles& view, const ViewModel* start, uint64_t lift_seed, ViewModel* m) {

@@ -40,7 +40,7 @@ struct ModelSetOptions {
   ViewLatentInit view_init = ViewLatentInit::kFullLatent;
   // r_V: x_part -> x_all (paper: RBF).
   GpRegressionOptions lift;
-  // The sparse default (docs/method.md: Sparse approximation): with more
+  // The sparse default (docs/design.md: Sparse approximation): with more
   // than sparse_above_frames training frames (> 0; 0: never), every model
   // above whose inducing_points is 0 uses sparse_inducing_points (> 0).
   int sparse_above_frames = 400;
@@ -54,7 +54,7 @@ struct ModelSetOptions {
   // a 5-degree sphere (hundreds of MB) after every 64 views cost minutes of a
   // single thread; the models do not depend on it.
   double checkpoint_seconds = 0.0;
-  // Warm-started views (docs/method.md: Warm-started views). With
+  // Warm-started views (docs/design.md: Warm-started views). With
   // view_anchor_step_deg > 0 (it must divide 360 and the elevation range of
   // `grid`), the views of the coarser grid of that step, the anchors, are
   // trained first as every view is without it; every view of `grid` then
@@ -102,7 +102,7 @@ class HierarchicalModelSet {
   ViewGridOptions grid_options;
   std::vector<ViewModel> views;      // one per grid view (may be empty)
 
-  // Several motions in one set (docs/method.md: Several motions): this
+  // Several motions in one set (docs/design.md: Several motions): this
   // object is motion 0, labelled motion_label; other_motions hold the
   // others, each a complete set of its own trials on the same skeleton,
   // feature layout, frame rate and view grid (their own other_motions are
@@ -175,7 +175,7 @@ HierarchicalModelSet TrainMotionSet(const std::vector<MotionGroup>& groups, cons
                                     const ProgressCallback& progress = {}, const ModelSetCheckpoint& checkpoint = {},
                                     const HierarchicalModelSet* resume = nullptr);
 
-// The extremity-angle partial GPDM of paper 4.1 (issue 3): a GPDM on the
+// The extremity-angle partial GPDM of paper 4.1 (docs/design.md 5, E1): a GPDM on the
 // joint angles of the extremity bones (ExtremityAngleColumns) of the set's
 // training frames, same sequences. Optional beside a model set.
 struct PartialAnglesModel {

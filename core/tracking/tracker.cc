@@ -185,7 +185,7 @@ class ParticleTracker : public Tracker {
     RootMotion step_motion;
     const bool move_view = initialized_ && !options_.fixed_view && options_.view_dynamics && have_previous_;
     if (move_view) step_motion = motions_[previous_motion_]->NextStep(previous_nearest_);
-    // docs/method.md 4.1: the grid search seeds an automatic start; the
+    // docs/design.md 4.1: the grid search seeds an automatic start; the
     // motion cue sees every frame the filter runs on. The search runs on
     // motion 0's models (the view does not depend on the motion).
     if (!initialized_ && AutoStart())
@@ -232,7 +232,7 @@ class ParticleTracker : public Tracker {
     est.y_all.resize(motion.full.DataDim());
     motion.full.MeanObservation(est.x_all, est.y_all);
     // A posterior split between mirror views has its mean between them: the
-    // estimate is the heaviest mode's mean (docs/method.md 4.1).
+    // estimate is the heaviest mode's mean (docs/design.md 4.1).
     est.view_modes = ClusterViewModes(view_, w_, options_.view_modes);
     est.view = est.view_modes.front().view;
     est.scale_px_per_m = std::exp(mean_log_s);
@@ -309,7 +309,7 @@ class ParticleTracker : public Tracker {
 
   bool AutoStart() const { return options_.auto_view.enabled && !options_.fixed_view; }
   bool UseMotionCue() const { return options_.motion_cue.enabled && !options_.fixed_view; }
-  // docs/method.md 4.1: after an automatic start eq. 23 is tempered, from
+  // docs/design.md 4.1: after an automatic start eq. 23 is tempered, from
   // 1 / search_sigma_factor^2 at the first frame up to 1 after hold_frames,
   // so that the first frames do not settle on one of two look-alike views.
   double ShapeTemper() const {
@@ -380,10 +380,10 @@ class ParticleTracker : public Tracker {
       const double s = options_.view_noise_deg;
       v = NormalizeView(v.theta_deg + s * rv.Normal(), v.phi_deg + s * rv.Normal());
       if (AutoStart() && step_ < static_cast<uint64_t>(options_.auto_view.hold_frames)) {
-        // docs/method.md 4.1: keep both mirrors alive until the motion cue decides.
+        // docs/design.md 4.1: keep both mirrors alive until the motion cue decides.
         CounterRng rj(options_.seed, step_, i, RandomStream::kViewJump);
         if (rj.Uniform() < options_.auto_view.mirror_jump_probability) v = LeftRightMirror(v);
-        // docs/method.md: The elevation prior. A camera below the floor has a
+        // docs/design.md: The elevation prior. A camera below the floor has a
         // front/back mirror above it that fits alike: the prior prefers it,
         // and the jump lets a population that settled below reach it.
         const AutoViewOptions& av = options_.auto_view;
@@ -403,7 +403,7 @@ class ParticleTracker : public Tracker {
         const int new_index = grid_.Nearest(v);
         if (new_index != view_index_[i]) {
           // A different view model: carry the latent point through the
-          // shared training frames (docs/method.md 4).
+          // shared training frames (docs/design.md 4).
           const HierarchicalModelSet& motion = *motions_[motion_[i]];
           x_[i] = MapLatentBetweenModels(x_[i], motion.views[view_index_[i]].gpdm.latent(),
                                          motion.views[new_index].gpdm.latent(), starts_[motion_[i]]);
@@ -436,7 +436,7 @@ class ParticleTracker : public Tracker {
   // motion (uniformly among the others): its full-body pose (from the last
   // lift, x_all) picks the other motion's nearest training frame by y_all,
   // and the particle continues from that frame's latent point in the same
-  // view (docs/method.md: Several motions).
+  // view (docs/design.md: Several motions).
   void SwitchMotion(int i) {
     CounterRng rng(options_.seed, step_, i, RandomStream::kMotion);
     if (!(rng.Uniform() < options_.motion_switch_probability)) return;

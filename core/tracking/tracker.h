@@ -4,7 +4,7 @@
 // "conventional GPDM" tracker over the full-body model, behind one
 // interface so every experiment runs both.
 //
-// Particle state (docs/method.md 4): Phi = [V = (theta, phi), x, S]. The
+// Particle state (docs/design.md 4): Phi = [V = (theta, phi), x, S]. The
 // hierarchical tracker's x is x_part in the latent space of the view model
 // nearest to V; the baseline's x is x_all. Each particle draws from its own
 // counter-based random stream keyed by (seed, step, particle), so a run is
@@ -65,11 +65,11 @@ struct TrackerOptions {
   ViewAngles initial_view{0.0, 0.0};
   // Std of that prior, degrees.
   double initial_view_spread_deg = 10.0;
-  // Start without a view prior, from a search over the grid (docs/method.md
+  // Start without a view prior, from a search over the grid (docs/design.md
   // 4.6); initial_view is then unused.
   AutoViewOptions auto_view;
   // The pelvis's and the scale's image motion as a view cue (static camera;
-  // docs/method.md 4.1). Ignored with fixed_view.
+  // docs/design.md 4.1). Ignored with fixed_view.
   MotionCueOptions motion_cue;
   // How PoseEstimate::view_modes are found.
   ViewModeOptions view_modes;
@@ -81,7 +81,7 @@ struct TrackerOptions {
   double default_scale_px_per_m = 200.0;
   // Threads of the particle loop (0: all cores). Results do not depend on it.
   int max_threads = 0;
-  // Several motions (docs/method.md: Several motions): each particle carries
+  // Several motions (docs/design.md: Several motions): each particle carries
   // a motion label; at every frame it moves to another motion of the set
   // with this probability, at the other motion's training frame nearest to
   // its pose. In [0, 1]; ignored for a single-motion set.
@@ -99,7 +99,7 @@ struct PoseEstimate {
   VecX y_all;                   // joint angles, the feature layout of the model set (degrees)
   LatentPoint x_all = LatentPoint::Zero();  // full-body latent estimate (eq. 16 mean, lifted by eq. 24)
   ViewAngles view;              // relative view estimate: the mean of the heaviest view mode
-  std::vector<ViewMode> view_modes;  // the view posterior's main modes, heaviest first (docs/method.md 4.1)
+  std::vector<ViewMode> view_modes;  // the view posterior's main modes, heaviest first (docs/design.md 4.1)
   double scale_px_per_m = 0.0;  // S estimate
   double ess = 0.0;             // effective sample size before resampling
   bool resampled = false;

@@ -64,7 +64,7 @@ OptionTable<TrackerOptions> BuildTrackerFields() {
                          [](auto& o) -> auto& { return o.initial_view.phi_deg; }, {-90.0, 90.0}));
   add(MakeOptionField<O>(vp, "spread_deg", "view-spread", "std of the initial view prior, degrees",
                          [](auto& o) -> auto& { return o.initial_view_spread_deg; }, {0.0, 90.0}));
-  // docs/method.md 4.1: the automatic start, the motion cue, the view modes.
+  // docs/design.md 4.1: the automatic start, the motion cue, the view modes.
   add(MakeOptionField<O>(vp, "automatic", "auto-view",
                          "no view prior: start from a search over the model set's view grid (track without --view)",
                          [](auto& o) -> auto& { return o.auto_view.enabled; }, {0, 1}));

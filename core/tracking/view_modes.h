@@ -1,5 +1,5 @@
 #pragma once
-// The view posterior of a frame as a few modes (docs/method.md 4.1): the
+// The view posterior of a frame as a few modes (docs/design.md 4.1): the
 // particles' views clustered greedily on the sphere, so a posterior split
 // between mirror views (front/back, left/right) is reported as two modes
 // instead of a weighted mean that lies between them.

@@ -1,6 +1,6 @@
 #pragma once
 // Starting the tracker without a typed-in view, and the motion cue that tells
-// mirror views apart (docs/method.md 4.1, paper Fig. 9).
+// mirror views apart (docs/design.md 4.1, paper Fig. 9).
 //
 // Automatic start: at the filter's first frame every grid view is scored by
 // the best eq. 23 likelihood over the set's training frames (the shape the
@@ -49,7 +49,7 @@ struct AutoViewOptions {
   // Only a particle below elevation_floor_deg jumps to its front/back mirror
   // (with the elevation prior on), with the same probability.
   double mirror_jump_probability = 0.05;
-  // A prior on the camera's elevation (docs/method.md: The elevation prior):
+  // A prior on the camera's elevation (docs/design.md: The elevation prior):
   // the front/back mirror of (theta, phi) is (180 - theta, -phi), so views
   // that fit the points alike differ in the sign of phi, and cameras look at
   // people from about hip height or above. Each frame a particle whose phi

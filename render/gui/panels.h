@@ -62,7 +62,7 @@ struct ViewMapInput {
   std::optional<ViewAngles> estimate;                    // the frame's estimate (red cross)
   std::optional<ViewAngles> truth;                       // the true view when known (green ring)
   // The view posterior's modes (cyan ellipses of their spread, labelled with
-  // their weight; docs/method.md 4.1), may be null.
+  // their weight; docs/design.md 4.1), may be null.
   const std::vector<ViewMode>* modes = nullptr;
 };
 

@@ -82,7 +82,7 @@ endif()
 # The view error of one run is bimodal over seeds (about 15-20 or 30-45
 # deg with --quick on the walk-to-jog clip), so the bound is on the mean of
 # seeds 1-3 (the run above and two more on the same models). Measured with
-# the confidence-weighted eq. 23 (docs/method.md: Point confidences): seeds
+# the confidence-weighted eq. 23 (docs/design.md: Point confidences): seeds
 # 1-5 gave 30.5, 17.3, 34.4, 15.1, 18.7 (mean of 1-3: 27.4); the unweighted
 # eq. 23 gave 21.3, 45.4, 43.9, 17.0, 42.0 (36.9), and a filter that
 # diffused through the empty warm-up frames 30 and more on every seed.

@@ -2,7 +2,8 @@
 # ../shared/data with the hand marks in assets/marks/ and the small model set
 # that `app/eval_video` trains (fixture eval_video_model). It prints the
 # table; it asserts only that the run worked and both rows exist, since the
-# figures are what issue 11 sets out to improve. Skipped (printing why) when
+# figures are what the real-footage work sets out to improve
+# (docs/detector.md: The real clip as `track` runs it). Skipped (printing why) when
 # the clip is not on this machine.
 # cmake -DHGPTRACK=<exe> -DVIDEO=<clip> -DMARKS=<marks> -DMODEL=<set> -DWORK_DIR=<scratch> -P eval_video_real_test.cmake
 cmake_minimum_required(VERSION 3.25)

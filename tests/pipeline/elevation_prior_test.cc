@@ -1,4 +1,4 @@
-// The elevation prior of the automatic view start (docs/method.md: The
+// The elevation prior of the automatic view start (docs/design.md: The
 // elevation prior) on the case it is for: a walker rendered from behind and
 // above, (180, 30), tracked from the video with no --view, as `track` runs
 // it (TrackCommandDefaults, the clip's own background). Its front/back
@@ -103,7 +103,7 @@ TEST(ElevationPrior, KeepsARenderedWalkerSeenFromBehindAndAboveOffItsMirror) {
   const double without = SecondHalfViewError(false);
   std::printf("second-half view error: %.1f deg with the elevation prior, %.1f without\n", with, without);
   // Measured 12.1 and 144.9 degrees (with the 84-view g30 model of
-  // docs/method.md on the same render, 7.2 and 150.0); the bounds: the
+  // docs/design.md on the same render, 7.2 and 150.0); the bounds: the
   // issue's 20 degrees for front and back, and the mirror's neighbourhood.
   EXPECT_LT(with, 20.0);
   EXPECT_GT(without, 90.0);

@@ -1,4 +1,4 @@
-// Faults from outside the program during a run (issue "Nothing lost"):
+// Faults from outside the program during a run (docs/formats.md: Streaming and crashes):
 // a camera that stops delivering (a source that blocks, then fails, or
 // ends) must give the caller a clear error or a clean end, with every sink
 // written for the frames that came and closed once; a model file replaced

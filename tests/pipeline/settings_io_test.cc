@@ -244,7 +244,7 @@ TEST(SettingsFields, FuzzSeedsParse) {
 }
 
 TEST(SettingsIo, TrackAndEvalVideoStartFromTheSameDefaults) {
-  // docs/method.md 4.1: no view typed in means the automatic start and the
+  // docs/design.md 4.1: no view typed in means the automatic start and the
   // motion cue, on the detector-input likelihood for a video.
   const AppSettings video = TrackCommandDefaults(true);
   EXPECT_TRUE(video.tracker.auto_view.enabled);

@@ -1,6 +1,6 @@
 // The BVH root of `track` (pipeline/track_output.h, TrackBvhMotion;
 // docs/formats.md: Track output BVH): on E4's scene (a static camera 4 m away at view (60, 10), the
-// walker turning 20 degrees/s; docs/method.md 5) the written BVH, read back,
+// walker turning 20 degrees/s; docs/design.md 5) the written BVH, read back,
 // turns and travels with the true walker, seen from the camera. The files
 // come from the product's path: points -> the pipeline -> TrackFileSink.
 #include "pipeline/track_output.h"

@@ -154,7 +154,7 @@ WalkScore RunWalk(SilhouetteDetector* detector, const std::string& folder, const
     const Detection d = detector->Process(frame);
     const int f = static_cast<int>(frame.frame_index);
     if (d.report.status == DetectionStatus::kWarmingUp) ++s.warming_up;
-    if (f < 30) continue;  // the bound holds from frame 30 on (issue 11)
+    if (f < 30) continue;  // the bound holds from frame 30 on (docs/detector.md: Background)
     ++s.scored;
     if (d.report.status == DetectionStatus::kNoPerson) continue;
     ++s.found;

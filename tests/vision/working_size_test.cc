@@ -27,7 +27,7 @@ using testing::StickTips;
 cv::Point2d Point(const FrameObservation& o, int j) { return {o.points_px[j].x(), o.points_px[j].y()}; }
 
 // A point of the 960x540 scene in the 1920x1080 one: pixel centres
-// (docs/method.md 6), so x -> 2 x + 0.5.
+// (docs/design.md 6), so x -> 2 x + 0.5.
 cv::Point2d Doubled(const cv::Point2d& p) { return {2.0 * p.x + 0.5, 2.0 * p.y + 0.5}; }
 
 // The pose of the 960x540 scene drawn at twice the size.

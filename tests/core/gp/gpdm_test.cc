@@ -1,4 +1,4 @@
-// GPDM (paper 3.1, eq. 6-9, 19-22; objective of docs/method.md section 3).
+// GPDM (paper 3.1, eq. 6-9, 19-22; objective of docs/design.md section 3).
 #include "core/gp/gpdm.h"
 
 #include <gtest/gtest.h>
@@ -43,7 +43,7 @@ Synthetic MakeFigureEight(int per_lap, int laps, int dim, double noise, GpRandom
   return s;
 }
 
-// L of docs/method.md section 3 written out independently: dense kernels from
+// L of docs/design.md section 3 written out independently: dense kernels from
 // the printed eq. 8, 9, determinants by LU.
 double DirectObjective(const MatX& y, const std::vector<int>& lengths, const MatX& x,
                        const VecX& la, const VecX& lb, const VecX& lw, double lambda) {
@@ -130,7 +130,7 @@ TEST(GpdmTest, ObjectiveAndGradientMatchDirectFormulaAndFiniteDifferences) {
   }
 }
 
-// The soft box on ln alpha4 and ln beta3 (docs/method.md: Convergence):
+// The soft box on ln alpha4 and ln beta3 (docs/design.md: Convergence):
 // zero inside, N D/2 (excess)^2 beyond, with its gradient checked like the
 // rest of L, in the exact and the sparse objective.
 TEST(GpdmTest, NoisePrecisionBoxAddsItsPenaltyAndGradient) {
@@ -162,7 +162,7 @@ TEST(GpdmTest, NoisePrecisionBoxAddsItsPenaltyAndGradient) {
   }
 }
 
-// The shape box (docs/method.md: Convergence): inverse widths ln alpha2,
+// The shape box (docs/design.md: Convergence): inverse widths ln alpha2,
 // ln beta2 bounded above, variances ln alpha1, ln alpha3, ln beta1 below,
 // the same N D/2 (excess)^2 as the noise box, with its gradient.
 TEST(GpdmTest, ShapeBoxAddsItsPenaltyAndGradient) {

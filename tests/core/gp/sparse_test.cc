@@ -1,4 +1,4 @@
-// The DTC sparse approximation (core/gp/sparse.h; docs/method.md: Sparse
+// The DTC sparse approximation (core/gp/sparse.h; docs/design.md: Sparse
 // approximation): analytic gradients against central differences, M = N
 // equal to the exact model, and sparse models through the model file.
 #include "core/gp/sparse.h"

@@ -137,7 +137,7 @@ TEST(Likelihood, OptionsCheckNamesTheField) {
 }
 
 
-// Confidences as weights (docs/method.md: Point confidences).
+// Confidences as weights (docs/design.md: Point confidences).
 FrameObservation WithConfidences(FrameObservation obs, const std::array<double, kNumTrackedPoints>& c) {
   obs.confidence = c;
   return obs;

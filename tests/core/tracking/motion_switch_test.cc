@@ -1,4 +1,4 @@
-// Several motions in one model set (docs/method.md: Several motions): a walk
+// Several motions in one model set (docs/design.md: Several motions): a walk
 // (35_01) and a jog (35_17) on a ring of 12 views; the file round trip, the
 // old one-motion files, the checks on joining motions, and the tracker's
 // motion label with switching.

@@ -256,7 +256,7 @@ TEST(ModelSetTraining, InterruptedTrainingResumesToTheSameModels) {
   EXPECT_THROW(TrainModelSet(trials, other, {}, {}, &partial), InputError);
 }
 
-// docs/method.md: Warm-started views.
+// docs/design.md: Warm-started views.
 ModelSetOptions WarmStartTestOptions() {
   ModelSetOptions o;
   o.grid.theta_step_deg = 30.0;
@@ -354,7 +354,7 @@ TEST(ModelSetTraining, BadWarmStartOptionsAreNamed) {
   EXPECT_FALSE(o.Check(&error));
 }
 
-// docs/method.md 4.1: no view given. A static camera 5 m away (focal 1000 px)
+// docs/design.md 4.1: no view given. A static camera 5 m away (focal 1000 px)
 // sees the training walk; the filter starts from the grid search, keeps the
 // mirror views alive and lets the motion cue choose.
 TrackerOptions AutoViewOptionsForTest() {
@@ -413,7 +413,7 @@ TEST_F(TrackerTest, AutomaticStartFindsTheViewAtEightAzimuths) {
   // from frame 40 or so; until this stop its observations went on outside
   // the image), the goals plus a margin for the front: 12 deg from
   // the sides and obliques, 25 deg front and back. Measured at seed 5: 1.0
-  // to 5.4 deg over the eight views (docs/method.md: E2-E4: tracking).
+  // to 5.4 deg over the eight views (docs/design.md: E2-E4: tracking).
   for (double theta = 0.0; theta < 360.0; theta += 45.0) {
     const SyntheticClip clip = StaticCameraClip(*motion_, theta, 60);
     const TrackingRun run = RunTracker(FineRing(), clip, TrackerKind::kHierarchical, AutoViewOptionsForTest());

@@ -1,4 +1,4 @@
-// The view posterior's modes and the motion cue (docs/method.md 4.1), each
+// The view posterior's modes and the motion cue (docs/design.md 4.1), each
 // against values worked out by hand.
 #include "core/tracking/view_modes.h"
 

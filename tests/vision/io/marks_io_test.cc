@@ -1,5 +1,5 @@
 // The hand-marks reader (docs/formats.md: Marks JSON): a round trip, the
-// schema of issue 11 as written there, and one test per malformed case,
+// schema as that section gives it, and one test per malformed case,
 // each naming the file and the line.
 #include "vision/io/marks_io.h"
 
@@ -59,8 +59,8 @@ TEST(MarksIo, RoundTripIsExact) {
   EXPECT_GT(a.line, out.frames[0].line);  // each frame knows its line
 }
 
-TEST(MarksIo, ReadsTheIssueSchema) {
-  // The example of issue 11, with a view range and a frame that omits keys.
+TEST(MarksIo, ReadsTheDocumentedSchema) {
+  // The schema's example, with a view range and a frame that omits keys.
   const std::string text =
       "{\"format\": \"hgptrack-marks\", \"version\": 1, \"image_size\": [1768, 994],\n"
       " \"view\": {\"theta_deg\": [80, 100], \"phi_deg\": [0, 20]},\n"
