@@ -1,8 +1,10 @@
 #include "core/eval/synthetic.h"
 #include "core/common/check_option.h"
 
+#include <array>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "core/common/error.h"
 #include "core/mocap/extremities.h"
@@ -66,6 +68,20 @@ SyntheticClip MakeSyntheticClip(const Motion& motion, int first, int count, cons
   const ExtremityJoints joints = FindExtremityJoints(part.skeleton);
   const Vec2 centre = ImageCentrePx(options.image_width, options.image_height);
 
+  // The six points of every frame in the world, once.
+  std::vector<Eigen::Matrix<double, 3, kNumTrackedPoints>> points(static_cast<size_t>(count));
+  {
+    SkeletonPose pose;
+    for (int n = 0; n < count; ++n) {
+      part.skeleton.ForwardKinematics(part.frames.row(n).transpose(), &pose);
+      points[static_cast<size_t>(n)] = ExtremityPositions(pose, joints);
+    }
+  }
+  // What a static camera observes: a point in its image, at least 5 cm in front.
+  const auto sees = [](const PinholeCamera& camera, const Vec3& point, Vec2* px) {
+    return camera.ProjectIfInFront(point, 0.05, px) && camera.InImage(*px);
+  };
+
   if (options.camera == SyntheticCameraKind::kStaticCamera) {
     const int anchor = options.static_anchor == StaticAnchor::kPathMiddle ? count / 2 : 0;
     const Vec3 pelvis0 = f.root[anchor].position_m;
@@ -76,18 +92,11 @@ SyntheticClip MakeSyntheticClip(const Motion& motion, int first, int count, cons
     };
     clip.camera = place(options.distance_m);
     if (options.frame_whole_path) {
-      SkeletonPose pose;
       const auto frames_everything = [&](const PinholeCamera& camera) {
-        for (int n = 0; n < count; ++n) {
-          part.skeleton.ForwardKinematics(part.frames.row(n).transpose(), &pose);
-          const Eigen::Matrix<double, 3, kNumTrackedPoints> p = ExtremityPositions(pose, joints);
-          for (int j = 0; j < kNumTrackedPoints; ++j) {
-            if (camera.ToCamera(p.col(j)).z() < 0.05) return false;
-            const Vec2 q = camera.Project(p.col(j));
-            if (q.x() < -0.5 || q.y() < -0.5 || q.x() > options.image_width - 0.5 || q.y() > options.image_height - 0.5)
-              return false;
-          }
-        }
+        Vec2 px;
+        for (const auto& p : points)
+          for (int j = 0; j < kNumTrackedPoints; ++j)
+            if (!sees(camera, p.col(j), &px)) return false;
         return true;
       };
       // 60 steps of 5 % reach 18.7 times distance_m; a path that does not fit
@@ -101,13 +110,13 @@ SyntheticClip MakeSyntheticClip(const Motion& motion, int first, int count, cons
   seq.fps = part.fps;
   seq.image_width = options.image_width;
   seq.image_height = options.image_height;
-  SkeletonPose pose;
   for (int n = 0; n < count; ++n) {
-    part.skeleton.ForwardKinematics(part.frames.row(n).transpose(), &pose);
-    const Eigen::Matrix<double, 3, kNumTrackedPoints> p = ExtremityPositions(pose, joints);
+    const Eigen::Matrix<double, 3, kNumTrackedPoints>& p = points[static_cast<size_t>(n)];
     FrameObservation obs;
     obs.frame_index = static_cast<uint64_t>(n);
     obs.time_ns = static_cast<int64_t>(std::llround(n * 1e9 / part.fps));
+    std::array<bool, kNumTrackedPoints> seen;
+    seen.fill(true);
     const Mat3 heading_from_world = RotY(-f.root[n].heading_deg);
     if (options.camera == SyntheticCameraKind::kFixedView) {
       for (int j = 0; j < kNumTrackedPoints; ++j) {
@@ -117,32 +126,24 @@ SyntheticClip MakeSyntheticClip(const Motion& motion, int first, int count, cons
       clip.true_views.push_back(options.view);
       clip.true_scale_px_per_m.push_back(options.scale_px_per_m);
     } else {
-      for (int j = 0; j < kNumTrackedPoints; ++j) obs.points_px[j] = clip.camera.Project(p.col(j));
+      for (int j = 0; j < kNumTrackedPoints; ++j) seen[j] = sees(clip.camera, p.col(j), &obs.points_px[j]);
       // The relative view: the camera seen from the pelvis in the heading frame.
       clip.true_views.push_back(ViewFromDirection(heading_from_world * (clip.camera.position_m - p.col(kPelvisIndex))));
       clip.true_scale_px_per_m.push_back(options.focal_px / clip.camera.ToCamera(p.col(kPelvisIndex)).z());
     }
+    // Every point draws its noise and drop alike, seen or not, so that one
+    // point leaving the image does not change the others' noise.
     CounterRng rng(options.seed, static_cast<uint64_t>(n), 0, RandomStream::kExperiment);
     for (int j = 0; j < kNumTrackedPoints; ++j) {
       obs.visible[j] = true;
       obs.confidence[j] = 1.0;
-      if (options.camera == SyntheticCameraKind::kStaticCamera) {
-        const Vec2& q = obs.points_px[j];
-        const bool seen = clip.camera.ToCamera(p.col(j)).z() >= 0.05 && q.x() >= -0.5 && q.y() >= -0.5 &&
-                          q.x() <= options.image_width - 0.5 && q.y() <= options.image_height - 0.5;
-        if (!seen) {
-          obs.visible[j] = false;
-          obs.confidence[j] = 0.0;
-          obs.points_px[j] = Vec2::Zero();
-          continue;
-        }
-      }
       if (options.noise_px > 0) obs.points_px[j] += options.noise_px * Vec2(rng.Normal(), rng.Normal());
       const bool droppable = j < kNumExtremities || options.drop_pelvis;
-      if (droppable && rng.Uniform() < options.drop_fraction) {
+      if ((droppable && rng.Uniform() < options.drop_fraction) || !seen[j]) {
         obs.visible[j] = false;
         obs.confidence[j] = 0.0;
       }
+      if (!seen[j]) obs.points_px[j] = Vec2::Zero();
     }
     seq.frames.push_back(obs);
   }

@@ -33,25 +33,30 @@ int FindJointNoCase(const Skeleton& skeleton, const char* name) {
   return -1;
 }
 
+// How errors name a skeleton.
+std::string SkeletonName(const Skeleton& skeleton) {
+  return "skeleton '" + (skeleton.name().empty() ? std::string("<unnamed>") : skeleton.name()) + "'";
+}
+
+// The first of `candidates` the skeleton has; InputError naming the
+// skeleton, `what` and every name tried when it has none.
+int FindFirstJoint(const Skeleton& skeleton, const std::vector<const char*>& candidates, const std::string& what) {
+  for (const char* name : candidates) {
+    const int found = FindJointNoCase(skeleton, name);
+    if (found >= 0) return found;
+  }
+  std::string tried;
+  for (const char* name : candidates) tried += std::string(tried.empty() ? "" : ", ") + name;
+  throw InputError(SkeletonName(skeleton), "no joint for the " + what + " (looked for " + tried + ")");
+}
+
 }  // namespace
 
 ExtremityJoints FindExtremityJoints(const Skeleton& skeleton) {
-  const std::string skeleton_name = "skeleton '" + (skeleton.name().empty() ? std::string("<unnamed>") : skeleton.name()) + "'";
-  if (skeleton.NumJoints() == 0) throw InputError(skeleton_name, "no joints");
+  if (skeleton.NumJoints() == 0) throw InputError(SkeletonName(skeleton), "no joints");
   ExtremityJoints out;
   for (int p = 0; p < kNumTrackedPoints - 1; ++p) {
-    int found = -1;
-    for (const char* name : kCandidates[p]) {
-      found = FindJointNoCase(skeleton, name);
-      if (found >= 0) break;
-    }
-    if (found < 0) {
-      std::string tried;
-      for (const char* name : kCandidates[p]) tried += std::string(tried.empty() ? "" : ", ") + name;
-      throw InputError(skeleton_name, std::string("no joint for the ") + kExtremityNames[p] +
-                                          " point (looked for " + tried + ")");
-    }
-    out.joint[p] = found;
+    out.joint[p] = FindFirstJoint(skeleton, kCandidates[p], std::string(kExtremityNames[p]) + " point");
     out.use_tip[p] = true;
   }
   out.joint[static_cast<int>(Extremity::kPelvis)] = 0;
@@ -60,21 +65,8 @@ ExtremityJoints FindExtremityJoints(const Skeleton& skeleton) {
 }
 
 HipJoints FindHipJoints(const Skeleton& skeleton) {
-  const std::string skeleton_name = "skeleton '" + (skeleton.name().empty() ? std::string("<unnamed>") : skeleton.name()) + "'";
-  std::array<int, 2> found{-1, -1};
-  for (int side = 0; side < 2; ++side) {
-    for (const char* name : kHipCandidates[side]) {
-      found[side] = FindJointNoCase(skeleton, name);
-      if (found[side] >= 0) break;
-    }
-    if (found[side] < 0) {
-      std::string tried;
-      for (const char* name : kHipCandidates[side]) tried += std::string(tried.empty() ? "" : ", ") + name;
-      throw InputError(skeleton_name, std::string("no joint for the ") + (side == 0 ? "left" : "right") +
-                                          " hip (looked for " + tried + ")");
-    }
-  }
-  return {found[0], found[1]};
+  return {FindFirstJoint(skeleton, kHipCandidates[0], "left hip"),
+          FindFirstJoint(skeleton, kHipCandidates[1], "right hip")};
 }
 
 Vec3 MidHipPosition(const SkeletonPose& pose, const HipJoints& hips) {
@@ -89,7 +81,7 @@ double RestMidHipDropFraction(const Skeleton& skeleton) {
   const double feet_y = std::min(p(1, static_cast<int>(Extremity::kLeftFoot)), p(1, static_cast<int>(Extremity::kRightFoot)));
   const double height = p(1, static_cast<int>(Extremity::kHead)) - feet_y;
   if (!(height > 0.0))
-    throw InputError("skeleton '" + skeleton.name() + "'", "its rest pose has the head top no higher than the feet");
+    throw InputError(SkeletonName(skeleton), "its rest pose has the head top no higher than the feet");
   return (rest.position_m.at(0).y() - MidHipPosition(rest, hips).y()) / height;
 }
 

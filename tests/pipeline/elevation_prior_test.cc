@@ -104,7 +104,7 @@ TEST(ElevationPrior, KeepsARenderedWalkerSeenFromBehindAndAboveOffItsMirror) {
   std::printf("second-half view error: %.1f deg with the elevation prior, %.1f without\n", with, without);
   // Measured 12.1 and 144.9 degrees (with the 84-view g30 model of
   // docs/design.md on the same render, 7.2 and 150.0); the bounds: the
-  // issue's 20 degrees for front and back, and the mirror's neighbourhood.
+  // goal of 20 degrees for front and back views, and the mirror's neighbourhood.
   EXPECT_LT(with, 20.0);
   EXPECT_GT(without, 90.0);
 }

@@ -34,8 +34,8 @@ SyntheticOptions Static(double theta) {
 // Whether the camera sees each true point, by its own projection.
 bool Sees(const SyntheticClip& clip, const Vec3& p, const SyntheticOptions& o) {
   const Vec2 q = clip.camera.Project(p);
-  return clip.camera.ToCamera(p).z() >= 0.05 && q.x() >= -0.5 && q.y() >= -0.5 && q.x() <= o.image_width - 0.5 &&
-         q.y() <= o.image_height - 0.5;
+  return clip.camera.ToCamera(p).z() >= 0.05 && q.x() >= -0.5 && q.y() >= -0.5 && q.x() < o.image_width - 0.5 &&
+         q.y() < o.image_height - 0.5;
 }
 
 int HiddenPoints(const SyntheticClip& clip, const SyntheticOptions& o) {

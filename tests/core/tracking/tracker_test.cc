@@ -410,10 +410,10 @@ TEST_F(TrackerTest, GridSearchScoresTheTrueViewBest) {
 TEST_F(TrackerTest, AutomaticStartFindsTheViewAtEightAzimuths) {
   // Bounds on the mean error of the last 10 frames in which the pelvis is
   // seen (the static camera at 5 m sees the crossing walkers leave its image
-  // from frame 40 or so; until this stop its observations went on outside
-  // the image), the goals plus a margin for the front: 12 deg from
-  // the sides and obliques, 25 deg front and back. Measured at seed 5: 1.0
-  // to 5.4 deg over the eight views (docs/design.md: E2-E4: tracking).
+  // from frame 40 or so), the goals of 10 and 20 deg (docs/design.md:
+  // Finding the view without a prior) plus a margin: 12 deg from the sides
+  // and obliques, 25 deg front and back. Measured at seed 5: 0.9 to 5.3 deg
+  // over the eight views.
   for (double theta = 0.0; theta < 360.0; theta += 45.0) {
     const SyntheticClip clip = StaticCameraClip(*motion_, theta, 60);
     const TrackingRun run = RunTracker(FineRing(), clip, TrackerKind::kHierarchical, AutoViewOptionsForTest());
