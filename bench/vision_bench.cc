@@ -45,7 +45,8 @@ cv::Mat SceneFrame(const cv::Mat& background, double x, double phase, cv::RNG& r
 
 // Background subtraction + silhouette + star skeleton + labels per 640x480
 // frame (MOG2 or KNN), after a 30-frame warm-up; the second argument is the
-// background model's scale in percent (background_scale).
+// background model's height bound in rows (background_height_px; 0: the
+// working size).
 void BM_DetectorFrame640x480(benchmark::State& state) {
   cv::RNG rng(7);
   cv::Mat background(480, 640, CV_8UC3);
@@ -56,7 +57,7 @@ void BM_DetectorFrame640x480(benchmark::State& state) {
   hgpt::vision::DetectorOptions options;
   options.background_method =
       state.range(0) == 0 ? hgpt::vision::BackgroundMethod::kMog2 : hgpt::vision::BackgroundMethod::kKnn;
-  options.background_scale = static_cast<double>(state.range(1)) / 100.0;
+  options.background_height_px = static_cast<int>(state.range(1));
   hgpt::vision::SilhouetteDetector detector(options);
   for (int i = 0; i < options.warmup_frames; ++i) detector.LearnBackground(background);
   size_t i = 0;
@@ -70,15 +71,16 @@ void BM_DetectorFrame640x480(benchmark::State& state) {
   state.SetLabel(state.range(0) == 0 ? "MOG2" : "KNN");
 }
 BENCHMARK(BM_DetectorFrame640x480)
-    ->Args({0, 100})
-    ->Args({1, 100})
-    ->Args({0, 50})
-    ->Args({1, 50})
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({0, 240})
+    ->Args({1, 240})
     ->Unit(benchmark::kMillisecond);
 
 // The same per 1920x1080 frame (the 640x480 scene drawn 2.25 times as
-// large on a 1920x1080 background), at the working height of the argument
-// (docs/detector.md: Working size; 0: the full frame, as before it).
+// large on a 1920x1080 background), at the working height of the first
+// argument and the background model's height bound of the second
+// (docs/detector.md: Working size; 0 and 0: the full frame, as before both).
 void BM_DetectorFrame1080p(benchmark::State& state) {
   cv::RNG rng(7);
   cv::Mat background(1080, 1920, CV_8UC3);
@@ -88,6 +90,7 @@ void BM_DetectorFrame1080p(benchmark::State& state) {
   for (int i = 0; i < 16; ++i) frames.push_back(SceneFrame(background, 150 + 20 * i, 0.6 * i, rng, 2.25));
   hgpt::vision::DetectorOptions options;
   options.working_height_px = static_cast<int>(state.range(0));
+  options.background_height_px = static_cast<int>(state.range(1));
   hgpt::vision::SilhouetteDetector detector(options);
   for (int i = 0; i < options.warmup_frames; ++i) detector.LearnBackground(background);
   size_t i = 0;
@@ -99,7 +102,7 @@ void BM_DetectorFrame1080p(benchmark::State& state) {
   }
   state.counters["head_found"] = benchmark::Counter(found, benchmark::Counter::kAvgIterations);
 }
-BENCHMARK(BM_DetectorFrame1080p)->Arg(0)->Arg(480)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DetectorFrame1080p)->Args({0, 0})->Args({480, 0})->Args({480, 240})->Unit(benchmark::kMillisecond);
 
 // Each part of BM_DetectorFrame640x480 (MOG2) alone, on the same frames, to
 // see where a frame's time goes (docs/detector.md: Working size): 0 the

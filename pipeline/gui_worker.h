@@ -225,11 +225,12 @@ struct GuiFieldControl {
   double max = 0.0;
   bool logarithmic = false;
   // An int field whose range holds one valid value below a gap that Check()
-  // rejects (detector.working_height_px: 0 = full size, then 1-119 invalid):
+  // rejects (detector.working_height_px: 0 = full size, then 1-119 invalid;
+  // detector.background_height_px: 0 = the working size, then 1-59 invalid):
   // a checkbox that sets `off_value`, beside a slider over [min, max].
   bool has_off_value = false;
   int off_value = 0;
-  std::string off_label;     // the checkbox's text ("full size")
+  std::string off_label;     // the checkbox's text ("full size", "working size")
 };
 
 // The control of `field` for the settings `current` (the range of a field

@@ -43,9 +43,9 @@ OptionTable<DetectorOptions> BuildDetectorFields() {
       [](auto& o) -> auto& { return o.clip_background_clean_threshold; }, {5.0, 100.0});
   add("compensate_exposure", "undo global brightness changes before subtraction",
       [](auto& o) -> auto& { return o.compensate_exposure; }, {0, 1});
-  add("background_scale",
-      "the background model runs at this fraction of the working size, its mask scaled back up (0.25-1; cost ~ its square)",
-      [](auto& o) -> auto& { return o.background_scale; }, {0.25, 1.0});
+  add("background_height_px",
+      "the background model runs on the working image scaled down to at most this height, its mask scaled back up (0: the working size; else >= 60; cost ~ its square)",
+      [](auto& o) -> auto& { return o.background_height_px; }, {0, 480});
   add("foreground_threshold", "raw-mask values of at least this are foreground (1-255)",
       [](auto& o) -> auto& { return o.foreground_threshold; }, {1, 255});
   add("open_kernel_px", "opening kernel side that removes specks, px (0: off)",

@@ -33,8 +33,8 @@ bool SegmentationOptions::Check(std::string* error) const {
   if (!ValidRate(warmup_learning_rate))
     return Fail(error, "warmup_learning_rate", "-1 or in [0, 1]", warmup_learning_rate);
   if (!ValidRate(learning_rate)) return Fail(error, "learning_rate", "-1 or in [0, 1]", learning_rate);
-  if (!(background_scale >= 0.25 && background_scale <= 1.0))
-    return Fail(error, "background_scale", "in [0.25, 1]", background_scale);
+  if (background_height_px != 0 && background_height_px < 60)
+    return Fail(error, "background_height_px", "0 (the working size) or >= 60", background_height_px);
   if (clip_background_frames < 3 || clip_background_frames > 200)
     return Fail(error, "clip_background_frames", "in [3, 200]", clip_background_frames);
   if (!(clip_background_clean_threshold > 0.0 && clip_background_clean_threshold <= 255.0))
@@ -332,9 +332,8 @@ bool BackgroundModel::EnsureModel(const cv::Mat& bgr) {
 }
 
 cv::Mat BackgroundModel::ToModelSize(const cv::Mat& bgr) const {
-  if (options_.background_scale == 1.0) return bgr;
-  const cv::Size size(std::max(1, static_cast<int>(std::lround(bgr.cols * options_.background_scale))),
-                      std::max(1, static_cast<int>(std::lround(bgr.rows * options_.background_scale))));
+  const cv::Size size = WorkingSize(bgr.size(), options_.background_height_px);
+  if (size == bgr.size()) return bgr;
   cv::Mat small;
   cv::resize(bgr, small, size, 0.0, 0.0, cv::INTER_AREA);
   return small;

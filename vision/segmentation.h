@@ -63,13 +63,14 @@ struct SegmentationOptions {
   // transfer function that maps it onto the background image (medians per
   // intensity bin over a sparse grid of pixels).
   bool compensate_exposure = true;
-  // The background model runs on the working image scaled by this factor
-  // (cv::INTER_AREA) and its raw mask is scaled back up (nearest neighbour,
-  // so the foreground/shadow labels stay exact): about 1 / factor^2 of the
-  // subtraction's cost, which is most of the detector's, for a coarser
-  // silhouette edge (docs/detector.md: Working size). In [0.25, 1]; 1: the
-  // working size itself.
-  double background_scale = 1.0;
+  // The background model runs on the working image scaled down (cv::INTER_AREA)
+  // to at most this many rows, and its raw mask is scaled back up (nearest
+  // neighbour, so the foreground/shadow labels stay exact): the subtraction,
+  // most of the detector's cost, costs about (this / working rows)^2 of its
+  // full-size cost, for a silhouette edge coarser by working rows / this
+  // pixels (docs/detector.md: Working size). 0: the working size itself;
+  // else >= 60. Images at most this tall are not scaled.
+  int background_height_px = 240;
 
   // --- Silhouette ---
   // Raw-mask values of at least this are foreground (MOG2/KNN write 255 for
@@ -241,7 +242,7 @@ class BackgroundModel {
  private:
   // Restarts the model unless it is of the frame's size; true when it did.
   bool EnsureModel(const cv::Mat& bgr);
-  // The image the model sees: `bgr` scaled by background_scale.
+  // The image the model sees: `bgr` scaled down to at most background_height_px rows.
   cv::Mat ToModelSize(const cv::Mat& bgr) const;
   cv::Mat CompensateExposure(const cv::Mat& bgr);
 

@@ -26,6 +26,7 @@ constexpr int kWalkFrames = 36;
 
 struct ViewScore {
   ViewAngles view;
+  int background_height_px = 0;
   DetectionError error;
   int frames_with_person = 0;
   int frames = 0;
@@ -40,8 +41,10 @@ const Motion& TestWalk() {
 }
 
 // Renders the walk at `view` (static camera at the middle of the path) and
-// runs the detector on the empty scene, then on every walk frame.
-ViewScore DetectAtView(const ViewAngles& view, BackgroundKind background) {
+// runs the detector on the empty scene, then on every walk frame, once for
+// each background model height.
+std::vector<ViewScore> DetectAtView(const ViewAngles& view, BackgroundKind background,
+                                    const std::vector<int>& background_heights) {
   RenderTrialOptions options;
   options.rig.view = view;
   options.rig.distance_m = 4.5;
@@ -55,51 +58,67 @@ ViewScore DetectAtView(const ViewAngles& view, BackgroundKind background) {
                                             [&](const cv::Mat& image, const FrameTruth&) { images.push_back(image.clone()); });
   const ObservationSequence truth_points = ToObservations(truth);
 
-  vision::DetectorOptions detector_options;
-  detector_options.warmup_frames = kWarmup;
-  vision::SilhouetteDetector detector(detector_options);
   const cv::Mat empty = renderer.Render(BodyDrawList{}, truth.frames.front().camera);
-  for (int i = 0; i < kWarmup; ++i) {
-    const vision::Detection d = detector.Detect(empty, i);
-    EXPECT_EQ(d.report.status, vision::DetectionStatus::kWarmingUp);
+  std::vector<ViewScore> scores;
+  for (const int background_height : background_heights) {
+    vision::DetectorOptions detector_options;
+    detector_options.warmup_frames = kWarmup;
+    detector_options.background_height_px = background_height;
+    vision::SilhouetteDetector detector(detector_options);
+    for (int i = 0; i < kWarmup; ++i) {
+      const vision::Detection d = detector.Detect(empty, i);
+      EXPECT_EQ(d.report.status, vision::DetectionStatus::kWarmingUp);
+    }
+    ViewScore score;
+    score.view = view;
+    score.background_height_px = background_height;
+    for (size_t i = 0; i < images.size(); ++i) {
+      const vision::Detection d = detector.Detect(images[i], kWarmup + i);
+      ++score.frames;
+      if (d.report.status == vision::DetectionStatus::kOk) ++score.frames_with_person;
+      AccumulateDetectionError(d.observation, truth_points.frames[i], &score.error);
+    }
+    scores.push_back(score);
   }
-  ViewScore score;
-  score.view = view;
-  for (size_t i = 0; i < images.size(); ++i) {
-    const vision::Detection d = detector.Detect(images[i], kWarmup + i);
-    ++score.frames;
-    if (d.report.status == vision::DetectionStatus::kOk) ++score.frames_with_person;
-    AccumulateDetectionError(d.observation, truth_points.frames[i], &score.error);
-  }
-  return score;
+  return scores;
 }
 
 // The bounds, from the figures measured when this test was written (printed
-// below; 640x480, the walker about 190 px tall): mean error of the matched
-// points under 10 px (measured 5.3-8.0), no point beyond 50 px (measured up
-// to 38: a hand hanging inside the silhouette in the back view, where the
-// nearest contour maximum is the hip), at least 55 % of the points in the
-// image found (measured 62-77 %; hands in front of the body are no contour
-// maxima), and a person in every frame. Before the detector kept hands away
-// from the head (hand_min_distance_from_head), a shoulder corner was labelled
-// a hand in the front and back views: 9.1 and 11.2 px mean, 79 and 110 px max.
+// below; 640x480, the walker about 190 px tall), for the background model
+// at the working size (height 0): mean error of the matched points under
+// 10 px (measured 4.3-7.2), no point beyond 50 px (measured up to 38: a hand
+// hanging inside the silhouette in the back view, where the nearest contour
+// maximum is the hip), at least 55 % of the points in the image found
+// (measured 62-77 %; hands in front of the body are no contour maxima), and
+// a person in every frame. Before the detector kept hands away from the head
+// (hand_min_distance_from_head), a shoulder corner was labelled a hand in the
+// front and back views: 9.1 and 11.2 px mean, 79 and 110 px max.
+// At the default height (240 rows, half size) the same but for the largest
+// error, under 80 px (measured 68 in one front-view frame, where the forearm
+// swung out beside the body blends into the floor at half size and the
+// elbow is taken for the hand; docs/detector.md: Working size).
 TEST(DetectorOnRenderedFrames, ExtremityErrorIsBoundedAtEveryView) {
+  const int default_height = vision::DetectorOptions{}.background_height_px;
+  ASSERT_EQ(default_height, 240);  // the bound below was measured there
   std::vector<ViewScore> scores;
-  for (const double theta : {0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0})
-    scores.push_back(DetectAtView({theta, 10.0}, BackgroundKind::kPlain));
-  for (const double theta : {30.0, 200.0}) scores.push_back(DetectAtView({theta, 35.0}, BackgroundKind::kPlain));
-  scores.push_back(DetectAtView({120.0, 10.0}, BackgroundKind::kChecker));
-  std::printf("  view (theta, phi)   mean px   max px   found   spurious   person frames\n");
+  const auto add = [&](const ViewAngles& view, BackgroundKind background) {
+    for (ViewScore& s : DetectAtView(view, background, {0, default_height})) scores.push_back(s);
+  };
+  for (const double theta : {0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0}) add({theta, 10.0}, BackgroundKind::kPlain);
+  for (const double theta : {30.0, 200.0}) add({theta, 35.0}, BackgroundKind::kPlain);
+  add({120.0, 10.0}, BackgroundKind::kChecker);
+  std::printf("  view (theta, phi)  bg rows   mean px   max px   found   spurious   person frames\n");
   for (const ViewScore& s : scores) {
-    std::printf("  (%5.0f, %3.0f)      %7.2f  %7.1f   %4.0f%%   %8d   %d/%d\n", s.view.theta_deg, s.view.phi_deg,
-                s.error.MeanPx(), s.error.max_px, 100.0 * s.error.Recall(), s.error.spurious, s.frames_with_person,
-                s.frames);
+    std::printf("  (%5.0f, %3.0f)      %7d  %7.2f  %7.1f   %4.0f%%   %8d   %d/%d\n", s.view.theta_deg, s.view.phi_deg,
+                s.background_height_px, s.error.MeanPx(), s.error.max_px, 100.0 * s.error.Recall(), s.error.spurious,
+                s.frames_with_person, s.frames);
   }
   for (const ViewScore& s : scores) {
-    SCOPED_TRACE("view (" + std::to_string(s.view.theta_deg) + ", " + std::to_string(s.view.phi_deg) + ")");
+    SCOPED_TRACE("view (" + std::to_string(s.view.theta_deg) + ", " + std::to_string(s.view.phi_deg) +
+                 "), background rows " + std::to_string(s.background_height_px));
     EXPECT_EQ(s.frames_with_person, s.frames);
     EXPECT_LT(s.error.MeanPx(), 10.0);
-    EXPECT_LT(s.error.max_px, 50.0);
+    EXPECT_LT(s.error.max_px, s.background_height_px == 0 ? 50.0 : 80.0);
     EXPECT_GT(s.error.Recall(), 0.55);
     EXPECT_LE(s.error.spurious, 2);  // points reported where the truth has none in the image (measured 0)
   }

@@ -192,8 +192,8 @@ TEST(GuiControls, EveryValueAControlOffersPassesCheck) {
       }
     }
   }
-  // working_height_px 1-119, for both bases.
-  EXPECT_EQ(rejected_in_tables, 2 * 119);
+  // working_height_px 1-119 and background_height_px 1-59, for both bases.
+  EXPECT_EQ(rejected_in_tables, 2 * (119 + 59));
 }
 
 // The working height: a "full size" checkbox for 0 and a slider from 120 (the
@@ -216,6 +216,20 @@ TEST(GuiControls, WorkingHeightIsFullSizeOrAtLeast120UpToTheFrame) {
     EXPECT_EQ(values[1], 120.0);
     EXPECT_EQ(values.size(), static_cast<size_t>(max - 120 + 2));
   }
+}
+
+// The background model's height: a "working size" checkbox for 0 and a
+// slider from 60 (the smallest Check() takes) to the table's 480.
+TEST(GuiControls, BackgroundHeightIsTheWorkingSizeOrAtLeast60) {
+  const OptionField<AppSettings>* f = SettingsFields().Find("detector.background_height_px");
+  ASSERT_NE(f, nullptr);
+  const GuiFieldControl c = GuiControlOf(*f, DetectorInputDefaults(), 480);
+  ASSERT_EQ(c.kind, GuiFieldControl::Kind::kIntSlider);
+  EXPECT_TRUE(c.has_off_value);
+  EXPECT_EQ(c.off_value, 0);
+  EXPECT_EQ(c.off_label, "working size");
+  EXPECT_EQ(c.min, 60.0);
+  EXPECT_EQ(c.max, 480.0);
 }
 
 // A range bounded by another field: predicted_frames <= max_track_gap_frames.

@@ -332,7 +332,8 @@ TEST_P(BackgroundModelTest, ExposureCompensationKeepsABrighterSceneBackground) {
 // A model at half the working size gives a mask of the frame's size, with
 // only the model's labels, that matches the full-size mask but for a band
 // of about one model pixel (two frame pixels) along the object's edge;
-// seeded from a plate the same.
+// seeded from a plate the same. A bound at or above the frame's height
+// leaves the model at the frame's size: the same mask bit for bit.
 TEST_P(BackgroundModelTest, AScaledModelGivesTheFramesMaskAtACoarserEdge) {
   const cv::Mat scene = Scene();
   cv::Mat frame = scene.clone();
@@ -340,10 +341,10 @@ TEST_P(BackgroundModelTest, AScaledModelGivesTheFramesMaskAtACoarserEdge) {
   cv::rectangle(frame, object, cv::Scalar(20, 200, 20), cv::FILLED);
   for (const bool seeded : {false, true}) {
     SCOPED_TRACE(seeded ? "seeded" : "learned");
-    std::array<cv::Mat, 2> fg;
-    for (int k = 0; k < 2; ++k) {
+    std::array<cv::Mat, 3> fg;
+    for (int k = 0; k < 3; ++k) {
       SegmentationOptions o = Options();
-      o.background_scale = k == 0 ? 1.0 : 0.5;
+      o.background_height_px = std::array<int, 3>{0, kSize.height / 2, kSize.height}[k];
       BackgroundModel model(o);
       if (seeded) {
         model.Seed(scene, {scene, scene});
@@ -370,6 +371,8 @@ TEST_P(BackgroundModelTest, AScaledModelGivesTheFramesMaskAtACoarserEdge) {
     cv::bitwise_and(differ, ~band, outside_band);
     EXPECT_LT(Count(outside_band), 50);
     EXPECT_GT(Count(fg[1](object)), 0.9 * object.area());
+    cv::bitwise_xor(fg[0], fg[2], differ);
+    EXPECT_EQ(Count(differ), 0);
   }
 }
 
@@ -395,11 +398,11 @@ TEST(SegmentationOptions, BadFieldsAreNamed) {
   o.learning_rate = -0.5;
   expect_bad(o, "learning_rate");
   o = {};
-  o.background_scale = 0.2;
-  expect_bad(o, "background_scale");
+  o.background_height_px = 59;
+  expect_bad(o, "background_height_px");
   o = {};
-  o.background_scale = 1.5;
-  expect_bad(o, "background_scale");
+  o.background_height_px = -1;
+  expect_bad(o, "background_height_px");
   o = {};
   o.foreground_threshold = 256;
   expect_bad(o, "foreground_threshold");
