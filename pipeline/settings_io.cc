@@ -104,7 +104,17 @@ AppSettings ParseSettingsDocument(const ordered_json& j, const std::string& sour
     if (!section.is_object()) throw InputError(source, "\"" + name + "\" must be an object");
     for (const auto& [key, value] : section.items()) {
       const auto field = known->second.find(key);
-      if (field == known->second.end()) throw InputError(source, "unknown key " + Quoted(name + "." + key));
+      if (field == known->second.end()) {
+        // Keys that were renamed: say what the key is now called, since the
+        // old meaning does not carry over as it was (docs/formats.md).
+        static const std::map<std::string, std::string> kRenamed = {
+            {"detector.background_scale",
+             "; it became detector.background_height_px (the background model's height bound in rows, 0: the "
+             "working size)"}};
+        const auto renamed = kRenamed.find(name + "." + key);
+        throw InputError(source, "unknown key " + Quoted(name + "." + key) +
+                                     (renamed == kRenamed.end() ? std::string() : renamed->second));
+      }
       field->second->set(s, FromJson(*field->second, value, source));
     }
   }

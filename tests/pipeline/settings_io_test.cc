@@ -93,6 +93,9 @@ TEST(SettingsIo, MissingKeysKeepTheGivenDefaults) {
 TEST(SettingsIo, BadInputNamesFileAndKey) {
   EXPECT_NE(ErrorOf(R"({"tracker": {"num_particle": 50}})").find("s.json: unknown key \"tracker.num_particle\""),
             std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"detector": {"background_scale": 0.5}})")
+                .find("s.json: unknown key \"detector.background_scale\"; it became detector.background_height_px"),
+            std::string::npos);
   EXPECT_NE(ErrorOf(R"({"tracker": {"num_particles": "many"}})").find("\"tracker.num_particles\" has the wrong type"),
             std::string::npos);
   EXPECT_NE(ErrorOf(R"({"tracker": {"num_particles": 0}})").find("num_particles"), std::string::npos);
