@@ -290,6 +290,10 @@ int RunEvalMotions(EvalMotionsArgs a) {
   TrackingScenario side = e3;
   side.observations.view = {90.0, 10.0};
   side.tracker.initial_view = side.observations.view;
+  // The held-out subject from the side and by E4's static camera too: the
+  // back view (E3) hides which leg is forward (docs/design.md: E2-E4).
+  add(side, "held-out subject " + a.subject + " theta=90", subject, walk_m);
+  add(e4, "E4 held-out subject " + a.subject, subject, walk_m);
   add(side, "walk-jog-walk (" + a.walk + ", " + a.jog + ") theta=90", mixed.motion, -1, mixed_truth);
   add(e4, "E4 walk-jog-walk (" + a.walk + ", " + a.jog + ")", mixed.motion, -1, mixed_truth);
 
