@@ -193,7 +193,9 @@ struct EvalMotionsArgs {
   std::string jog;   // held-out jog trial; empty: likewise among the jogs
   std::string subject = "07_01";
   int frames = 60;
-  int trials = 5;
+  // Five trials left a standard error of about 6 mm on the jog rows, as
+  // large as the gaps the rows are read for (docs/design.md: Several motions).
+  int trials = 20;
   int blend = 6;
   bool quick = false;
   TrackerOptions tracker;
