@@ -26,6 +26,14 @@ namespace hgpt::app {
 
 namespace {
 
+// The paper's experiments track with N = 100 (paper 4.2 and 5.3); the
+// product's default N is larger (core/tracking/tracker.h).
+AppSettings PaperProtocolSettings() {
+  AppSettings s;
+  s.tracker.num_particles = 100;
+  return s;
+}
+
 struct EvalTrackingArgs {
   std::string data;  // empty: DefaultDataDir(), the repository's assets/
   std::string train = "35_01";
@@ -339,10 +347,10 @@ void RegisterEvalTrackingCommand(CLI::App& eval, CommandRunner* run) {
   cmd->add_option("--trials", args->trials_e4, "trials of E4 and the other rows (paper: 5)")->capture_default_str();
   cmd->add_flag("--quick", args->quick, "small settings (CI): coarse grid, few trials and frames");
   // The view prior is each scenario's own.
-  args->flags = std::make_shared<SettingsFlags>(cmd, AppSettings{}, std::vector<std::string>{"tracker"});
+  args->flags = std::make_shared<SettingsFlags>(cmd, PaperProtocolSettings(), std::vector<std::string>{"tracker"});
   cmd->add_flag("-q,--quiet", args->quiet, "no progress bar (as --log-level warning)");
   cmd->callback([run, args] {
-    args->tracker = ResolveSettings(AppSettings{}, "", args->flags->Explicit()).tracker;
+    args->tracker = ResolveSettings(PaperProtocolSettings(), "", args->flags->Explicit()).tracker;
     args->threads = args->tracker.max_threads;
     *run = [args] { return RunEvalTracking(*args); };
   });

@@ -32,8 +32,10 @@ enum class TrackerKind {
 std::string TrackerKindName(TrackerKind kind);
 
 struct TrackerOptions {
-  // Number of particles N (paper 4.2: 100).
-  int num_particles = 100;
+  // Number of particles N. The paper used 100 (4.2), which `eval tracking`
+  // keeps; 300 tracks the held-out walk and jog better at a third of a
+  // millisecond per frame more (docs/design.md: Several motions).
+  int num_particles = 300;
   // Seed of every random draw.
   uint64_t seed = 1;
   // Std of the latent transition noise, in units of the model's mean latent
