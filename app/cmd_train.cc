@@ -39,7 +39,7 @@ struct TrainArgs {
   double phi_max = 90.0;
   int full_iterations = 400;
   int view_iterations = 150;
-  double view_anchor_step = 0.0;   // 0: no warm starts
+  double view_anchor_step = -1.0;  // -1: automatic (AutomaticAnchorStep); 0: no warm starts
   double checkpoint_seconds = 30.0;  // --resume loses at most this much work
   int view_refine_iterations = ModelSetOptions{}.view_refine_iterations;
   std::string view_init = "full";
@@ -58,6 +58,18 @@ struct TrainArgs {
   std::string json;  // summary file; empty: none
 };
 
+// The anchor step when --view-anchor-step is not given: warm-started views
+// (docs/design.md: Warm-started views) from a 30-degree grid when the grid
+// is finer and a 30-degree grid fits its elevation range; else none (a
+// 30-degree or coarser grid is all anchors anyway).
+double AutomaticAnchorStep(const ModelSetOptions& options) {
+  constexpr double kAnchorStepDeg = 30.0;
+  if (!(options.grid.theta_step_deg < kAnchorStepDeg)) return 0.0;
+  ModelSetOptions anchored = options;
+  anchored.view_anchor_step_deg = kAnchorStepDeg;
+  return anchored.Check(nullptr) ? kAnchorStepDeg : 0.0;
+}
+
 int RunTrain(const TrainArgs& a) {
   // A program-level choice (render/osmesa_context.h): each sparse GP
   // evaluation allocates and frees M x N temporaries; with glibc's default
@@ -71,7 +83,7 @@ int RunTrain(const TrainArgs& a) {
   o.grid.phi_max_deg = a.phi_max;
   o.full_gpdm.minimize.max_iterations = a.full_iterations;
   o.view_gpdm.minimize.max_iterations = a.view_iterations;
-  o.view_anchor_step_deg = a.view_anchor_step;
+  o.view_anchor_step_deg = a.view_anchor_step >= 0.0 ? a.view_anchor_step : AutomaticAnchorStep(o);
   o.view_refine_iterations = a.view_refine_iterations;
   o.checkpoint_seconds = a.checkpoint_seconds;
   o.full_gpdm.balanced = o.view_gpdm.balanced = a.balanced;
@@ -232,8 +244,8 @@ int RunTrain(const TrainArgs& a) {
     doc["fps"] = set.fps;
     doc["frames"] = set.NumFrames();
     doc["grid"] = {{"step_deg", a.grid_step}, {"phi_min_deg", a.phi_min}, {"phi_max_deg", a.phi_max},
-                   {"view_anchor_step_deg", a.view_anchor_step},
-                   {"view_refine_iterations", a.view_anchor_step > 0.0 ? a.view_refine_iterations : 0}};
+                   {"view_anchor_step_deg", o.view_anchor_step_deg},
+                   {"view_refine_iterations", o.view_anchor_step_deg > 0.0 ? a.view_refine_iterations : 0}};
     doc["full_gpdm"] = motions[0]["full_gpdm"];
     doc["views"] = motions[0]["views"];
     doc["motions"] = motions;
@@ -273,9 +285,9 @@ void RegisterTrainCommand(CLI::App& app, CommandRunner* run) {
       ->capture_default_str();
   cmd->add_option("--view-anchor-step", args->view_anchor_step,
                   "warm-started views: train the views of this coarser grid in full first, then start every view "
-                  "from its nearest one (docs/design.md: Warm-started views); 0: every view from X_all")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+                  "from its nearest one (docs/design.md: Warm-started views); 0: every view from X_all; "
+                  "default: 30 when the grid is finer and a 30-degree grid fits its elevations, else 0")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--view-refine-iterations", args->view_refine_iterations,
                   "L-BFGS iterations of a warm-started view GPDM (with --view-anchor-step)")
       ->check(CLI::PositiveNumber)

@@ -150,4 +150,30 @@ if(NOT tformat STREQUAL "hgptrack-train" OR NOT tviews EQUAL 4 OR tstop STREQUAL
    OR NOT ttrial STREQUAL "35_01")
   message(FATAL_ERROR "train.json: format ${tformat}, ${tviews} views, stop ${tstop}, ${titer} iterations, trial ${ttrial}")
 endif()
+# train's automatic anchor step (docs/design.md: Warm-started views): 30 for
+# a finer grid whose elevations a 30-degree grid fits, 0 otherwise or when
+# --view-anchor-step is given.
+foreach(case "30;0;30;;0" "15;0;30;;30" "15;0;45;;0" "15;0;30;0;0")
+  list(GET case 0 step)
+  list(GET case 1 lo)
+  list(GET case 2 hi)
+  list(GET case 3 given)
+  list(GET case 4 want)
+  set(extra "")
+  if(NOT given STREQUAL "")
+    set(extra --view-anchor-step ${given})
+  endif()
+  execute_process(COMMAND "${HGPTRACK}" train --asf "${cmu}/35.asf" --amc "${cmu}/35_01.amc" --grid-step ${step}
+                          --phi-min ${lo} --phi-max ${hi} --full-iterations 5 --view-iterations 3
+                          --view-refine-iterations 2 ${extra} -q -o "${WORK_DIR}/ta.hgpm" --json "${WORK_DIR}/ta.json"
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "train (grid ${step}, phi ${lo}..${hi}, anchor '${given}'): exit ${rc}\n${out}${err}")
+  endif()
+  file(READ "${WORK_DIR}/ta.json" ta)
+  string(JSON anchor GET "${ta}" grid view_anchor_step_deg)
+  if(NOT anchor EQUAL want)
+    message(FATAL_ERROR "train (grid ${step}, phi ${lo}..${hi}, anchor '${given}'): anchor step ${anchor}, want ${want}")
+  endif()
+endforeach()
 message(STATUS "app/cli: all checks passed")
