@@ -50,7 +50,7 @@ struct TrainArgs {
   uint64_t seed = 1;
   bool quiet = false;
   bool resume = false;
-  int inducing = -1;            // -1: the sparse default of ModelSetOptions
+  int inducing = -1;            // -1: train's sparse default (kTrainInducingPoints above kTrainSparseAboveFrames)
   double max_noise_precision = 1e4;  // 0: no bound
   double max_inverse_width = 100.0;  // 0: no bound
   double min_variance = 1e-3;        // 0: no bound
@@ -62,6 +62,9 @@ struct TrainArgs {
 // (docs/design.md: Warm-started views) from a 30-degree grid when the grid
 // is finer and a 30-degree grid fits its elevation range; else none (a
 // 30-degree or coarser grid is all anchors anyway).
+constexpr int kTrainSparseAboveFrames = 100;
+constexpr int kTrainInducingPoints = 32;
+
 double AutomaticAnchorStep(const ModelSetOptions& options) {
   constexpr double kAnchorStepDeg = 30.0;
   if (!(options.grid.theta_step_deg < kAnchorStepDeg)) return 0.0;
@@ -93,6 +96,13 @@ int RunTrain(const TrainArgs& a) {
   if (a.inducing >= 0) {
     o.full_gpdm.inducing_points = o.view_gpdm.inducing_points = o.lift.inducing_points = a.inducing;
     o.sparse_above_frames = 0;
+  } else {
+    // train's own sparse default (docs/design.md: Sparse approximation,
+    // "train's default"): 32 inducing points for a motion of more than 100
+    // frames tracked the held-out walk and jog better than exact models or
+    // 64 points, at a third of the training time.
+    o.sparse_above_frames = kTrainSparseAboveFrames;
+    o.sparse_inducing_points = kTrainInducingPoints;
   }
   const double max_log_precision =
       a.max_noise_precision > 0.0 ? std::log(a.max_noise_precision) : std::numeric_limits<double>::infinity();
@@ -312,7 +322,7 @@ void RegisterTrainCommand(CLI::App& app, CommandRunner* run) {
                 "continue an interrupted training: keep the views already in --output (same trials and settings)");
   cmd->add_option("--inducing", args->inducing,
                   "inducing points of every GPDM and lift (sparse DTC, docs/design.md: Sparse approximation); 0: exact; "
-                  "default: exact up to 400 training frames, else 64")
+                  "default: exact up to 100 training frames per motion, else 32")
       ->check(CLI::Range(-1, 1 << 20));
   cmd->add_option("--max-noise-precision", args->max_noise_precision,
                   "soft upper bound on the GPDM noise precisions alpha4 and beta3 (docs/design.md: Convergence); 0: none")
