@@ -58,13 +58,16 @@ struct TrainArgs {
   std::string json;  // summary file; empty: none
 };
 
+// train's sparse default (docs/design.md: Sparse approximation, "train's
+// default"): this many inducing points for a motion of more than this many
+// frames.
+constexpr int kTrainSparseAboveFrames = 100;
+constexpr int kTrainInducingPoints = 32;
+
 // The anchor step when --view-anchor-step is not given: warm-started views
 // (docs/design.md: Warm-started views) from a 30-degree grid when the grid
 // is finer and a 30-degree grid fits its elevation range; else none (a
 // 30-degree or coarser grid is all anchors anyway).
-constexpr int kTrainSparseAboveFrames = 100;
-constexpr int kTrainInducingPoints = 32;
-
 double AutomaticAnchorStep(const ModelSetOptions& options) {
   constexpr double kAnchorStepDeg = 30.0;
   if (!(options.grid.theta_step_deg < kAnchorStepDeg)) return 0.0;
@@ -97,10 +100,8 @@ int RunTrain(const TrainArgs& a) {
     o.full_gpdm.inducing_points = o.view_gpdm.inducing_points = o.lift.inducing_points = a.inducing;
     o.sparse_above_frames = 0;
   } else {
-    // train's own sparse default (docs/design.md: Sparse approximation,
-    // "train's default"): 32 inducing points for a motion of more than 100
-    // frames tracked the held-out walk and jog better than exact models or
-    // 64 points, at a third of the training time.
+    // 32 points above 100 frames tracked the held-out walk and jog better
+    // than exact models or 64 points, at a third of the training time.
     o.sparse_above_frames = kTrainSparseAboveFrames;
     o.sparse_inducing_points = kTrainInducingPoints;
   }

@@ -478,9 +478,7 @@ GuiFieldControl GuiControlOf(const OptionField<AppSettings>& field, const AppSet
   if (accepted.size() >= 2 && accepted[1] > accepted[0] + 1) {
     c.has_off_value = true;
     c.off_value = accepted[0];
-    c.off_label = field.key == "working_height_px"      ? "full size"
-                  : field.key == "background_height_px" ? "working size"
-                                                        : "off";
+    c.off_label = range.off_label.empty() ? "off" : range.off_label;
     first = 1;
   }
   // The slider is the run of consecutive accepted values from `first`; a

@@ -230,7 +230,7 @@ struct GuiFieldControl {
   // a checkbox that sets `off_value`, beside a slider over [min, max].
   bool has_off_value = false;
   int off_value = 0;
-  std::string off_label;     // the checkbox's text ("full size", "working size")
+  std::string off_label;     // the checkbox's text: the field table's OptionGuiRange::off_label, else "off"
 };
 
 // The control of `field` for the settings `current` (the range of a field

@@ -15,7 +15,7 @@ OptionTable<DetectorOptions> BuildDetectorFields() {
   };
   add("working_height_px",
       "frames taller than this are scaled down to it before detection, outputs mapped back (0: full size; else >= 120)",
-      [](auto& o) -> auto& { return o.working_height_px; }, {0, 2160});
+      [](auto& o) -> auto& { return o.working_height_px; }, {0, 2160, false, "full size"});
   t.fields.push_back(MakeChoiceField<O>(s, "background_method", "detector-background-method",
                                         "background subtraction: mog2 or knn",
                                         [](auto& o) -> auto& { return o.background_method; },
@@ -45,7 +45,7 @@ OptionTable<DetectorOptions> BuildDetectorFields() {
       [](auto& o) -> auto& { return o.compensate_exposure; }, {0, 1});
   add("background_height_px",
       "the background model runs on the working image scaled down to at most this height, its mask scaled back up (0: the working size; else >= 60; cost ~ its square)",
-      [](auto& o) -> auto& { return o.background_height_px; }, {0, 480});
+      [](auto& o) -> auto& { return o.background_height_px; }, {0, 480, false, "working size"});
   add("foreground_threshold", "raw-mask values of at least this are foreground (1-255)",
       [](auto& o) -> auto& { return o.foreground_threshold; }, {1, 255});
   add("open_kernel_px", "opening kernel side that removes specks, px (0: off)",

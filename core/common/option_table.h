@@ -45,6 +45,9 @@ struct OptionGuiRange {
   double min = 0.0;
   double max = 0.0;
   bool logarithmic = false;
+  // The text of the checkbox for an int field's lone valid value below a
+  // gap Check() rejects (0 = "full size" for the working height); empty: "off".
+  std::string off_label;
 };
 
 template <typename Options>

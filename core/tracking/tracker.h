@@ -33,8 +33,8 @@ std::string TrackerKindName(TrackerKind kind);
 
 struct TrackerOptions {
   // Number of particles N. The paper used 100 (4.2), which `eval tracking`
-  // keeps; 300 tracks the held-out walk and jog better at a third of a
-  // millisecond per frame more (docs/design.md: Several motions).
+  // keeps; 300 tracks the held-out walk and jog better for about half a
+  // millisecond more per frame (docs/design.md: Several motions).
   int num_particles = 300;
   // Seed of every random draw.
   uint64_t seed = 1;
