@@ -1,4 +1,4 @@
-# Every find_package of the project lives here (docs/code-style.md: CMake).
+# Every find_package of the project lives here (docs/conventions.md: CMake).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(Threads REQUIRED)

@@ -1,7 +1,7 @@
 include(GNUInstallDirs)
 
 # Flags shared by every target of ours. No -march=native: the same SIMD flags
-# for every target (docs/code-style.md). A build-only target: the libraries link
+# for every target (docs/conventions.md). A build-only target: the libraries link
 # it PRIVATE through $<BUILD_INTERFACE:...>, so neither the warnings nor the
 # sanitizer or fuzzer flags reach a project that links the installed
 # libraries (the exported HGPTrackTargets.cmake does not name it). Our own
@@ -14,7 +14,7 @@ if(HGPT_SANITIZE)
   target_link_options(hgpt_flags INTERFACE -fsanitize=address,undefined)
 endif()
 if(HGPT_TSAN)
-  # ThreadSanitizer (preset tsan, docs/code-style.md: CMake). It cannot share a
+  # ThreadSanitizer (preset tsan, docs/conventions.md: CMake). It cannot share a
   # process with ASan; tests/tsan.supp lists what TBB's uninstrumented
   # library needs.
   if(HGPT_SANITIZE OR HGPT_FUZZ)

@@ -1,5 +1,5 @@
 # core: skeleton, mocap I/O, GP, GPDM, regression, particle filter, evaluation.
-# Links Eigen, TBB and LBFGS++ only: no OpenCV, no GL (docs/code-style.md).
+# Links Eigen, TBB and LBFGS++ only: no OpenCV, no GL (docs/conventions.md).
 # Public headers need Eigen alone; TBB, threads and the header-only LBFGS++
 # are used inside the .cc files, so they stay out of the compile interface
 # (a consumer of the installed library still links TBB and threads, since

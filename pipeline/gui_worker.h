@@ -3,7 +3,7 @@
 // thread, never touching the window. Each processed frame goes into a
 // single-slot Mailbox (vision/pipeline.h) that the GUI loop takes from; the
 // GUI's controls come back through a mutex-protected GuiControls that the
-// worker reads once per frame (docs/code-style.md: Pipeline and threads).
+// worker reads once per frame (docs/conventions.md: Pipeline and threads).
 
 #include <opencv2/core.hpp>
 

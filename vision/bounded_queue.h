@@ -1,5 +1,5 @@
 #pragma once
-// The one hand-off queue of the pipeline (docs/code-style.md: Pipeline and threads):
+// The one hand-off queue of the pipeline (docs/conventions.md: Pipeline and threads):
 // bounded, blocking push for offline runs, drop-oldest push for live sources,
 // Close() that wakes every waiter, and Pop() that returns empty once the
 // queue is closed and drained.

@@ -1,6 +1,6 @@
 #pragma once
 // A small typed pipeline: one source, stages and one sink, each on its own
-// thread, connected by BoundedQueue hand-offs (docs/design.md 6, docs/code-style.md:
+// thread, connected by BoundedQueue hand-offs (docs/design.md 6, docs/conventions.md:
 // Pipeline and threads).
 //
 //   Pipeline pipeline(options);
@@ -196,7 +196,7 @@ class Pipeline {
 };
 
 // A single-slot mailbox: the pipeline's last stage puts its latest result,
-// the GUI thread takes it when it draws (docs/code-style.md: Pipeline and threads).
+// the GUI thread takes it when it draws (docs/conventions.md: Pipeline and threads).
 template <typename T>
 class Mailbox {
  public:

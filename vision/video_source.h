@@ -1,6 +1,6 @@
 #pragma once
 // Frame sources: a video file, a camera, a folder of images. Each frame
-// carries frame_index and time_ns (docs/code-style.md: Pipeline and threads). A frame that cannot
+// carries frame_index and time_ns (docs/conventions.md: Pipeline and threads). A frame that cannot
 // be decoded is reported (FrameStatus::kDecodeFailed, counted), never
 // skipped silently; end of stream is a status of its own; a source that
 // cannot be opened is an InputError naming the path.

@@ -1,5 +1,5 @@
 #pragma once
-// The failure branch of every Options::Check() (docs/code-style.md, section
+// The failure branch of every Options::Check() (docs/conventions.md, section
 // "Options and errors"): one helper in place of a hand-written lambda per struct, and the
 // one place that guards against a null `error` pointer.
 //

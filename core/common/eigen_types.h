@@ -1,5 +1,5 @@
 #pragma once
-// Eigen aliases used across modules (docs/code-style.md, section "Eigen").
+// Eigen aliases used across modules (docs/conventions.md, section "Eigen").
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>

@@ -33,7 +33,7 @@ class InputError : public std::runtime_error {
   int64_t line_;
 };
 
-// Options that fail Check(); thrown by constructors (docs/code-style.md, section "Options and errors").
+// Options that fail Check(); thrown by constructors (docs/conventions.md, section "Options and errors").
 class OptionsError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;

@@ -26,7 +26,7 @@ extern "C" void __tsan_release(void* addr);
 
 namespace hgpt {
 
-// Calls body(i) for every i in [begin, end), in parallel (docs/code-style.md: TBB
+// Calls body(i) for every i in [begin, end), in parallel (docs/conventions.md: TBB
 // and determinism); the body must not depend on the order.
 #ifdef HGPT_TSAN_ANNOTATE
 // The tokens are globals, not locals of the call: a worker must reach the

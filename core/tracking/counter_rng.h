@@ -2,7 +2,7 @@
 // Counter-based random numbers (Philox4x32-10, Salmon et al., SC'11): each
 // draw is a pure function of (seed, frame_index, particle_index, stream,
 // draw number), so a particle filter gives the same result whatever the
-// thread count or schedule (docs/code-style.md: TBB and determinism).
+// thread count or schedule (docs/conventions.md: TBB and determinism).
 
 #include <array>
 #include <cmath>

@@ -1,6 +1,6 @@
 #pragma once
 // Weights and resampling of the particle filter (paper eq. 16-18). All
-// serial and deterministic: these feed decisions (docs/code-style.md).
+// serial and deterministic: these feed decisions (docs/conventions.md).
 
 #include <vector>
 

@@ -117,7 +117,7 @@ ViewSearchResult SearchGridViews(const HierarchicalModelSet& models, const Frame
       });
     });
   }
-  // The start distribution, computed serially (docs/code-style.md: TBB and determinism).
+  // The start distribution, computed serially (docs/conventions.md: TBB and determinism).
   const double top = *std::max_element(r.log_score.begin(), r.log_score.end());
   std::vector<double> p(nv);
   double sum = 0.0;

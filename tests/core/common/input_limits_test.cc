@@ -269,7 +269,7 @@ TEST(InputLimits, AViewGridPastTheLimitFailsItsCheck) {
 
 
 // Every regression seed of the fuzz corpus for these limits is refused with
-// its intended message (docs/code-style.md: Tests; tests/fuzz/corpus/).
+// its intended message (docs/conventions.md: Tests; tests/fuzz/corpus/).
 TEST(InputLimits, TheFuzzCorpusRegressionSeedsGiveTheirMessages) {
   const std::string corpus = std::string(HGPT_SOURCE_DIR) + "/tests/fuzz/corpus/";
   const auto model = [&](const std::string& name, const std::string& fragment) {
