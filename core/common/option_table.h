@@ -47,7 +47,7 @@ struct OptionGuiRange {
   bool logarithmic = false;
   // The text of the checkbox for an int field's lone valid value below a
   // gap Check() rejects (0 = "full size" for the working height); empty: "off".
-  std::string off_label;
+  std::string off_label = "";
 };
 
 template <typename Options>
