@@ -71,9 +71,9 @@ ModelSetOptions TrainOptions(const EvalTrackingArgs& a) {
 }
 
 void PrintHeader() {
-  std::printf("\n%-40s %-12s %16s %16s %7s %7s %7s %6s %8s   %s\n", "scenario", "tracker", "angle RMS [deg]",
-              "view err [deg]", "MPJPE", "PA", "label%", "N", "fps", "paper");
-  std::printf("%-40s %-12s %16s %16s %7s %7s %7s\n", "", "", "", "", "[mm]", "[mm]", "settled");
+  std::printf("\n%-40s %-12s %16s %16s %7s %7s %7s %7s %6s %8s   %s\n", "scenario", "tracker", "angle RMS [deg]",
+              "view err [deg]", "MPJPE", "PA", "floor", "label%", "N", "fps", "paper");
+  std::printf("%-40s %-12s %16s %16s %7s %7s %7s %7s\n", "", "", "", "", "[mm]", "[mm]", "[mm]", "settled");
 }
 
 void PrintRow(const TrackingRow& r) {
@@ -81,9 +81,10 @@ void PrintRow(const TrackingRow& r) {
   if (r.angles_comparable) std::snprintf(angle, sizeof angle, "%7.2f ± %-6.2f", r.angle_rms_deg.mean, r.angle_rms_deg.stddev);
   char label[16] = "      -";
   if (r.labels_scored) std::snprintf(label, sizeof label, "%7.1f", 100.0 * r.settled_label_accuracy.mean);
-  std::printf("%-40s %-12s %s %7.2f ± %-6.2f %7.1f %7.1f %s %6d %8.1f   %s\n", r.scenario.c_str(), r.tracker.c_str(),
-              angle, r.view_error_deg.mean, r.view_error_deg.stddev, 1000.0 * r.position_error_m.mean,
-              1000.0 * r.pa_position_error_m.mean, label, r.num_particles, r.filter_fps, r.paper_reference.c_str());
+  std::printf("%-40s %-12s %s %7.2f ± %-6.2f %7.1f %7.1f %7.1f %s %6d %8.1f   %s\n", r.scenario.c_str(),
+              r.tracker.c_str(), angle, r.view_error_deg.mean, r.view_error_deg.stddev, 1000.0 * r.position_error_m.mean,
+              1000.0 * r.pa_position_error_m.mean, 1000.0 * r.pose_floor_m, label, r.num_particles, r.filter_fps,
+              r.paper_reference.c_str());
   std::fflush(stdout);
 }
 
@@ -101,6 +102,7 @@ nlohmann::json RowJson(const TrackingRow& r) {
                       {"position_error_m", ms(r.position_error_m)},
                       {"mpjpe_mm", mm(r.position_error_m)},
                       {"pa_mpjpe_mm", mm(r.pa_position_error_m)},
+                      {"pose_floor_mm", 1000.0 * r.pose_floor_m},
                       {"particles", r.num_particles},
                       {"frames", r.num_frames},
                       {"filter_fps", r.filter_fps}};

@@ -37,3 +37,8 @@ target_link_libraries(keypoint_offsets PRIVATE hgpt::pipeline hgpt_flags nlohman
 add_executable(overlay_bench overlay_bench.cc)
 target_link_libraries(overlay_bench PRIVATE hgpt::pipeline hgpt_flags benchmark::benchmark)
 target_compile_definitions(overlay_bench PRIVATE HGPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# How near the training poses come to a test trial's (the tracker's error
+# floor on another subject; docs/design.md: Subjects).
+add_executable(pose_coverage pose_coverage.cc)
+target_link_libraries(pose_coverage PRIVATE hgpt::core hgpt_flags)

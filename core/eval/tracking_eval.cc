@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/common/error.h"
+#include "core/eval/pose_floor.h"
 #include "core/mocap/extremities.h"
 
 namespace hgpt {
@@ -77,6 +78,10 @@ std::vector<TrackingRow> RunTrackingScenario(const HierarchicalModelSet& models,
                                              const ProgressCallback& progress) {
   ThrowIfInvalid(scenario);
   std::vector<TrackingRow> rows;
+  double pose_floor_m = 0.0;
+  for (double e : PoseFloorErrorsM(models, scenario.output_skeleton ? *scenario.output_skeleton : models.skeleton,
+                                   *scenario.test_motion, scenario.first_frame, scenario.num_frames))
+    pose_floor_m += e / scenario.num_frames;
   int done = 0;
   const int total = scenario.trials * static_cast<int>(kinds.size());
   for (TrackerKind kind : kinds) {
@@ -128,6 +133,7 @@ std::vector<TrackingRow> RunTrackingScenario(const HierarchicalModelSet& models,
     row.num_particles = scenario.tracker.num_particles;
     row.num_frames = scenario.num_frames;
     row.filter_fps = seconds > 0 ? scenario.trials * scenario.num_frames / seconds : 0.0;
+    row.pose_floor_m = pose_floor_m;
     rows.push_back(row);
   }
   return rows;
@@ -144,6 +150,9 @@ void SetE4Scene(TrackingScenario* s) {
   s->tracker.initial_view = s->observations.view;
   s->tracker.focal_px = s->observations.focal_px;
 }
+
+// The paper reference of rows beyond the paper.
+const std::string kNoPaperFigure = "-";
 
 std::vector<TrackingTableEntry> PaperTrackingTable(const TrackingTableInputs& in) {
   std::vector<TrackingTableEntry> table;
@@ -180,7 +189,7 @@ std::vector<TrackingTableEntry> PaperTrackingTable(const TrackingTableInputs& in
   // Beyond the paper.
   TrackingScenario s = e3;
   s.name = "held-out trial " + in.held_trial_name + " theta=180";
-  s.paper_reference = "-";
+  s.paper_reference = kNoPaperFigure;
   s.test_motion = in.held_trial;
   s.trials = in.trials_other;
   table.push_back({in.models, s});
@@ -188,7 +197,7 @@ std::vector<TrackingTableEntry> PaperTrackingTable(const TrackingTableInputs& in
   s.test_motion = in.held_subject;
   table.push_back({in.models, s});
   s = e3;
-  s.paper_reference = "-";
+  s.paper_reference = kNoPaperFigure;
   s.name = in.held_trial_name + ", 20% points dropped";
   s.test_motion = in.held_trial;
   s.trials = in.trials_other;
@@ -200,7 +209,7 @@ std::vector<TrackingTableEntry> PaperTrackingTable(const TrackingTableInputs& in
   table.push_back({in.models, s});
   s = e4;
   s.name = "E4 on held-out trial " + in.held_trial_name;
-  s.paper_reference = "-";
+  s.paper_reference = kNoPaperFigure;
   s.test_motion = in.held_trial;
   table.push_back({in.models, s});
   return table;

@@ -55,6 +55,9 @@ struct TrackingRow {
   int num_particles = 0;
   int num_frames = 0;
   double filter_fps = 0.0;           // frames per second of the filter alone
+  // The row's pose floor (PoseFloorErrorsM), mean over its frames, metres:
+  // the MPJPE of the best training pose; the same for every tracker.
+  double pose_floor_m = 0.0;
 };
 
 // Runs one scenario with each tracker kind. Progress: one event per trial.
