@@ -159,7 +159,7 @@ int RunTrack(const TrackArgs& a) {
   TrackFileOptions file_options;
   file_options.bvh_unit_m = a.bvh_unit_m;
   file_options.hgptrack_version = BuildVersion();
-  file_options.focal_px = settings.tracker.focal_px;
+  file_options.focal_px = EffectiveFocalPx(settings.tracker, source->Info().frame_size.width);
   file_options.image_width = source->Info().frame_size.width;
   file_options.image_height = source->Info().frame_size.height;
   TrackFileSink files(TrackFilePaths::WithPrefix(a.output), models, fps, name, file_options);

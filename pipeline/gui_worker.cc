@@ -305,7 +305,12 @@ void GuiWorker::Run() {
     }
     applied_retarget = c.retarget_generation;
     if (first || c.settings_generation != applied_settings) {
-      tracker = MakeTracker(kind_, models_, c.settings.tracker);
+      int width = 0;
+      {
+        std::lock_guard lock(mutex_);
+        width = state_.frame_size.width;
+      }
+      tracker = MakeTracker(kind_, models_, ForImageWidth(c.settings.tracker, width));
       track.reset();
       const std::string key = DetectorKey(c.settings.detector);
       if (!first && key != detector_key && !restart) {
@@ -330,7 +335,8 @@ void GuiWorker::Run() {
         state_.fps = fps;
         state_.background = background;
       }
-      tracker->Reset();
+      // The clip's width fixes the assumed focal (docs/design.md: The assumed field of view).
+      tracker = MakeTracker(kind_, models_, ForImageWidth(c.settings.tracker, info.frame_size.width));
       track.reset();  // the new detector numbers its people from 0 again
       // Skip to the frame; the detector warms up on the first frames it passes.
       vision::VideoFrame skipped;

@@ -110,6 +110,9 @@ nlohmann::json TrackJsonHeader(const HierarchicalModelSet& models, double fps, c
   if (!options.hgptrack_version.empty()) doc["hgptrack_version"] = options.hgptrack_version;
   doc["fps"] = fps;
   doc["tracker"] = tracker_name;
+  // The focal length the tracker and the BVH root used (given or from the
+  // assumed field of view; 0: none).
+  doc["focal_px"] = options.focal_px;
   doc["columns"] = models.layout.names;
   doc["motions"] = models.MotionLabels();
   nlohmann::json joints = nlohmann::json::array();

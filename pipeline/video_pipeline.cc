@@ -290,7 +290,9 @@ void RunVideoTrackingInto(vision::FrameSource& source, vision::Detector* detecto
     own_detector = std::make_unique<vision::SilhouetteDetector>(options.detector);
     detector = own_detector.get();
   }
-  const std::unique_ptr<Tracker> tracker = MakeTracker(options.kind, models, options.tracker);
+  // docs/design.md: The assumed field of view.
+  const std::unique_ptr<Tracker> tracker =
+      MakeTracker(options.kind, models, ForImageWidth(options.tracker, info.frame_size.width));
 
   // The sinks: the given ones and the result's record on the write stage;
   // the overlay MP4 and PNG on the encode stage after it.

@@ -35,6 +35,8 @@ bool TrackerOptions::Check(std::string* error) const {
   if (!(resample_threshold >= 0.0 && resample_threshold <= 1.0))
     return fail("resample_threshold must be in [0, 1] (got " + std::to_string(resample_threshold) + ")");
   if (!(focal_px >= 0.0)) return fail("focal_px must be >= 0 (got " + std::to_string(focal_px) + ")");
+  if (!(assumed_fov_deg >= 0.0 && assumed_fov_deg <= 170.0))
+    return fail("assumed_fov_deg must be in [0, 170] (got " + std::to_string(assumed_fov_deg) + ")");
   if (!(initial_view_spread_deg >= 0.0))
     return fail("initial_view_spread_deg must be >= 0 (got " + std::to_string(initial_view_spread_deg) + ")");
   if (!(initial_view.phi_deg >= -90.0 && initial_view.phi_deg <= 90.0))
@@ -515,6 +517,17 @@ Extremities3D ReconstructExtremities(const HierarchicalModelSet& models, const V
 std::unique_ptr<Tracker> MakeTracker(TrackerKind kind, const HierarchicalModelSet& models,
                                      const TrackerOptions& options) {
   return std::make_unique<ParticleTracker>(kind, models, options);
+}
+
+double EffectiveFocalPx(const TrackerOptions& options, int image_width) {
+  if (options.focal_px > 0.0) return options.focal_px;
+  if (options.assumed_fov_deg <= 0.0 || image_width <= 0) return 0.0;
+  return 0.5 * image_width / std::tan(0.5 * options.assumed_fov_deg * M_PI / 180.0);
+}
+
+TrackerOptions ForImageWidth(TrackerOptions options, int image_width) {
+  options.focal_px = EffectiveFocalPx(options, image_width);
+  return options;
 }
 
 }  // namespace hgpt

@@ -61,8 +61,13 @@ struct TrackerOptions {
   // 5.2, Fig. 9). Off: a plain random walk.
   bool view_dynamics = true;
   // Focal length of the camera in pixels, for the translation part of the
-  // view change (camera distance = focal / S). 0 ignores the translation.
+  // view change (camera distance = focal / S). 0 ignores the translation,
+  // unless a video pipeline fills it in from assumed_fov_deg (ForImageWidth).
   double focal_px = 0.0;
+  // Horizontal field of view, degrees, assumed for a video whose focal_px is
+  // not given (docs/design.md: The assumed field of view); 0: none, the
+  // translation part is ignored. In [0, 170].
+  double assumed_fov_deg = 60.0;
   // Prior of the view at the first frame.
   ViewAngles initial_view{0.0, 0.0};
   // Std of that prior, degrees.
@@ -158,5 +163,14 @@ SkeletonPose ReconstructPose(const HierarchicalModelSet& models, const VecX& y_a
 // The five extremities relative to the pelvis in the heading frame (3 x 5)
 // for a y_all row.
 Extremities3D ReconstructExtremities(const HierarchicalModelSet& models, const VecX& y_all);
+
+// The focal length in pixels a tracker of an image `image_width` pixels wide
+// uses: options.focal_px when it is > 0; else that of a pinhole camera with
+// options.assumed_fov_deg of horizontal field of view, (W / 2) / tan(fov / 2);
+// else (no assumed view, or no width) 0.
+double EffectiveFocalPx(const TrackerOptions& options, int image_width);
+
+// `options` with focal_px set to EffectiveFocalPx(options, image_width).
+TrackerOptions ForImageWidth(TrackerOptions options, int image_width);
 
 }  // namespace hgpt

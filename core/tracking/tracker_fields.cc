@@ -44,8 +44,11 @@ OptionTable<TrackerOptions> BuildTrackerFields() {
                          "move the view with the learned root motion (paper Fig. 9)",
                          [](auto& o) -> auto& { return o.view_dynamics; }, {0, 1}));
   add(MakeOptionField<O>(tr, "focal_px", "focal",
-                         "camera focal length in pixels (translation part of the view change; 0: ignored)",
+                         "camera focal length in pixels (translation part of the view change; 0: from --assumed-fov)",
                          [](auto& o) -> auto& { return o.focal_px; }));
+  add(MakeOptionField<O>(tr, "assumed_fov_deg", "assumed-fov",
+                         "horizontal field of view assumed for a video without --focal, degrees (0: none)",
+                         [](auto& o) -> auto& { return o.assumed_fov_deg; }, {0.0, 170.0}));
   add(MakeOptionField<O>(tr, "default_scale_px_per_m", "default-scale",
                          "scale S when the first frame shows fewer than two extremities, px/m",
                          [](auto& o) -> auto& { return o.default_scale_px_per_m; }));

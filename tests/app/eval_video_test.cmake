@@ -92,3 +92,23 @@ if(NOT rc EQUAL 0 OR NOT out MATCHES "--marks" OR NOT out MATCHES "--view")
   message(FATAL_ERROR "eval video --help: exit ${rc}\n${out}")
 endif()
 message(STATUS "app/eval_video: all checks passed")
+
+# The focal length track uses (docs/design.md: The assumed field of view):
+# `--focal`, else (W / 2) / tan(30 degrees) = 277.13 px for this 320-wide
+# clip, none with --assumed-fov 0; the track JSON's focal_px says which.
+foreach(case "default;277\\.1" "--focal;300;^300(\\.0*)?$" "--assumed-fov;0;^0(\\.0*)?$")
+  list(LENGTH case n)
+  math(EXPR last_i "${n} - 1")
+  list(GET case ${last_i} expected)
+  list(REMOVE_AT case ${last_i})
+  if(case STREQUAL "default")
+    set(case "")
+  endif()
+  run_ok(track track "${WORK_DIR}/clip.mp4" --model "${WORK_DIR}/t.hgpm" --view 90 0 --particles 50 --no-overlay
+         ${case} -q -o "${WORK_DIR}/focal")
+  file(READ "${WORK_DIR}/focal.json" tj)
+  string(JSON focal GET "${tj}" focal_px)
+  if(NOT focal MATCHES "${expected}")
+    message(FATAL_ERROR "track ${case}: focal_px ${focal}, expected ${expected}")
+  endif()
+endforeach()

@@ -476,3 +476,32 @@ TEST_F(TrackerTest, OptionsAreChecked) {
 
 }  // namespace
 }  // namespace hgpt
+
+namespace hgpt {
+namespace {
+
+// docs/design.md: The assumed field of view.
+TEST(TrackerFocal, AGivenFocalWinsElseTheAssumedFieldOfViewGivesAClosedForm) {
+  TrackerOptions o;
+  o.assumed_fov_deg = 90.0;  // tan 45 = 1: half the width
+  EXPECT_NEAR(EffectiveFocalPx(o, 640), 320.0, 1e-9);
+  o.assumed_fov_deg = 60.0;  // (W / 2) / tan 30 = W * sqrt(3) / 2
+  EXPECT_NEAR(EffectiveFocalPx(o, 768), 768.0 * std::sqrt(3.0) / 2.0, 1e-9);
+  EXPECT_NEAR(ForImageWidth(o, 768).focal_px, 768.0 * std::sqrt(3.0) / 2.0, 1e-9);
+  EXPECT_EQ(EffectiveFocalPx(o, 0), 0.0);  // no width known: no focal
+  o.focal_px = 579.4;
+  EXPECT_EQ(EffectiveFocalPx(o, 768), 579.4);
+  o.focal_px = 0.0;
+  o.assumed_fov_deg = 0.0;
+  EXPECT_EQ(EffectiveFocalPx(o, 768), 0.0);
+  std::string error;
+  EXPECT_TRUE(o.Check(&error)) << error;
+  o.assumed_fov_deg = 171.0;
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_NE(error.find("assumed_fov_deg"), std::string::npos) << error;
+  o.assumed_fov_deg = -1.0;
+  EXPECT_FALSE(o.Check(&error));
+}
+
+}  // namespace
+}  // namespace hgpt
