@@ -254,6 +254,17 @@ int RunEvalMotions(EvalMotionsArgs a) {
   const Motion walk = Subsample(ReadAmc(DataFile(a.data, "mocap/cmu/" + a.walk + ".amc"), sk35), models.fps);
   const Motion jog = Subsample(ReadAmc(DataFile(a.data, "mocap/cmu/" + a.jog + ".amc"), sk35), models.fps);
   const std::string subject_id = a.subject.substr(0, a.subject.find('_'));
+  // The subject's rows say whether the set saw other trials of that subject
+  // (docs/design.md: Subjects); a set trained on the trial itself is refused.
+  std::vector<std::string> subject_trained;
+  for (int m = 0; m < models.NumMotions(); ++m)
+    for (const std::string& t : models.MotionModels(m).trial_names) {
+      if (t == a.subject)
+        throw InputError(a.model, "the model set was trained on " + a.subject + "; give another --subject");
+      if (t.rfind(subject_id + "_", 0) == 0) subject_trained.push_back(t);
+    }
+  const std::string subject_row = subject_trained.empty() ? "held-out subject " + a.subject
+                                                          : "seen subject " + a.subject;
   const Skeleton sk_subject = ReadAsf(DataFile(a.data, "mocap/cmu/" + subject_id + ".asf"));
   const Motion subject = Subsample(ReadAmc(DataFile(a.data, "mocap/cmu/" + a.subject + ".amc"), sk_subject), models.fps);
   // Walk -> jog -> walk: the held-out walk cut in two around the jog.
@@ -292,20 +303,20 @@ int RunEvalMotions(EvalMotionsArgs a) {
   add(e3, "E3 held-out walk " + a.walk, walk, walk_m);
   add(e3, "E3 held-out jog " + a.jog, jog, jog_m);
   add(e4, "E4 held-out jog " + a.jog, jog, jog_m);
-  add(e3, "E3 held-out subject " + a.subject, subject, walk_m);
+  add(e3, "E3 " + subject_row, subject, walk_m);
   // The same with the estimate on the subject's own bone lengths (the
   // model's angles and axes): what a user who passes their ASF gets.
   const Skeleton subject_bones = WithBoneLengthsOf(models.skeleton, sk_subject, a.subject);
   TrackingScenario bones = e3;
   bones.output_skeleton = &subject_bones;
-  add(bones, "E3 held-out subject " + a.subject + ", its bones", subject, walk_m);
+  add(bones, "E3 " + subject_row + ", its bones", subject, walk_m);
   TrackingScenario side = e3;
   side.observations.view = {90.0, 10.0};
   side.tracker.initial_view = side.observations.view;
   // The held-out subject from the side and by E4's static camera too: the
   // back view (E3) hides which leg is forward (docs/design.md: E2-E4).
-  add(side, "held-out subject " + a.subject + " theta=90", subject, walk_m);
-  add(e4, "E4 held-out subject " + a.subject, subject, walk_m);
+  add(side, subject_row + " theta=90", subject, walk_m);
+  add(e4, "E4 " + subject_row, subject, walk_m);
   add(side, "walk-jog-walk (" + a.walk + ", " + a.jog + ") theta=90", mixed.motion, -1, mixed_truth);
   add(e4, "E4 walk-jog-walk (" + a.walk + ", " + a.jog + ")", mixed.motion, -1, mixed_truth);
 
@@ -320,6 +331,8 @@ int RunEvalMotions(EvalMotionsArgs a) {
   for (int m = 0; m < models.NumMotions(); ++m) trained[models.MotionModels(m).motion_label] = models.MotionModels(m).trial_names;
   doc["trained_on"] = trained;
   doc["held_out"] = {{"walk", a.walk}, {"jog", a.jog}, {"subject", a.subject}};
+  // Other trials of the subject the set was trained on (empty: a held-out subject).
+  doc["subject_trials_trained"] = subject_trained;
   doc["settle_frames"] = e3.settle_frames;
   doc["blend_frames"] = a.blend;
   doc["quick"] = a.quick;

@@ -14,6 +14,7 @@
 
 #include "app/commands.h"
 #include "pipeline/output_files.h"
+#include "app/log.h"
 #include "app/progress_bar.h"
 #include "pipeline/motion_manifest.h"
 #include "pipeline/trials.h"
@@ -137,7 +138,9 @@ int RunTrain(const TrainArgs& a) {
       manifest.motions.push_back(std::move(spec));
     }
   }
-  const std::vector<MotionGroup> groups = LoadMotionGroups(manifest, source);
+  std::vector<std::string> notes;
+  const std::vector<MotionGroup> groups = LoadMotionGroups(manifest, source, &notes);
+  for (const std::string& n : notes) Info(n);
   std::vector<TrainingTrial> trials;
   for (const MotionGroup& g : groups) trials.insert(trials.end(), g.trials.begin(), g.trials.end());
   ProgressBar bar(a.quiet);

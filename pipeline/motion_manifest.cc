@@ -136,7 +136,8 @@ std::string ResolveTrialFile(const std::string& item, const std::string& asf) {
   throw InputError(item, "unknown trial: no such file (looked at " + looked + ")");
 }
 
-std::vector<MotionGroup> LoadMotionGroups(const MotionManifest& manifest, const std::string& source) {
+std::vector<MotionGroup> LoadMotionGroups(const MotionManifest& manifest, const std::string& source,
+                                          std::vector<std::string>* notes) {
   if (manifest.motions.empty()) throw InputError(source, "no motions to train");
   std::vector<MotionGroup> groups;
   for (const MotionSpec& spec : manifest.motions) {
@@ -145,7 +146,7 @@ std::vector<MotionGroup> LoadMotionGroups(const MotionManifest& manifest, const 
     if (spec.trials.empty()) throw InputError(source, "motion '" + spec.label + "' has no trials");
     std::vector<std::string> files;
     for (const std::string& t : spec.trials) files.push_back(ResolveTrialFile(t, manifest.asf));
-    groups.push_back({spec.label, LoadTrials(manifest.asf, files)});
+    groups.push_back({spec.label, LoadTrials(manifest.asf, files, notes)});
   }
   // Every motion of a set shares one skeleton (TrainMotionSet checks the
   // channel count; here the message names the motions).

@@ -44,6 +44,8 @@ std::string ResolveTrialFile(const std::string& item, const std::string& asf);
 
 // Loads every motion's trials (LoadTrials) into groups for TrainMotionSet;
 // labels must be distinct and groups non-empty (InputError naming `source`).
-std::vector<MotionGroup> LoadMotionGroups(const MotionManifest& manifest, const std::string& source);
+// Notes about trials of other subjects (OtherSubjectNote) go to *notes.
+std::vector<MotionGroup> LoadMotionGroups(const MotionManifest& manifest, const std::string& source,
+                                          std::vector<std::string>* notes = nullptr);
 
 }  // namespace hgpt::pipeline

@@ -1,5 +1,6 @@
 #include "pipeline/trials.h"
 
+#include <cctype>
 #include <filesystem>
 
 #include "core/common/error.h"
@@ -8,12 +9,45 @@
 
 namespace hgpt::pipeline {
 
-std::vector<TrainingTrial> LoadTrials(const std::string& asf, const std::vector<std::string>& motions) {
+namespace {
+
+// "07" for "07_02" (CMU's SS_TT, digits), "" otherwise.
+std::string CmuSubject(const std::string& trial) {
+  const size_t u = trial.find('_');
+  if (u == 0 || u == std::string::npos || u + 1 == trial.size()) return "";
+  for (size_t i = 0; i < trial.size(); ++i)
+    if (i != u && !std::isdigit(static_cast<unsigned char>(trial[i]))) return "";
+  return trial.substr(0, u);
+}
+
+}  // namespace
+
+std::string OtherSubjectNote(const std::string& asf, const Skeleton& skeleton, const std::string& amc) {
+  namespace fs = std::filesystem;
+  const std::string trial = fs::path(amc).stem().string();
+  const std::string subject = CmuSubject(trial);
+  const std::string asf_subject = fs::path(asf).stem().string();
+  if (subject.empty() || subject == asf_subject) return "";
+  const fs::path own = fs::path(amc).parent_path() / (subject + ".asf");
+  const std::string base = trial + " (subject " + subject + ") is read against " + fs::path(asf).filename().string() +
+                           ": its joint angles drive " + asf_subject + "'s bones";
+  if (!fs::exists(own)) return base + " (no " + own.filename().string() + " beside it to check the axes)";
+  std::string difference;
+  if (!SameJointsAndAxes(skeleton, ReadAsf(own.string()), &difference))
+    throw InputError(amc, "belongs to " + own.string() + ", which does not match " + asf + " (" + difference +
+                              "): its angles would not mean the same rotations (docs/design.md: Subjects)");
+  return base + "; " + own.filename().string() + " has the same joints and axes";
+}
+
+std::vector<TrainingTrial> LoadTrials(const std::string& asf, const std::vector<std::string>& motions,
+                                      std::vector<std::string>* notes) {
   if (motions.empty()) throw InputError("", "no motion files given");
   std::vector<TrainingTrial> trials;
   if (!asf.empty()) {
     const Skeleton skeleton = ReadAsf(asf);
     for (const std::string& amc : motions) {
+      const std::string note = OtherSubjectNote(asf, skeleton, amc);
+      if (!note.empty() && notes) notes->push_back(note);
       trials.push_back({std::filesystem::path(amc).stem().string(), ReadAmc(amc, skeleton)});
     }
   } else {

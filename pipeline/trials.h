@@ -9,8 +9,19 @@
 namespace hgpt::pipeline {
 
 // Reads the AMC files against one ASF skeleton (or, with no ASF, BVH files).
-// Each trial is named after its file. Throws InputError.
-std::vector<TrainingTrial> LoadTrials(const std::string& asf, const std::vector<std::string>& motions);
+// Each trial is named after its file. Throws InputError. An AMC of another
+// CMU subject (OtherSubjectNote) adds its note to *notes when given.
+std::vector<TrainingTrial> LoadTrials(const std::string& asf, const std::vector<std::string>& motions,
+                                      std::vector<std::string>* notes = nullptr);
+
+// An AMC named in CMU's way after another subject than the ASF ("07_02.amc"
+// against "35.asf") is read against that ASF: its joint angles drive the
+// ASF's bones (docs/design.md: Subjects). When the subject's own ASF lies
+// beside the AMC ("07.asf"), the two must agree on joints and axes
+// (SameJointsAndAxes), else InputError naming both files and the joint.
+// Returns a note for the log saying what was done; "" for a trial of the
+// ASF's own subject or a name that is not CMU's SS_TT.
+std::string OtherSubjectNote(const std::string& asf, const Skeleton& skeleton, const std::string& amc);
 
 // The user's ASF or BVH (by its extension) gives the bone lengths of every
 // motion's output skeleton; the joints, axes and angles stay the model's

@@ -230,6 +230,25 @@ void Skeleton::ForwardKinematics(const VecX& frame, SkeletonPose* pose) const {
   }
 }
 
+bool SameJointsAndAxes(const Skeleton& a, const Skeleton& b, std::string* difference) {
+  const auto differ = [&](const std::string& what) {
+    if (difference) *difference = what;
+    return false;
+  };
+  if (a.NumJoints() != b.NumJoints())
+    return differ(std::to_string(a.NumJoints()) + " joints against " + std::to_string(b.NumJoints()));
+  for (int j = 0; j < a.NumJoints(); ++j) {
+    const Joint& x = a.joint(j);
+    const Joint& y = b.joint(j);
+    if (x.name != y.name) return differ("joint " + std::to_string(j) + " is " + x.name + " against " + y.name);
+    if (x.parent != y.parent) return differ("joint " + x.name + " has another parent");
+    if (x.channels != y.channels || x.rotation_order != y.rotation_order)
+      return differ("joint " + x.name + " has other channels or another rotation order");
+    if ((x.pre_rotation - y.pre_rotation).norm() > 1e-9) return differ("joint " + x.name + " has other axes");
+  }
+  return true;
+}
+
 bool SameSkeleton(const Skeleton& a, const Skeleton& b) {
   if (a.NumJoints() != b.NumJoints() || a.NumChannels() != b.NumChannels()) return false;
   for (int j = 0; j < a.NumJoints(); ++j) {

@@ -139,6 +139,13 @@ struct Motion {
 // the other.
 bool SameSkeleton(const Skeleton& a, const Skeleton& b);
 
+// Same joints (names, parents), channels, rotation orders and axes (to
+// 1e-9), bone offsets free: one body's joint angles then turn the other's
+// bones the same way about the same axes (two CMU subjects' ASF files,
+// docs/design.md: Subjects). False with *difference (when given) naming
+// the first joint that differs and how.
+bool SameJointsAndAxes(const Skeleton& a, const Skeleton& b, std::string* difference = nullptr);
+
 // The model's skeleton with another body's bone lengths (docs/design.md:
 // Several motions, "Errors that compare across subjects"): every joint of
 // `model` keeps its hierarchy, channels, axes and offset direction, and takes

@@ -176,4 +176,15 @@ foreach(case "30;0;30;;0" "15;0;30;;30" "15;0;45;;0" "15;0;30;0;0")
     message(FATAL_ERROR "train (grid ${step}, phi ${lo}..${hi}, anchor '${given}'): anchor step ${anchor}, want ${want}")
   endif()
 endforeach()
+# Another subject's walk in training (docs/design.md: Subjects): train notes
+# it; eval motions refuses a set trained on the subject's own test trial.
+execute_process(COMMAND "${HGPTRACK}" train --asf "${cmu}/35.asf" --motion walk=35_01,07_01 --motion jog=35_17
+                        --grid-step 90 --phi-min 0 --phi-max 0 --full-iterations 5 --view-iterations 3
+                        -o "${WORK_DIR}/mixed.hgpm"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT "${out}${err}" MATCHES "07_01 \\(subject 07\\) is read against 35\\.asf[^\n]*same joints and axes")
+  message(FATAL_ERROR "train with a walk of subject 07: exit ${rc}, no note\n${out}${err}")
+endif()
+expect_failure(eval_motions_trained_subject "^hgptrack: error: [^\n]*mixed\\.hgpm: the model set was trained on 07_01; give another --subject"
+               eval motions --quick -q --model "${WORK_DIR}/mixed.hgpm" --data "${DATA_DIR}" --json "${WORK_DIR}/em.json")
 message(STATUS "app/cli: all checks passed")

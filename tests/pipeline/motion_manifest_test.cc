@@ -9,6 +9,8 @@
 #include <fstream>
 
 #include "core/common/error.h"
+#include "core/mocap/asf_amc.h"
+#include "pipeline/trials.h"
 #include "tests/test_data.h"
 
 namespace hgpt::pipeline {
@@ -103,6 +105,39 @@ TEST(MotionManifest, AFileResolvesItsPathsFromItsOwnFolderAndLoadsTheGroups) {
   EXPECT_NE(ErrorOf([&] { LoadMotionGroups(empty, "m.json"); }).find("has no trials"), std::string::npos);
   EXPECT_NE(ErrorOf([&] { ReadMotionManifest((dir / "missing.json").string()); }).find("cannot open"),
             std::string::npos);
+}
+
+// docs/design.md: Subjects. Another CMU subject's AMC read against 35.asf
+// gets a note; one whose own ASF has other axes is refused, naming the joint.
+TEST(OtherSubjectTrials, AreNotedWhenTheAxesAgreeAndRefusedWhenTheyDoNot) {
+  const std::string asf = testing::DataPath("mocap/cmu/35.asf");
+  const Skeleton sk = ReadAsf(asf);
+  const std::string amc07 = testing::DataPath("mocap/cmu/07_01.amc");
+  EXPECT_EQ(OtherSubjectNote(asf, sk, testing::DataPath("mocap/cmu/35_01.amc")), "");
+  const std::string note = OtherSubjectNote(asf, sk, amc07);
+  EXPECT_NE(note.find("07_01 (subject 07) is read against 35.asf"), std::string::npos) << note;
+  EXPECT_NE(note.find("07.asf has the same joints and axes"), std::string::npos) << note;
+  std::vector<std::string> notes;
+  const std::vector<TrainingTrial> trials = LoadTrials(asf, {amc07}, &notes);
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_EQ(notes[0], note);
+  EXPECT_EQ(trials[0].motion.skeleton.NumJoints(), sk.NumJoints());
+
+  // A copy of 07's files whose ASF turns lfemur's axis.
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "other_subject";
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(amc07, dir / "07_01.amc", std::filesystem::copy_options::overwrite_existing);
+  std::ifstream in(testing::DataPath("mocap/cmu/07.asf"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t at = text.find("name lfemur");
+  ASSERT_NE(at, std::string::npos);
+  const size_t axis = text.find("axis 0 0 20", at);
+  ASSERT_NE(axis, std::string::npos);
+  text.replace(axis, 11, "axis 0 9 20");
+  std::ofstream(dir / "07.asf") << text;
+  const std::string error = ErrorOf([&] { LoadTrials(asf, {(dir / "07_01.amc").string()}); });
+  EXPECT_NE(error.find("07_01.amc"), std::string::npos) << error;
+  EXPECT_NE(error.find("joint lfemur has other axes"), std::string::npos) << error;
 }
 
 }  // namespace

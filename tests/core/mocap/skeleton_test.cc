@@ -124,6 +124,28 @@ TEST(Skeleton, RejectsJointsOutOfOrder) {
   EXPECT_THROW(Skeleton({c}), std::invalid_argument);
 }
 
+// docs/design.md: Subjects. CMU's subjects 35 and 07 share joints and axes
+// (their bones differ); a changed axis or a renamed joint is named.
+TEST(SameJointsAndAxes, HoldsForTwoCmuSubjectsAndNamesTheFirstDifference) {
+  const Skeleton a = ReadAsf(testing::DataPath("mocap/cmu/35.asf"));
+  const Skeleton b = ReadAsf(testing::DataPath("mocap/cmu/07.asf"));
+  std::string why;
+  EXPECT_TRUE(SameJointsAndAxes(a, b, &why)) << why;
+  EXPECT_FALSE(SameSkeleton(a, b));  // the bones do differ
+  std::vector<Joint> joints = b.joints();
+  int femur = -1;
+  for (size_t j = 0; j < joints.size(); ++j)
+    if (joints[j].name == "lfemur") femur = static_cast<int>(j);
+  ASSERT_GE(femur, 0);
+  joints[femur].pre_rotation = AxisRotation(ChannelKind::kRx, 5.0) * joints[femur].pre_rotation;
+  EXPECT_FALSE(SameJointsAndAxes(a, Skeleton(joints), &why));
+  EXPECT_EQ(why, "joint lfemur has other axes");
+  joints = b.joints();
+  joints[femur].name = "leftfemur";
+  EXPECT_FALSE(SameJointsAndAxes(a, Skeleton(joints), &why));
+  EXPECT_NE(why.find("lfemur against leftfemur"), std::string::npos) << why;
+}
+
 TEST(WithBoneLengthsOf, TakesTheBodysLengthsAndKeepsTheModelsDirections) {
   const Skeleton model = ReadAsf(testing::DataPath("mocap/cmu/35.asf"));
   const Skeleton body = ReadAsf(testing::DataPath("mocap/cmu/07.asf"));
@@ -143,8 +165,9 @@ TEST(WithBoneLengthsOf, TakesTheBodysLengthsAndKeepsTheModelsDirections) {
     EXPECT_TRUE(o.pre_rotation.isApprox(m.pre_rotation));
     EXPECT_NEAR(o.offset_m.norm(), b->offset_m.norm(), 1e-12) << m.name;
     EXPECT_NEAR(o.tip_offset_m.norm(), b->tip_offset_m.norm(), 1e-12) << m.name;
-    if (m.tip_offset_m.norm() > 1e-9)
+    if (m.tip_offset_m.norm() > 1e-9) {
       EXPECT_NEAR(o.tip_offset_m.normalized().dot(m.tip_offset_m.normalized()), 1.0, 1e-12) << m.name;
+    }
     differing += std::abs(o.tip_offset_m.norm() - m.tip_offset_m.norm()) > 1e-3;
   }
   EXPECT_GT(differing, 10);  // subjects 07 and 35 differ in most bones
