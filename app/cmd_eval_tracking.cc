@@ -213,13 +213,19 @@ struct EvalMotionsArgs {
   std::shared_ptr<SettingsFlags> flags;
 };
 
+// Every trial any motion of the set was trained on.
+std::vector<std::string> TrainedTrials(const HierarchicalModelSet& models) {
+  std::vector<std::string> used;
+  for (int m = 0; m < models.NumMotions(); ++m)
+    for (const std::string& t : models.MotionModels(m).trial_names) used.push_back(t);
+  return used;
+}
+
 // The first of `candidates` (CMU trial names) that is in the data folder and
 // that no motion of the set was trained on.
 std::string HeldOut(const HierarchicalModelSet& models, const std::string& data, const std::vector<std::string>& candidates,
                     const std::string& what) {
-  std::vector<std::string> used;
-  for (int m = 0; m < models.NumMotions(); ++m)
-    for (const std::string& t : models.MotionModels(m).trial_names) used.push_back(t);
+  const std::vector<std::string> used = TrainedTrials(models);
   for (const std::string& c : candidates) {
     if (std::find(used.begin(), used.end(), c) != used.end()) continue;
     try {
@@ -257,12 +263,11 @@ int RunEvalMotions(EvalMotionsArgs a) {
   // The subject's rows say whether the set saw other trials of that subject
   // (docs/design.md: Subjects); a set trained on the trial itself is refused.
   std::vector<std::string> subject_trained;
-  for (int m = 0; m < models.NumMotions(); ++m)
-    for (const std::string& t : models.MotionModels(m).trial_names) {
-      if (t == a.subject)
-        throw InputError(a.model, "the model set was trained on " + a.subject + "; give another --subject");
-      if (t.rfind(subject_id + "_", 0) == 0) subject_trained.push_back(t);
-    }
+  for (const std::string& t : TrainedTrials(models)) {
+    if (t == a.subject)
+      throw InputError(a.model, "the model set was trained on " + a.subject + "; give another --subject");
+    if (t.rfind(subject_id + "_", 0) == 0) subject_trained.push_back(t);
+  }
   const std::string subject_row = subject_trained.empty() ? "held-out subject " + a.subject
                                                           : "seen subject " + a.subject;
   const Skeleton sk_subject = ReadAsf(DataFile(a.data, "mocap/cmu/" + subject_id + ".asf"));

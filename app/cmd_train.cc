@@ -13,10 +13,10 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "pipeline/output_files.h"
 #include "app/log.h"
 #include "app/progress_bar.h"
 #include "pipeline/motion_manifest.h"
+#include "pipeline/output_files.h"
 #include "pipeline/trials.h"
 #include "core/common/error.h"
 #include "core/common/version.h"

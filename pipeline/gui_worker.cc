@@ -265,6 +265,7 @@ void GuiWorker::Run() {
   std::unique_ptr<vision::FrameSource> source;
   std::unique_ptr<vision::SilhouetteDetector> detector;
   std::unique_ptr<Tracker> tracker;
+  int frame_width = 0;  // the clip's, for the assumed focal (docs/design.md: The assumed field of view)
   // Lives across frames, as in the video pipeline: it remembers the person
   // followed and restarts the tracker for a new one (docs/detector.md: A new
   // person). Made again with each new tracker and each detector restart.
@@ -304,13 +305,11 @@ void GuiWorker::Run() {
       restart_at = static_cast<int64_t>(c.retarget_frame);
     }
     applied_retarget = c.retarget_generation;
+    // New settings or a restart build the tracker afresh, once, after the
+    // restart has opened the clip and so knows its width.
+    bool new_tracker = false;
     if (first || c.settings_generation != applied_settings) {
-      int width = 0;
-      {
-        std::lock_guard lock(mutex_);
-        width = state_.frame_size.width;
-      }
-      tracker = MakeTracker(kind_, models_, ForImageWidth(c.settings.tracker, width));
+      new_tracker = true;
       track.reset();
       const std::string key = DetectorKey(c.settings.detector);
       if (!first && key != detector_key && !restart) {
@@ -335,8 +334,8 @@ void GuiWorker::Run() {
         state_.fps = fps;
         state_.background = background;
       }
-      // The clip's width fixes the assumed focal (docs/design.md: The assumed field of view).
-      tracker = MakeTracker(kind_, models_, ForImageWidth(c.settings.tracker, info.frame_size.width));
+      frame_width = info.frame_size.width;
+      new_tracker = true;
       track.reset();  // the new detector numbers its people from 0 again
       // Skip to the frame; the detector warms up on the first frames it passes.
       vision::VideoFrame skipped;
@@ -351,6 +350,7 @@ void GuiWorker::Run() {
       first = false;
       deadline = Clock::now();
     }
+    if (new_tracker) tracker = MakeTracker(kind_, models_, ForImageWidth(c.settings.tracker, frame_width));
 
     vision::VideoFrame frame;
     if (source->Read(&frame) == vision::FrameStatus::kEndOfStream) {

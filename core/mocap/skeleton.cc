@@ -250,14 +250,11 @@ bool SameJointsAndAxes(const Skeleton& a, const Skeleton& b, std::string* differ
 }
 
 bool SameSkeleton(const Skeleton& a, const Skeleton& b) {
-  if (a.NumJoints() != b.NumJoints() || a.NumChannels() != b.NumChannels()) return false;
+  if (!SameJointsAndAxes(a, b)) return false;
   for (int j = 0; j < a.NumJoints(); ++j) {
     const Joint& x = a.joint(j);
     const Joint& y = b.joint(j);
-    if (x.name != y.name || x.parent != y.parent || x.channels != y.channels ||
-        x.rotation_order != y.rotation_order || (x.offset_m - y.offset_m).norm() > 1e-9 ||
-        (x.tip_offset_m - y.tip_offset_m).norm() > 1e-9 || (x.pre_rotation - y.pre_rotation).norm() > 1e-9)
-      return false;
+    if ((x.offset_m - y.offset_m).norm() > 1e-9 || (x.tip_offset_m - y.tip_offset_m).norm() > 1e-9) return false;
   }
   return true;
 }
