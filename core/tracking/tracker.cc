@@ -115,7 +115,7 @@ class ParticleTracker : public Tracker {
         grid_(models.grid_options),
         joints_(FindExtremityJoints(models.skeleton)),
         arena_(options.max_threads > 0 ? options.max_threads : tbb::task_arena::automatic),
-        motion_cue_(options.motion_cue, models.fps * MeanTrainingStep(models), options.focal_px) {
+        motion_cue_(options.motion_cue, std::vector<Vec3>{}, options.focal_px) {
     ThrowIfInvalid(options_);
     for (int m = 0; m < models.NumMotions(); ++m) {
       const HierarchicalModelSet& motion = models.MotionModels(m);
@@ -133,6 +133,10 @@ class ParticleTracker : public Tracker {
     if (motions_.empty())
       throw std::invalid_argument("tracker: the model set has no motion '" + options_.fixed_motion + "' (it has " +
                                   JoinLabels(models.MotionLabels()) + ")");
+    // Each motion's own speed (docs/design.md 4.1: Motion cue).
+    std::vector<Vec3> velocities;
+    for (const HierarchicalModelSet* motion : motions_) velocities.push_back(models.fps * MeanTrainingStep(*motion));
+    motion_cue_ = MotionCue(options_.motion_cue, std::move(velocities), options_.focal_px);
     const int n = options_.num_particles;
     view_.resize(n);
     view_index_.resize(n);
@@ -425,7 +429,7 @@ class ParticleTracker : public Tracker {
     const LikelihoodTerm t = pelvis_known ? EvaluateLikelihood(pred, obs, pelvis, options_.likelihood)
                                           : EvaluateLikelihoodFreePelvis(pred, obs, options_.likelihood);
     return ShapeTemper() * t.log_likelihood +
-           (UseMotionCue() ? motion_cue_.LogFactor(view_[i], std::exp(log_scale_[i])) : 0.0) +
+           (UseMotionCue() ? motion_cue_.LogFactor(view_[i], std::exp(log_scale_[i]), motion_[i]) : 0.0) +
            (AutoStart() ? ElevationLogPrior(options_.auto_view, view_[i]) : 0.0);
   }
 

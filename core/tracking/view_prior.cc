@@ -170,8 +170,14 @@ double LeastSquaresSlope(const std::vector<Vec2>& samples) {
   return sxx > 0.0 ? sxy / sxx : 0.0;
 }
 
-MotionCue::MotionCue(const MotionCueOptions& options, const Vec3& velocity_m_per_s, double focal_px)
-    : options_(options), step_m_(velocity_m_per_s), speed_m_(velocity_m_per_s.norm()), focal_px_(focal_px) {}
+MotionCue::MotionCue(const MotionCueOptions& options, std::vector<Vec3> velocities_m_per_s, double focal_px)
+    : options_(options), step_m_(std::move(velocities_m_per_s)), focal_px_(focal_px) {
+  for (const Vec3& v : step_m_) {
+    speed_m_.push_back(v.norm());
+    if (speed_m_.back() > 0.0 && (min_speed_m_ == 0.0 || speed_m_.back() < min_speed_m_))
+      min_speed_m_ = speed_m_.back();
+  }
+}
 
 void MotionCue::Reset() {
   pelvis_.clear();
@@ -214,29 +220,35 @@ void MotionCue::Update() {
   trim(&log_s_);
   const size_t need = 4;
   active_ = false;
-  if (pelvis_.size() < need || log_s_.size() < need || !(speed_m_ > 0.0)) return;
+  if (pelvis_.size() < need || log_s_.size() < need || !(min_speed_m_ > 0.0)) return;
   u_rate_ = LeastSquaresSlope(pelvis_);
   log_s_rate_ = LeastSquaresSlope(log_s_);
-  // Observed speed against the training speed at the current scale.
+  // Observed speed against the slowest motion's training speed at the
+  // current scale: a person slower than that is standing or turning.
   if (!(scale_px_per_m_ > 0.0)) return;
   const double s = scale_px_per_m_;
   const double distance = focal_px_ > 0.0 ? focal_px_ / s : options_.nominal_distance_m;
-  const double lateral = u_rate_ / (s * speed_m_), depth = log_s_rate_ * distance / speed_m_;
+  const double lateral = u_rate_ / (s * min_speed_m_), depth = log_s_rate_ * distance / min_speed_m_;
   active_ = std::hypot(lateral, depth) >= options_.min_speed;
 }
 
-double MotionCue::LogFactor(const ViewAngles& view, double scale_px_per_m) const {
-  if (!active_ || !(scale_px_per_m > 0.0)) return 0.0;
+double MotionCue::LogFactor(const ViewAngles& view, double scale_px_per_m, int motion) const {
+  if (motion < 0 || motion >= static_cast<int>(step_m_.size()))
+    throw std::out_of_range("MotionCue::LogFactor: motion " + std::to_string(motion) + " of " +
+                            std::to_string(step_m_.size()));
+  const double speed = speed_m_[static_cast<size_t>(motion)];
+  if (!active_ || !(scale_px_per_m > 0.0) || !(speed > 0.0)) return 0.0;
+  const Vec3& step = step_m_[static_cast<size_t>(motion)];
   const Mat23 rows = ProjectionRows(view);
-  // Normalised by the training speed: the prediction is (-sin theta, cos theta cos phi) for a straight walk.
-  const double pred_lateral = rows.row(0).dot(step_m_) / speed_m_;
-  const double pred_depth = ViewDirection(view).dot(step_m_) / speed_m_;
+  // Normalised by the motion's training speed: the prediction is (-sin theta, cos theta cos phi) for a straight walk.
+  const double pred_lateral = rows.row(0).dot(step) / speed;
+  const double pred_depth = ViewDirection(view).dot(step) / speed;
   const double distance = focal_px_ > 0.0 ? focal_px_ / scale_px_per_m : options_.nominal_distance_m;
-  const double obs_lateral = u_rate_ / (scale_px_per_m * speed_m_);
-  const double obs_depth = log_s_rate_ * distance / speed_m_;
+  const double obs_lateral = u_rate_ / (scale_px_per_m * speed);
+  const double obs_depth = log_s_rate_ * distance / speed;
   const double wl = 1.0 / (options_.lateral_sigma * options_.lateral_sigma);
   const double wd = 1.0 / (options_.depth_sigma * options_.depth_sigma);
-  // The walker's own speed: the best ratio to the training speed, within bounds.
+  // The person's own speed: the best ratio to the motion's training speed, within bounds.
   const double den = wl * pred_lateral * pred_lateral + wd * pred_depth * pred_depth;
   double a = den > 1e-12 ? (wl * obs_lateral * pred_lateral + wd * obs_depth * pred_depth) / den : 1.0;
   a = std::clamp(a, 1.0 / options_.speed_ratio_max, options_.speed_ratio_max);

@@ -114,10 +114,15 @@ ViewAngles LeftRightMirror(const ViewAngles& view);
 // window, and the per-particle factor it gives.
 class MotionCue {
  public:
-  // `velocity_m_per_s`: the mean training root velocity in the heading
-  // frame (x left, z forward; MeanTrainingStep x the set's fps); `focal_px`
-  // 0 uses nominal_distance_m.
-  MotionCue(const MotionCueOptions& options, const Vec3& velocity_m_per_s, double focal_px);
+  // `velocities_m_per_s`: each motion's mean training root velocity in the
+  // heading frame (x left, z forward; MeanTrainingStep x the set's fps), in
+  // the tracker's motion order; a particle is compared with its own
+  // motion's velocity (docs/design.md 4.1: Motion cue). Empty, or every
+  // speed 0: the cue is never active. `focal_px` 0 uses nominal_distance_m.
+  MotionCue(const MotionCueOptions& options, std::vector<Vec3> velocities_m_per_s, double focal_px);
+  // One motion.
+  MotionCue(const MotionCueOptions& options, const Vec3& velocity_m_per_s, double focal_px)
+      : MotionCue(options, std::vector<Vec3>{velocity_m_per_s}, focal_px) {}
   void Reset();
   // Adds a frame's observed pelvis u and head-to-pelvis distance (the scale
   // signal) at its time_ns; a frame without the pelvis adds nothing. Rates
@@ -125,19 +130,23 @@ class MotionCue {
   void AddObservation(const FrameObservation& obs);
   // The filter's latest scale estimate, for the speed check of Active().
   void AddScale(double scale_px_per_m);
-  // True when both windows hold enough samples and the motion is fast enough.
+  // True when both windows hold enough samples and the image motion is at
+  // least min_speed of the slowest motion's training speed.
   bool Active() const { return active_; }
   // Observed rates over the windows: pelvis u in px per s, ln S per s.
   double LateralRatePx() const { return u_rate_; }
   double LogScaleRate() const { return log_s_rate_; }
-  // log factor of a particle at `view` and scale S (0 when not Active()).
-  double LogFactor(const ViewAngles& view, double scale_px_per_m) const;
+  // log factor of a particle of motion `motion` (index into the velocities)
+  // at `view` and scale S (0 when not Active() or that motion has no speed).
+  // Throws std::out_of_range for another motion index.
+  double LogFactor(const ViewAngles& view, double scale_px_per_m, int motion = 0) const;
 
  private:
   void Update();
   MotionCueOptions options_;
-  Vec3 step_m_;
-  double speed_m_ = 0.0;
+  std::vector<Vec3> step_m_;     // per motion
+  std::vector<double> speed_m_;  // their norms
+  double min_speed_m_ = 0.0;     // the slowest positive one
   double focal_px_ = 0.0;
   std::vector<Vec2> pelvis_;   // (t in s, u)
   std::vector<Vec2> log_s_;    // (t, ln head-to-pelvis distance)

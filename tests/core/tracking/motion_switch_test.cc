@@ -10,10 +10,12 @@
 #include "core/common/error.h"
 #include "core/eval/synthetic.h"
 #include "core/eval/tracking_eval.h"
+#include "core/geometry/view_sphere.h"
 #include "core/mocap/asf_amc.h"
 #include "core/mocap/concatenate.h"
 #include "core/tracking/model_set_io.h"
 #include "core/tracking/tracker.h"
+#include "core/tracking/view_prior.h"
 #include "tests/test_data.h"
 
 namespace hgpt {
@@ -232,6 +234,39 @@ TEST_F(MotionSwitchTest, AFixedMotionKeepsEveryParticleOnIt) {
   }
   o.fixed_motion = "run";
   EXPECT_THROW(MakeTracker(TrackerKind::kHierarchical, *models_, o), std::invalid_argument);
+}
+
+TEST_F(MotionSwitchTest, EachMotionHasItsOwnTrainingSpeedForTheMotionCue) {
+  // The motion cue compares a particle with its own motion's speed
+  // (docs/design.md 4.1, Motion cue): the jog's mean step must be its own,
+  // about 2.5 times the walk's, beyond the cue's speed ratio of 1.6.
+  const double walk = MeanTrainingStep(models_->MotionModels(0)).norm();
+  const double jog = MeanTrainingStep(models_->MotionModels(1)).norm();
+  EXPECT_NEAR(walk * models_->fps, 1.3, 0.3);  // m/s, a walk
+  EXPECT_GT(jog / walk, 2.0);
+  EXPECT_LT(jog / walk, 3.2);
+  // The jog seen from theta = 90 at its own speed: the jog particle there
+  // fits, the walk particle does not.
+  MotionCueOptions co;
+  co.enabled = true;
+  MotionCue cue(co,
+                std::vector<Vec3>{models_->fps * MeanTrainingStep(models_->MotionModels(0)),
+                                  models_->fps * MeanTrainingStep(models_->MotionModels(1))},
+                1000.0);
+  const ViewAngles side{90.0, 0.0};
+  const double lateral_px_per_frame = 200.0 * ProjectionRows(side).row(0).dot(MeanTrainingStep(models_->MotionModels(1)));
+  for (int t = 0; t < 15; ++t) {
+    FrameObservation obs;
+    obs.visible[kPelvisIndex] = obs.visible[kHeadIndex] = true;
+    obs.points_px[kPelvisIndex] = Vec2(400.0 + lateral_px_per_frame * t, 240.0);
+    obs.points_px[kHeadIndex] = Vec2(400.0 + lateral_px_per_frame * t, 120.0);
+    obs.time_ns = static_cast<int64_t>(t * 1e9 / 30.0);
+    cue.AddObservation(obs);
+    cue.AddScale(200.0);
+  }
+  ASSERT_TRUE(cue.Active());
+  EXPECT_GT(cue.LogFactor(side, 200.0, 1), -0.05);
+  EXPECT_LT(cue.LogFactor(side, 200.0, 0), cue.LogFactor(side, 200.0, 1) - 2.0);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "core/common/error.h"
 #include "core/tracking/view_prior.h"
@@ -181,6 +182,75 @@ TEST(ViewPrior, MotionCueTellsAnApproachingWalkerFromAReceding) {
   ASSERT_TRUE(cue.Active());
   const double s = 200.0 * std::exp(0.01 * 14);
   EXPECT_GT(cue.LogFactor({0.0, 0.0}, s), cue.LogFactor({180.0, 0.0}, s) + 2.0);
+}
+
+TEST(ViewPrior, MotionCueComparesEachMotionWithItsOwnSpeed) {
+  // A walk of 0.045 m per frame and a jog of 2.5 times that, at 30 fps; a
+  // person at S = 200 px/m whose pelvis moves 22.5 px per frame to the image
+  // left: the jog seen from theta = 90.
+  MotionCueOptions o;
+  o.enabled = true;
+  o.window_s = 10.0 / 30.0;
+  const Vec3 walk(0.0, 0.0, 0.045 * 30.0), jog = 2.5 * walk;
+  MotionCue cue(o, std::vector<Vec3>{walk, jog}, 1000.0);
+  for (int t = 0; t < 10; ++t) {
+    FrameObservation obs;
+    obs.visible[kPelvisIndex] = obs.visible[kHeadIndex] = true;
+    obs.points_px[kPelvisIndex] = Vec2(400.0 - 22.5 * t, 240.0);
+    obs.points_px[kHeadIndex] = Vec2(400.0 - 22.5 * t, 120.0);
+    obs.time_ns = static_cast<int64_t>(t * 1e9 / 30.0);
+    cue.AddObservation(obs);
+    cue.AddScale(200.0);
+  }
+  ASSERT_TRUE(cue.Active());
+  // The jog particle at the true view fits exactly.
+  EXPECT_NEAR(cue.LogFactor({90.0, 0.0}, 200.0, 1), 0.0, 1e-6);
+  // The walk particle there sees 2.5 of its speed; the ratio is clamped at
+  // 1.6, leaving a lateral residual of -2.5 + 1.6.
+  const double r = -2.5 + 1.6;
+  EXPECT_NEAR(cue.LogFactor({90.0, 0.0}, 200.0, 0), -0.5 * r * r / (0.35 * 0.35), 1e-6);
+  // Each motion alone gives the same factor as a one-motion cue.
+  MotionCue jog_only(o, jog, 1000.0);
+  for (int t = 0; t < 10; ++t) {
+    FrameObservation obs;
+    obs.visible[kPelvisIndex] = obs.visible[kHeadIndex] = true;
+    obs.points_px[kPelvisIndex] = Vec2(400.0 - 22.5 * t, 240.0);
+    obs.points_px[kHeadIndex] = Vec2(400.0 - 22.5 * t, 120.0);
+    obs.time_ns = static_cast<int64_t>(t * 1e9 / 30.0);
+    jog_only.AddObservation(obs);
+    jog_only.AddScale(200.0);
+  }
+  for (const ViewAngles v : {ViewAngles{45.0, 10.0}, ViewAngles{180.0, 0.0}, ViewAngles{300.0, 30.0}})
+    EXPECT_NEAR(cue.LogFactor(v, 200.0, 1), jog_only.LogFactor(v, 200.0), 1e-12);
+  EXPECT_THROW(cue.LogFactor({90.0, 0.0}, 200.0, 2), std::out_of_range);
+  EXPECT_THROW(cue.LogFactor({90.0, 0.0}, 200.0, -1), std::out_of_range);
+}
+
+TEST(ViewPrior, MotionCueIsActiveFromTheSlowestMotionsSpeed) {
+  // 0.4 of the walk's speed is a slow walk, not standing, although it is
+  // only 0.16 of the jog's: with both motions the cue is on.
+  MotionCueOptions o;
+  o.enabled = true;
+  o.window_s = 10.0 / 30.0;
+  const Vec3 walk(0.0, 0.0, 0.045 * 30.0);
+  MotionCue both(o, std::vector<Vec3>{2.5 * walk, walk}, 1000.0), jog_only(o, 2.5 * walk, 1000.0);
+  for (int t = 0; t < 10; ++t) {
+    FrameObservation obs;
+    obs.visible[kPelvisIndex] = obs.visible[kHeadIndex] = true;
+    obs.points_px[kPelvisIndex] = Vec2(400.0 - 0.4 * 9.0 * t, 240.0);
+    obs.points_px[kHeadIndex] = Vec2(400.0 - 0.4 * 9.0 * t, 120.0);
+    obs.time_ns = static_cast<int64_t>(t * 1e9 / 30.0);
+    for (MotionCue* c : {&both, &jog_only}) {
+      c->AddObservation(obs);
+      c->AddScale(200.0);
+    }
+  }
+  EXPECT_TRUE(both.Active());
+  EXPECT_FALSE(jog_only.Active());
+  // No motion speed at all: never active.
+  MotionCue none(o, std::vector<Vec3>{}, 1000.0);
+  EXPECT_FALSE(none.Active());
+  EXPECT_THROW(none.LogFactor({90.0, 0.0}, 200.0), std::out_of_range);
 }
 
 }  // namespace
