@@ -236,16 +236,18 @@ double MotionCue::LogFactor(const ViewAngles& view, double scale_px_per_m, int m
   if (motion < 0 || motion >= static_cast<int>(step_m_.size()))
     throw std::out_of_range("MotionCue::LogFactor: motion " + std::to_string(motion) + " of " +
                             std::to_string(step_m_.size()));
-  const double speed = speed_m_[static_cast<size_t>(motion)];
-  if (!active_ || !(scale_px_per_m > 0.0) || !(speed > 0.0)) return 0.0;
+  if (!active_ || !(scale_px_per_m > 0.0) || !(speed_m_[static_cast<size_t>(motion)] > 0.0)) return 0.0;
+  // Every rate is in units of the slowest motion's training speed, the unit
+  // of the sigmas: the image noise does not grow with a motion's speed. The
+  // prediction is the particle's own motion's velocity: for a straight walk
+  // (-sin theta, cos theta cos phi) times its speed in those units.
   const Vec3& step = step_m_[static_cast<size_t>(motion)];
   const Mat23 rows = ProjectionRows(view);
-  // Normalised by the motion's training speed: the prediction is (-sin theta, cos theta cos phi) for a straight walk.
-  const double pred_lateral = rows.row(0).dot(step) / speed;
-  const double pred_depth = ViewDirection(view).dot(step) / speed;
+  const double pred_lateral = rows.row(0).dot(step) / min_speed_m_;
+  const double pred_depth = ViewDirection(view).dot(step) / min_speed_m_;
   const double distance = focal_px_ > 0.0 ? focal_px_ / scale_px_per_m : options_.nominal_distance_m;
-  const double obs_lateral = u_rate_ / (scale_px_per_m * speed);
-  const double obs_depth = log_s_rate_ * distance / speed;
+  const double obs_lateral = u_rate_ / (scale_px_per_m * min_speed_m_);
+  const double obs_depth = log_s_rate_ * distance / min_speed_m_;
   const double wl = 1.0 / (options_.lateral_sigma * options_.lateral_sigma);
   const double wd = 1.0 / (options_.depth_sigma * options_.depth_sigma);
   // The person's own speed: the best ratio to the motion's training speed, within bounds.

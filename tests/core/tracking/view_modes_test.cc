@@ -209,19 +209,28 @@ TEST(ViewPrior, MotionCueComparesEachMotionWithItsOwnSpeed) {
   // 1.6, leaving a lateral residual of -2.5 + 1.6.
   const double r = -2.5 + 1.6;
   EXPECT_NEAR(cue.LogFactor({90.0, 0.0}, 200.0, 0), -0.5 * r * r / (0.35 * 0.35), 1e-6);
-  // Each motion alone gives the same factor as a one-motion cue.
-  MotionCue jog_only(o, jog, 1000.0);
+  // The order of the motions does not matter: the unit of the rates is the
+  // slowest motion's speed whichever index it has.
+  MotionCue reversed(o, std::vector<Vec3>{jog, walk}, 1000.0);
   for (int t = 0; t < 10; ++t) {
     FrameObservation obs;
     obs.visible[kPelvisIndex] = obs.visible[kHeadIndex] = true;
     obs.points_px[kPelvisIndex] = Vec2(400.0 - 22.5 * t, 240.0);
     obs.points_px[kHeadIndex] = Vec2(400.0 - 22.5 * t, 120.0);
     obs.time_ns = static_cast<int64_t>(t * 1e9 / 30.0);
-    jog_only.AddObservation(obs);
-    jog_only.AddScale(200.0);
+    reversed.AddObservation(obs);
+    reversed.AddScale(200.0);
   }
-  for (const ViewAngles v : {ViewAngles{45.0, 10.0}, ViewAngles{180.0, 0.0}, ViewAngles{300.0, 30.0}})
-    EXPECT_NEAR(cue.LogFactor(v, 200.0, 1), jog_only.LogFactor(v, 200.0), 1e-12);
+  for (const ViewAngles v : {ViewAngles{45.0, 10.0}, ViewAngles{180.0, 0.0}, ViewAngles{300.0, 30.0}}) {
+    EXPECT_NEAR(cue.LogFactor(v, 200.0, 1), reversed.LogFactor(v, 200.0, 0), 1e-12);
+    EXPECT_NEAR(cue.LogFactor(v, 200.0, 0), reversed.LogFactor(v, 200.0, 1), 1e-12);
+  }
+  // The jog particle seen from the front (no lateral motion predicted, an
+  // approach of 2.5 walking speeds at R = 5 m): lateral -2.5, depth -a 2.5
+  // with the ratio clamped at 1 / 1.6, in walking speeds.
+  const double front_depth = -2.5 / 1.6;
+  EXPECT_NEAR(cue.LogFactor({0.0, 0.0}, 200.0, 1),
+              -0.5 * (2.5 * 2.5 / (0.35 * 0.35) + front_depth * front_depth / (0.6 * 0.6)), 1e-6);
   EXPECT_THROW(cue.LogFactor({90.0, 0.0}, 200.0, 2), std::out_of_range);
   EXPECT_THROW(cue.LogFactor({90.0, 0.0}, 200.0, -1), std::out_of_range);
 }
