@@ -184,6 +184,20 @@ TEST(ViewPrior, MotionCueTellsAnApproachingWalkerFromAReceding) {
   EXPECT_GT(cue.LogFactor({0.0, 0.0}, s), cue.LogFactor({180.0, 0.0}, s) + 2.0);
 }
 
+// Ten frames at 30 fps of a person at S = 200 px/m whose pelvis and head
+// move `px_per_frame` to the image left at a constant scale.
+void FeedSidewaysPerson(MotionCue* cue, double px_per_frame) {
+  for (int t = 0; t < 10; ++t) {
+    FrameObservation obs;
+    obs.visible[kPelvisIndex] = obs.visible[kHeadIndex] = true;
+    obs.points_px[kPelvisIndex] = Vec2(400.0 - px_per_frame * t, 240.0);
+    obs.points_px[kHeadIndex] = Vec2(400.0 - px_per_frame * t, 120.0);
+    obs.time_ns = static_cast<int64_t>(t * 1e9 / 30.0);
+    cue->AddObservation(obs);
+    cue->AddScale(200.0);
+  }
+}
+
 TEST(ViewPrior, MotionCueComparesEachMotionWithItsOwnSpeed) {
   // A walk of 0.045 m per frame and a jog of 2.5 times that, at 30 fps; a
   // person at S = 200 px/m whose pelvis moves 22.5 px per frame to the image
@@ -193,15 +207,7 @@ TEST(ViewPrior, MotionCueComparesEachMotionWithItsOwnSpeed) {
   o.window_s = 10.0 / 30.0;
   const Vec3 walk(0.0, 0.0, 0.045 * 30.0), jog = 2.5 * walk;
   MotionCue cue(o, std::vector<Vec3>{walk, jog}, 1000.0);
-  for (int t = 0; t < 10; ++t) {
-    FrameObservation obs;
-    obs.visible[kPelvisIndex] = obs.visible[kHeadIndex] = true;
-    obs.points_px[kPelvisIndex] = Vec2(400.0 - 22.5 * t, 240.0);
-    obs.points_px[kHeadIndex] = Vec2(400.0 - 22.5 * t, 120.0);
-    obs.time_ns = static_cast<int64_t>(t * 1e9 / 30.0);
-    cue.AddObservation(obs);
-    cue.AddScale(200.0);
-  }
+  FeedSidewaysPerson(&cue, 22.5);
   ASSERT_TRUE(cue.Active());
   // The jog particle at the true view fits exactly.
   EXPECT_NEAR(cue.LogFactor({90.0, 0.0}, 200.0, 1), 0.0, 1e-6);
@@ -212,15 +218,7 @@ TEST(ViewPrior, MotionCueComparesEachMotionWithItsOwnSpeed) {
   // The order of the motions does not matter: the unit of the rates is the
   // slowest motion's speed whichever index it has.
   MotionCue reversed(o, std::vector<Vec3>{jog, walk}, 1000.0);
-  for (int t = 0; t < 10; ++t) {
-    FrameObservation obs;
-    obs.visible[kPelvisIndex] = obs.visible[kHeadIndex] = true;
-    obs.points_px[kPelvisIndex] = Vec2(400.0 - 22.5 * t, 240.0);
-    obs.points_px[kHeadIndex] = Vec2(400.0 - 22.5 * t, 120.0);
-    obs.time_ns = static_cast<int64_t>(t * 1e9 / 30.0);
-    reversed.AddObservation(obs);
-    reversed.AddScale(200.0);
-  }
+  FeedSidewaysPerson(&reversed, 22.5);
   for (const ViewAngles v : {ViewAngles{45.0, 10.0}, ViewAngles{180.0, 0.0}, ViewAngles{300.0, 30.0}}) {
     EXPECT_NEAR(cue.LogFactor(v, 200.0, 1), reversed.LogFactor(v, 200.0, 0), 1e-12);
     EXPECT_NEAR(cue.LogFactor(v, 200.0, 0), reversed.LogFactor(v, 200.0, 1), 1e-12);
@@ -243,17 +241,7 @@ TEST(ViewPrior, MotionCueIsActiveFromTheSlowestMotionsSpeed) {
   o.window_s = 10.0 / 30.0;
   const Vec3 walk(0.0, 0.0, 0.045 * 30.0);
   MotionCue both(o, std::vector<Vec3>{2.5 * walk, walk}, 1000.0), jog_only(o, 2.5 * walk, 1000.0);
-  for (int t = 0; t < 10; ++t) {
-    FrameObservation obs;
-    obs.visible[kPelvisIndex] = obs.visible[kHeadIndex] = true;
-    obs.points_px[kPelvisIndex] = Vec2(400.0 - 0.4 * 9.0 * t, 240.0);
-    obs.points_px[kHeadIndex] = Vec2(400.0 - 0.4 * 9.0 * t, 120.0);
-    obs.time_ns = static_cast<int64_t>(t * 1e9 / 30.0);
-    for (MotionCue* c : {&both, &jog_only}) {
-      c->AddObservation(obs);
-      c->AddScale(200.0);
-    }
-  }
+  for (MotionCue* c : {&both, &jog_only}) FeedSidewaysPerson(c, 0.4 * 9.0);
   EXPECT_TRUE(both.Active());
   EXPECT_FALSE(jog_only.Active());
   // No motion speed at all: never active.
