@@ -180,13 +180,17 @@ double GpdmObjective::Evaluate(const VecX& p, VecX* grad) const {
     ky.CrossMatrixParts(xu_y, x, &d2f_y, &ef_y, &kuf);
     ky.CrossMatrixParts(xu_y, xu_y, &d2u_y, &eu_y, &kuu);
     const MatX t = y_ * w2.array().sqrt().matrix().asDiagonal();  // Y W
-    if (!DtcEvaluate(kuf, kuu, ky.noise_variance(), t, jitter_, grad != nullptr, &dtc_y)) return fail();
+    if (!DtcEvaluate(kuf, kuu, ky.noise_variance(), t, jitter_, grad != nullptr, &dtc_y,
+                     jitter_.inducing_relative * ky.rbf_scale()))
+      return fail();
     s = dtc_y.t_q_inv_t;
     value += dtc_y.value;
     xu_x = GatherRows(x, inducing_x_);
     kx.CrossMatrixParts(xu_x, x_in, &d2f_x, &ef_x, &kuf);
     kx.CrossMatrixParts(xu_x, xu_x, &d2u_x, &eu_x, &kuu);
-    if (!DtcEvaluate(kuf, kuu, kx.noise_variance(), x_out, jitter_, grad != nullptr, &dtc_x)) return fail();
+    if (!DtcEvaluate(kuf, kuu, kx.noise_variance(), x_out, jitter_, grad != nullptr, &dtc_x,
+                     jitter_.inducing_relative * kx.rbf_scale()))
+      return fail();
     value += lambda * dtc_x.value;
   }
   value -= static_cast<double>(n) * log_w.sum();
@@ -241,6 +245,10 @@ double GpdmObjective::Evaluate(const VecX& p, VecX* grad) const {
     g_alpha = (lambda * dtc_x.d_noise) * kx.NoiseLogParamGradient();
     kx.AddCrossGradient(xu_x, x_in, d2f_x, ef_x, g_kuf, &dxu, &dx_in, &g_alpha);
     kx.AddCrossGradient(xu_x, xu_x, d2u_x, eu_x, g_kuu, &dxu, &dxu, &g_alpha);
+    // The floor under K_uu is inducing_relative times the RBF variance (ln a1,
+    // ln b1: parameter 0 of both kernels), so it adds tr(dL/dK_uu) floor.
+    g_alpha[0] += g_kuu.trace() * jitter_.inducing_relative * kx.rbf_scale();
+    g_beta[0] += dtc_y.d_kuu.trace() * jitter_.inducing_relative * ky.rbf_scale();
     for (size_t i = 0; i < inducing_x_.size(); ++i) dx.row(inducing_x_[i]) += dxu.row(static_cast<Eigen::Index>(i));
     z_x = dtc_x.q_inv_t;
   }
@@ -327,7 +335,7 @@ GpdmModel::GpdmModel(const MatX& latent, const std::vector<int>& sequence_length
     Eigen::LLT<MatX> llt;
     dynamics_.CrossMatrix(xu_x, x_in, &kuf);
     dynamics_.CrossMatrix(xu_x, xu_x, &kuu);
-    jitter_x_ = CholeskyWithJitter(kuu, jitter, &llt);
+    jitter_x_ = FactorInducing(kuu, jitter.inducing_relative * dynamics_.rbf_scale(), jitter, &llt);
     if (jitter_x_ < 0.0) throw std::runtime_error("GpdmModel: K_uu of the dynamics is not positive definite");
     a_x_ = DtcMeanWeights(kuf, kuu, dynamics_.noise_variance(), jitter_x_, x_out);
     auto fx = std::make_shared<DtcVarianceFactors>();
@@ -335,7 +343,7 @@ GpdmModel::GpdmModel(const MatX& latent, const std::vector<int>& sequence_length
       throw std::runtime_error("GpdmModel: the dynamics DTC factors failed");
     observation_.CrossMatrix(xu_y, latent_, &kuf);
     observation_.CrossMatrix(xu_y, xu_y, &kuu);
-    jitter_y_ = CholeskyWithJitter(kuu, jitter, &llt);
+    jitter_y_ = FactorInducing(kuu, jitter.inducing_relative * observation_.rbf_scale(), jitter, &llt);
     if (jitter_y_ < 0.0) throw std::runtime_error("GpdmModel: K_uu of the observation is not positive definite");
     a_y_ = DtcMeanWeights(kuf, kuu, observation_.noise_variance(), jitter_y_, y_centred);
     auto fy = std::make_shared<DtcVarianceFactors>();
@@ -672,6 +680,7 @@ GpdmModel TrainGpdm(const std::vector<MatX>& sequences, const GpdmOptions& optio
         {"objective_window", std::to_string(options.minimize.objective_window)},
         {"memory", std::to_string(options.minimize.memory)},
         {"jitter", num(options.jitter.initial_relative) + "," + num(options.jitter.max_relative)},
+        {"inducing_jitter", num(options.jitter.inducing_relative)},
     };
   }
   summary.initial_objective = objective.Evaluate(p0, nullptr);

@@ -15,6 +15,10 @@ bool JitterOptions::Check(std::string* error) const {
              std::to_string(max_relative) + ")";
     return false;
   }
+  if (!(inducing_relative >= 0.0) || !std::isfinite(inducing_relative)) {
+    *error = "inducing_relative must be finite and >= 0 (got " + std::to_string(inducing_relative) + ")";
+    return false;
+  }
   return true;
 }
 

@@ -15,6 +15,14 @@ struct JitterOptions {
   double initial_relative = 1e-10;
   // Largest jitter tried, relative to the mean of diag(K); each retry x10.
   double max_relative = 1e-3;
+  // Sparse GPDMs only (docs/design.md: Sparse approximation, "A floor under
+  // K_uu"): K_uu of both mappings always gets this times the kernel's RBF
+  // variance on its diagonal, before any ladder step. Its inducing inputs are
+  // latent points that move, and two of them meet where trials repeat a
+  // pose: without a floor K_uu turns singular, the ladder's steps make L
+  // jump, and the line search fails. 0 disables it (then DTC with M = N is
+  // the exact model to rounding).
+  double inducing_relative = 1e-6;
   bool Check(std::string* error) const;
 };
 

@@ -23,16 +23,25 @@ struct DtcTerms {
   double d_noise = 0.0;  // d value / d s2
   MatX q_inv_t;          // Q^-1 T, N x P: d value / d T
   VecX t_q_inv_t;        // t_p^T Q^-1 t_p per column p of T
-  double jitter = 0.0;   // added to K_uu's diagonal (0 when none was needed)
+  double jitter = 0.0;   // added to K_uu's diagonal: the floor plus any ladder step
 };
 
+// Factors K_uu + (floor + j) I, where j is the smallest step of the ladder of
+// `jitter` (0 first) that makes the factor succeed, built in one addition as
+// DtcMeanWeights and a loader rebuild it. Returns floor + j, or -1 when every
+// try failed or K_uu is not finite. floor >= 0 (0: CholeskyWithJitter).
+double FactorInducing(const MatX& k_uu, double floor, const JitterOptions& jitter, Eigen::LLT<MatX>* llt);
+
 // Evaluates the DTC terms for K_uf (M x N, noise-free), K_uu (M x M,
-// noise-free), noise variance s2 > 0 and targets T (N x P). Jitter from the
-// ladder of `jitter` goes on K_uu only, and consistently into A. When
+// noise-free), noise variance s2 > 0 and targets T (N x P). The floor
+// `uu_floor` and any ladder step of `jitter` (FactorInducing) go on K_uu
+// only, and consistently into A; d_kuu is the gradient with respect to K_uu
+// before the floor (a caller whose floor depends on a hyperparameter adds
+// tr(d_kuu) d floor). When
 // `gradient` is false only value, q_inv_t, t_q_inv_t and jitter are filled.
 // Returns false when K_uu or A cannot be factored.
 bool DtcEvaluate(const MatX& k_uf, const MatX& k_uu, double noise, const MatX& t,
-                 const JitterOptions& jitter, bool gradient, DtcTerms* out);
+                 const JitterOptions& jitter, bool gradient, DtcTerms* out, double uu_floor = 0.0);
 
 // The DTC prediction weights A^-1 K_uf T (M x P): the mean at x* is
 // k(x*, X_u)^T times them (M = N, X_u = X: (K + s2 I)^-1 T). `jitter_uu` is

@@ -122,8 +122,12 @@ TEST(SparseTest, GpdmWithEveryPointEqualsTheExactModel) {
   std::vector<int> in;
   for (int k = 0; k < 8; ++k) in.push_back(k);
   for (int k = 9; k < 15; ++k) in.push_back(k);
+  // Without the floor under K_uu (JitterOptions::inducing_relative), which
+  // is a deliberate change of the model (tested below).
+  JitterOptions no_floor;
+  no_floor.inducing_relative = 0.0;
   const GpdmObjective exact(y, lengths, q, 1.0);
-  const GpdmObjective sparse(y, lengths, q, 1.0, {}, AllRows(n), in);
+  const GpdmObjective sparse(y, lengths, q, 1.0, no_floor, AllRows(n), in);
   const MatX x = 1.5 * random.NormalMatrix(n, q);
   VecX la(4), lb(3), lw(d);
   la << 0.2, -0.5, -1.0, 1.0;
@@ -139,7 +143,7 @@ TEST(SparseTest, GpdmWithEveryPointEqualsTheExactModel) {
   const VecX mean = VecX::Zero(d);
   const std::vector<int> kept{0, 1, 2, 3};
   GpdmModel me(x, lengths, kx, ky, lw, mean, kept, y);
-  GpdmModel ms(x, lengths, kx, ky, lw, mean, kept, y, {}, in, AllRows(n));
+  GpdmModel ms(x, lengths, kx, ky, lw, mean, kept, y, no_floor, in, AllRows(n));
   ASSERT_TRUE(ms.sparse());
   VecX ye(d), ys(d), oe(q), os(q), w;
   for (int t = 0; t < 5; ++t) {
@@ -153,6 +157,81 @@ TEST(SparseTest, GpdmWithEveryPointEqualsTheExactModel) {
     EXPECT_LT(RelDiff(me.ObservationVariance(xs, &w), ms.ObservationVariance(xs, &w)), 1e-8);
     EXPECT_LT(RelDiff(me.DynamicsVariance(xs, &w), ms.DynamicsVariance(xs, &w)), 1e-8);
   }
+}
+
+TEST(SparseTest, FactorInducingAddsTheFloorAndStepsOnlyWhenItMust) {
+  // Two equal inducing inputs: K_uu is singular.
+  const MatX xu = (MatX(3, 2) << 0.1, -0.4, 0.1, -0.4, 1.2, 0.3).finished();
+  const Kernel ky(KernelType::kGpdmObservation, (VecX(3) << 0.3, -0.2, 1.0).finished());
+  MatX kuu;
+  ky.CrossMatrix(xu, xu, &kuu);
+  const JitterOptions jitter;
+  Eigen::LLT<MatX> llt;
+  const double ladder = FactorInducing(kuu, 0.0, jitter, &llt);
+  EXPECT_GT(ladder, 0.0) << "a singular K_uu needs a ladder step without a floor";
+  const double floor = 1e-3;
+  ASSERT_EQ(FactorInducing(kuu, floor, jitter, &llt), floor);
+  MatX expected = kuu;
+  expected.diagonal().array() += floor;
+  EXPECT_LT((llt.reconstructedMatrix() - expected).norm(), 1e-14 * expected.norm());
+  EXPECT_LT(FactorInducing(kuu, -1.0, jitter, &llt), 0.0);
+  EXPECT_LT(FactorInducing(kuu, std::nan(""), jitter, &llt), 0.0);
+  JitterOptions bad;
+  bad.inducing_relative = -1e-6;
+  std::string error;
+  EXPECT_FALSE(bad.Check(&error));
+  EXPECT_NE(error.find("inducing_relative"), std::string::npos) << error;
+}
+
+// The failure the floor removes: on 12 CMU walks two inducing latent points
+// of repeated poses met, K_uu turned singular, the jitter ladder made L jump
+// between evaluations and the line search failed (docs/design.md: Sparse
+// approximation). With the floor, L and its gradient stay consistent where
+// two inducing points meet, and the floor's own gradient (through ln a1 and
+// ln b1) matches central differences.
+TEST(SparseTest, AFloorUnderKuuKeepsMeetingInducingPointsSmooth) {
+  GpRandom random = test::TestRandom(505);
+  const std::vector<int> lengths{8, 6, 5};
+  const int n = 19, d = 4, q = 3, m = 6;
+  const MatX y = random.NormalMatrix(n, d);
+  std::vector<int> in;
+  int start = 0;
+  for (int len : lengths) {
+    for (int k = 1; k < len; ++k) in.push_back(start + k - 1);
+    start += len;
+  }
+  std::vector<int> ix;
+  for (int k : EvenlySpacedIndices(static_cast<int>(in.size()), m)) ix.push_back(in[k]);
+  const std::vector<int> iy = EvenlySpacedIndices(n, m);
+  MatX x = random.NormalMatrix(n, q);
+  // Two inducing rows of each mapping at the same point (the second pair
+  // closer than the finite-difference step, as the CMU walks' were).
+  x.row(iy[3]) = x.row(iy[1]);
+  x.row(ix[4]) = x.row(ix[2]) + 1e-9 * VecX::Ones(q).transpose();
+  VecX la(4), lb(3), lw(d);
+  la << 0.3, -0.2, -1.0, 1.2;
+  lb << 0.2, 0.1, 1.0;
+  lw = 0.2 * random.NormalMatrix(d, 1).col(0);
+  for (double rel : {1e-6, 0.05}) {
+    JitterOptions jitter;
+    jitter.inducing_relative = rel;
+    const GpdmObjective objective(y, lengths, q, 1.0, jitter, iy, ix);
+    const VecX p = objective.Pack(x, la, lb, lw);
+    VecX analytic;
+    ASSERT_TRUE(std::isfinite(objective.Evaluate(p, &analytic)));
+    const VecX numeric =
+        test::NumericGradient([&](const VecX& pp) { return objective.Evaluate(pp, nullptr); }, p);
+    EXPECT_LT(test::RelativeError(analytic, numeric), 1e-5) << "floor " << rel;
+    const Eigen::Index nx = n * q;
+    EXPECT_LT(test::RelativeError(analytic.segment(nx, 7), numeric.segment(nx, 7)), 1e-5)
+        << "hyperparameters, floor " << rel;
+  }
+  // The model built from these points factors with the floor and no step.
+  JitterOptions jitter;
+  const Kernel kx(KernelType::kGpdmDynamics, la), ky(KernelType::kGpdmObservation, lb);
+  const GpdmModel model(x, lengths, kx, ky, lw, VecX::Zero(d), {0, 1, 2, 3}, y, jitter, ix, iy);
+  EXPECT_EQ(model.jitter_y(), jitter.inducing_relative * ky.rbf_scale());
+  EXPECT_EQ(model.jitter_x(), jitter.inducing_relative * kx.rbf_scale());
 }
 
 TEST(SparseTest, GpRegressionGradientAndEveryPointEqualsExact) {
