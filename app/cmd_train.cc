@@ -175,16 +175,18 @@ int RunTrain(const TrainArgs& a) {
   // One block per motion (docs/formats.md: Training summary).
   const auto gpdm_json = [](const GpdmModel& m) {
     const GpdmTrainingSummary& t = m.training();
-    return nlohmann::json{{"data_dim", m.DataDim()},
-                          {"initial_objective", t.initial_objective},
-                          {"objective", t.objective},
-                          {"iterations", t.iterations},
-                          {"evaluations", t.evaluations},
-                          {"stop", StopReasonName(t.reason)},
-                          {"time_s", t.time_s},
-                          {"smoothness", m.LatentSmoothness()},
-                          {"gradient_norm", t.gradient_norm},
-                          {"inducing_points", static_cast<int>(m.inducing_y().size())}};
+    nlohmann::json j{{"data_dim", m.DataDim()},
+                     {"initial_objective", t.initial_objective},
+                     {"objective", t.objective},
+                     {"iterations", t.iterations},
+                     {"evaluations", t.evaluations},
+                     {"stop", StopReasonName(t.reason)},
+                     {"time_s", t.time_s},
+                     {"smoothness", m.LatentSmoothness()},
+                     {"gradient_norm", t.gradient_norm},
+                     {"inducing_points", static_cast<int>(m.inducing_y().size())}};
+    if (!t.message.empty()) j["message"] = t.message;
+    return j;
   };
   nlohmann::json motions = nlohmann::json::array();
   for (int m = 0; m < set.NumMotions(); ++m) {
@@ -202,6 +204,7 @@ int RunTrain(const TrainArgs& a) {
       std::printf("                     |grad| %.3g, alpha %.3g %.3g %.3g %.3g, beta %.3g %.3g %.3g\n", f.gradient_norm,
                   al[0], al[1], al[2], al[3], be[0], be[1], be[2]);
     }
+    if (!f.message.empty()) std::printf("                     line search: %s\n", f.message.c_str());
     double view_obj = 0.0, view_it = 0.0, view_smooth = 0.0, view_la4 = 0.0, view_lb3 = 0.0;
     double view_time = 0.0;  // GPDM + lift fitting, thread-seconds
     int stopped_at_limit = 0;
