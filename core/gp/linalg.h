@@ -22,7 +22,7 @@ struct JitterOptions {
   // pose: without a floor K_uu turns singular, the ladder's steps make L
   // jump, and the line search fails. 0 disables it (then DTC with M = N is
   // the exact model to rounding).
-  double inducing_relative = 1e-6;
+  double inducing_relative = 1e-8;
   bool Check(std::string* error) const;
 };
 

@@ -212,15 +212,18 @@ TEST(SparseTest, AFloorUnderKuuKeepsMeetingInducingPointsSmooth) {
   la << 0.3, -0.2, -1.0, 1.2;
   lb << 0.2, 0.1, 1.0;
   lw = 0.2 * random.NormalMatrix(d, 1).col(0);
-  for (double rel : {1e-6, 0.05}) {
+  for (double rel : {1e-8, 1e-6, 0.05}) {
     JitterOptions jitter;
     jitter.inducing_relative = rel;
     const GpdmObjective objective(y, lengths, q, 1.0, jitter, iy, ix);
     const VecX p = objective.Pack(x, la, lb, lw);
     VecX analytic;
     ASSERT_TRUE(std::isfinite(objective.Evaluate(p, &analytic)));
+    // Near two meeting inducing points L curves on the scale of the floor's
+    // square root, so the difference step shrinks with it.
+    const double h = std::min(1e-5, 1e-2 * std::sqrt(rel));
     const VecX numeric =
-        test::NumericGradient([&](const VecX& pp) { return objective.Evaluate(pp, nullptr); }, p);
+        test::NumericGradient([&](const VecX& pp) { return objective.Evaluate(pp, nullptr); }, p, h);
     EXPECT_LT(test::RelativeError(analytic, numeric), 1e-5) << "floor " << rel;
     const Eigen::Index nx = n * q;
     EXPECT_LT(test::RelativeError(analytic.segment(nx, 7), numeric.segment(nx, 7)), 1e-5)
