@@ -20,6 +20,7 @@
 #include "pipeline/trials.h"
 #include "core/common/error.h"
 #include "core/common/version.h"
+#include "core/gp/linalg.h"
 #include "core/tracking/model_set.h"
 #include "core/tracking/model_set_io.h"
 #include "render/osmesa_context.h"
@@ -55,6 +56,7 @@ struct TrainArgs {
   double max_noise_precision = 1e4;  // 0: no bound
   double max_inverse_width = 100.0;  // 0: no bound
   double min_variance = 1e-3;        // 0: no bound
+  double inducing_jitter = JitterOptions{}.inducing_relative;  // 0: no floor under K_uu
   double objective_tolerance = GpdmOptions{}.minimize.objective_tolerance;
   std::string json;  // summary file; empty: none
 };
@@ -115,6 +117,7 @@ int RunTrain(const TrainArgs& a) {
         a.max_inverse_width > 0.0 ? std::log(a.max_inverse_width) : std::numeric_limits<double>::infinity();
     g->min_log_variance = a.min_variance > 0.0 ? std::log(a.min_variance) : -std::numeric_limits<double>::infinity();
     g->minimize.objective_tolerance = a.objective_tolerance;
+    g->jitter.inducing_relative = a.inducing_jitter;
   }
 
   // One unlabelled list of trials, labelled groups, or a manifest.
@@ -343,6 +346,11 @@ void RegisterTrainCommand(CLI::App& app, CommandRunner* run) {
   cmd->add_option("--min-variance", args->min_variance,
                   "soft lower bound on the GPDM kernel variances alpha1, alpha3 and beta1 (docs/design.md: "
                   "Convergence); 0: none")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--inducing-jitter", args->inducing_jitter,
+                  "floor under a sparse GPDM's K_uu, times its RBF variance (docs/design.md: Sparse approximation, "
+                  "A floor under K_uu); 0: none, the ladder alone")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--objective-tolerance", args->objective_tolerance,

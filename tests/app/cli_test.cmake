@@ -150,6 +150,31 @@ if(NOT tformat STREQUAL "hgptrack-train" OR NOT tviews EQUAL 4 OR tstop STREQUAL
    OR NOT ttrial STREQUAL "35_01")
   message(FATAL_ERROR "train.json: format ${tformat}, ${tviews} views, stop ${tstop}, ${titer} iterations, trial ${ttrial}")
 endif()
+# train --inducing-jitter reaches the sparse GPDM (docs/design.md: Sparse
+# approximation, A floor under K_uu): with 8 inducing points the floor changes
+# L at the start, so the two summaries' initial objectives differ; a negative
+# floor is refused.
+foreach(floor 0 0.5)
+  execute_process(COMMAND "${HGPTRACK}" train --asf "${cmu}/35.asf" --amc "${cmu}/35_01.amc" --grid-step 180
+                          --phi-min 0 --phi-max 0 --full-iterations 3 --view-iterations 2 --inducing 8
+                          --inducing-jitter ${floor} -q -o "${WORK_DIR}/floor.hgpm" --json "${WORK_DIR}/floor_${floor}.json"
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "train --inducing-jitter ${floor}: exit ${rc}\n${out}${err}")
+  endif()
+  file(READ "${WORK_DIR}/floor_${floor}.json" fj)
+  string(JSON l0_${floor} GET "${fj}" full_gpdm initial_objective)
+  string(JSON m_${floor} GET "${fj}" full_gpdm inducing_points)
+endforeach()
+if(NOT m_0 EQUAL 8 OR NOT m_0.5 EQUAL 8 OR "${l0_0}" STREQUAL "${l0_0.5}")
+  message(FATAL_ERROR "train --inducing-jitter: initial L ${l0_0} (no floor) and ${l0_0.5} (0.5), inducing ${m_0}, ${m_0.5}")
+endif()
+execute_process(COMMAND "${HGPTRACK}" train --asf "${cmu}/35.asf" --amc "${cmu}/35_01.amc" --inducing-jitter -1
+                        -o "${WORK_DIR}/never.hgpm"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT "${out}${err}" MATCHES "--inducing-jitter: Value -1 not in range" OR EXISTS "${WORK_DIR}/never.hgpm")
+  message(FATAL_ERROR "train --inducing-jitter -1: exit ${rc}\n${out}${err}")
+endif()
 # train's automatic anchor step (docs/design.md: Warm-started views): 30 for
 # a finer grid whose elevations a 30-degree grid fits, 0 otherwise or when
 # --view-anchor-step is given.
