@@ -150,6 +150,10 @@ double GpdmObjective::Evaluate(const VecX& p, VecX* grad) const {
   const MatX x_in = GatherRows(x, in_index_);
   const MatX x_out = GatherRows(x, out_index_);
   const bool sparse = !inducing_y_.empty();
+  // Sparse only: the floor under each K_uu (docs/design.md: Sparse
+  // approximation, A floor under K_uu).
+  const double floor_y = jitter_.inducing_relative * ky.rbf_scale();
+  const double floor_x = jitter_.inducing_relative * kx.rbf_scale();
 
   // Observation: D/2 ln|K_Y| + 1/2 tr(K_Y^-1 Y W^2 Y^T) - N ln|W| (sparse:
   // K_Y replaced by the DTC covariance Q_Y).
@@ -180,17 +184,13 @@ double GpdmObjective::Evaluate(const VecX& p, VecX* grad) const {
     ky.CrossMatrixParts(xu_y, x, &d2f_y, &ef_y, &kuf);
     ky.CrossMatrixParts(xu_y, xu_y, &d2u_y, &eu_y, &kuu);
     const MatX t = y_ * w2.array().sqrt().matrix().asDiagonal();  // Y W
-    if (!DtcEvaluate(kuf, kuu, ky.noise_variance(), t, jitter_, grad != nullptr, &dtc_y,
-                     jitter_.inducing_relative * ky.rbf_scale()))
-      return fail();
+    if (!DtcEvaluate(kuf, kuu, ky.noise_variance(), t, jitter_, grad != nullptr, &dtc_y, floor_y)) return fail();
     s = dtc_y.t_q_inv_t;
     value += dtc_y.value;
     xu_x = GatherRows(x, inducing_x_);
     kx.CrossMatrixParts(xu_x, x_in, &d2f_x, &ef_x, &kuf);
     kx.CrossMatrixParts(xu_x, xu_x, &d2u_x, &eu_x, &kuu);
-    if (!DtcEvaluate(kuf, kuu, kx.noise_variance(), x_out, jitter_, grad != nullptr, &dtc_x,
-                     jitter_.inducing_relative * kx.rbf_scale()))
-      return fail();
+    if (!DtcEvaluate(kuf, kuu, kx.noise_variance(), x_out, jitter_, grad != nullptr, &dtc_x, floor_x)) return fail();
     value += lambda * dtc_x.value;
   }
   value -= static_cast<double>(n) * log_w.sum();
@@ -335,7 +335,7 @@ GpdmModel::GpdmModel(const MatX& latent, const std::vector<int>& sequence_length
     Eigen::LLT<MatX> llt;
     dynamics_.CrossMatrix(xu_x, x_in, &kuf);
     dynamics_.CrossMatrix(xu_x, xu_x, &kuu);
-    jitter_x_ = FactorInducing(kuu, jitter.inducing_relative * dynamics_.rbf_scale(), jitter, &llt);
+    jitter_x_ = CholeskyWithJitter(kuu, jitter, &llt, jitter.inducing_relative * dynamics_.rbf_scale());
     if (jitter_x_ < 0.0) throw std::runtime_error("GpdmModel: K_uu of the dynamics is not positive definite");
     a_x_ = DtcMeanWeights(kuf, kuu, dynamics_.noise_variance(), jitter_x_, x_out);
     auto fx = std::make_shared<DtcVarianceFactors>();
@@ -343,7 +343,7 @@ GpdmModel::GpdmModel(const MatX& latent, const std::vector<int>& sequence_length
       throw std::runtime_error("GpdmModel: the dynamics DTC factors failed");
     observation_.CrossMatrix(xu_y, latent_, &kuf);
     observation_.CrossMatrix(xu_y, xu_y, &kuu);
-    jitter_y_ = FactorInducing(kuu, jitter.inducing_relative * observation_.rbf_scale(), jitter, &llt);
+    jitter_y_ = CholeskyWithJitter(kuu, jitter, &llt, jitter.inducing_relative * observation_.rbf_scale());
     if (jitter_y_ < 0.0) throw std::runtime_error("GpdmModel: K_uu of the observation is not positive definite");
     a_y_ = DtcMeanWeights(kuf, kuu, observation_.noise_variance(), jitter_y_, y_centred);
     auto fy = std::make_shared<DtcVarianceFactors>();

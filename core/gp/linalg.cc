@@ -22,22 +22,35 @@ bool JitterOptions::Check(std::string* error) const {
   return true;
 }
 
-double CholeskyWithJitter(const MatX& k, const JitterOptions& options, Eigen::LLT<MatX>* llt) {
-  if (!k.allFinite()) return -1.0;
-  llt->compute(k);
-  if (llt->info() == Eigen::Success) return 0.0;
+double CholeskyWithJitter(const MatX& k, const JitterOptions& options, Eigen::LLT<MatX>* llt,
+                          double floor) {
+  if (!k.allFinite() || !(floor >= 0.0) || !std::isfinite(floor)) return -1.0;
+  // The floor goes on first; the ladder's steps are relative to the diagonal
+  // it raised, and are tried on top of it.
+  MatX kf;
+  if (floor > 0.0) {
+    kf = k;
+    kf.diagonal().array() += floor;
+  }
+  const MatX& base = floor > 0.0 ? kf : k;
+  llt->compute(base);
+  if (llt->info() == Eigen::Success) return floor;
   if (options.initial_relative <= 0.0 || k.rows() == 0) return -1.0;
-  const double scale = std::max(k.diagonal().mean(), 1e-300);
+  const double scale = std::max(base.diagonal().mean(), 1e-300);
   MatX kj;
   for (double rel = options.initial_relative; rel <= options.max_relative * (1 + 1e-12);
        rel *= 10.0) {
     const double jitter = rel * scale;
     // K + j I built afresh each time, exactly as a loader rebuilds it from the
     // recorded jitter, so factors (and variances) are bit-identical.
-    kj = k;
+    kj = base;
     kj.diagonal().array() += jitter;
     llt->compute(kj);
-    if (llt->info() == Eigen::Success) return jitter;
+    if (llt->info() != Eigen::Success) continue;
+    if (floor == 0.0) return jitter;
+    // On top of a floor the recorded jitter is the sum: refactor K with it in
+    // one addition, as FactorWithJitter and a loader do.
+    return FactorWithJitter(k, floor + jitter, llt) ? floor + jitter : -1.0;
   }
   return -1.0;
 }

@@ -26,10 +26,15 @@ struct JitterOptions {
   bool Check(std::string* error) const;
 };
 
-// Factors K + j I with the smallest j of the ladder 0, initial, 10 initial,
-// ... <= max that makes the factor succeed. Returns j (0 when K itself is
-// positive definite), or -1 when every try failed or K is not finite.
-double CholeskyWithJitter(const MatX& k, const JitterOptions& options, Eigen::LLT<MatX>* llt);
+// Factors K + (floor + j) I with the smallest j of the ladder 0, initial,
+// 10 initial, ... <= max (times the mean of diag(K + floor I)) that makes
+// K + floor I + j I factor; the factor returned is of K + (floor + j) I built
+// in one addition, as a loader rebuilds it from the recorded jitter. Returns
+// floor + j (0 when K itself is positive definite and there is no floor), or
+// -1 when every try failed, K is not finite or the floor is negative or not
+// finite. The floor is the sparse GPDM's (JitterOptions::inducing_relative).
+double CholeskyWithJitter(const MatX& k, const JitterOptions& options, Eigen::LLT<MatX>* llt,
+                          double floor = 0.0);
 
 // Factors K + jitter I with a known jitter (a loaded model's); the result is
 // bit-identical to the factor CholeskyWithJitter found. False on failure.

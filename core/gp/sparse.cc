@@ -11,19 +11,6 @@ namespace hgpt {
 // repeated cycles nearly coincide (measured: every line search failed on 16
 // CMU trials before this form). In these terms ln|A| - ln|K_uu| = ln|A'|,
 // tr(A^-1 K_uu) = tr(A'^-1), A^-1 = L^-T A'^-1 L^-1, K_uu^-1 = L^-T L^-1.
-double FactorInducing(const MatX& k_uu, double floor, const JitterOptions& jitter, Eigen::LLT<MatX>* llt) {
-  if (floor == 0.0) return CholeskyWithJitter(k_uu, jitter, llt);
-  if (!(floor > 0.0) || !std::isfinite(floor)) return -1.0;
-  MatX k = k_uu;
-  k.diagonal().array() += floor;
-  const double j = CholeskyWithJitter(k, jitter, llt);
-  if (j < 0.0) return -1.0;
-  if (j == 0.0) return floor;
-  // A ladder step on top of the floor: refactor with the sum in one addition.
-  if (!FactorWithJitter(k_uu, floor + j, llt)) return -1.0;
-  return floor + j;
-}
-
 bool DtcEvaluate(const MatX& k_uf, const MatX& k_uu, double noise, const MatX& t,
                  const JitterOptions& jitter, bool gradient, DtcTerms* out, double uu_floor) {
   const Eigen::Index m = k_uf.rows();
@@ -31,7 +18,7 @@ bool DtcEvaluate(const MatX& k_uf, const MatX& k_uu, double noise, const MatX& t
   const double p = static_cast<double>(t.cols());
   if (!(noise > 0.0) || !std::isfinite(noise)) return false;
   Eigen::LLT<MatX> llt_uu;
-  const double j = FactorInducing(k_uu, uu_floor, jitter, &llt_uu);
+  const double j = CholeskyWithJitter(k_uu, jitter, &llt_uu, uu_floor);
   if (j < 0.0) return false;
   out->jitter = j;
   const auto l = llt_uu.matrixL();

@@ -26,15 +26,9 @@ struct DtcTerms {
   double jitter = 0.0;   // added to K_uu's diagonal: the floor plus any ladder step
 };
 
-// Factors K_uu + (floor + j) I, where j is the smallest step of the ladder of
-// `jitter` (0 first) that makes the factor succeed, built in one addition as
-// DtcMeanWeights and a loader rebuild it. Returns floor + j, or -1 when every
-// try failed or K_uu is not finite. floor >= 0 (0: CholeskyWithJitter).
-double FactorInducing(const MatX& k_uu, double floor, const JitterOptions& jitter, Eigen::LLT<MatX>* llt);
-
 // Evaluates the DTC terms for K_uf (M x N, noise-free), K_uu (M x M,
 // noise-free), noise variance s2 > 0 and targets T (N x P). The floor
-// `uu_floor` and any ladder step of `jitter` (FactorInducing) go on K_uu
+// `uu_floor` and any ladder step of `jitter` (CholeskyWithJitter) go on K_uu
 // only, and consistently into A; d_kuu is the gradient with respect to K_uu
 // before the floor (a caller whose floor depends on a hyperparameter adds
 // tr(d_kuu) d floor). When

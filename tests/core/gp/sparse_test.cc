@@ -159,7 +159,7 @@ TEST(SparseTest, GpdmWithEveryPointEqualsTheExactModel) {
   }
 }
 
-TEST(SparseTest, FactorInducingAddsTheFloorAndStepsOnlyWhenItMust) {
+TEST(SparseTest, CholeskyWithJitterAddsTheFloorAndStepsOnlyWhenItMust) {
   // Two equal inducing inputs: K_uu is singular.
   const MatX xu = (MatX(3, 2) << 0.1, -0.4, 0.1, -0.4, 1.2, 0.3).finished();
   const Kernel ky(KernelType::kGpdmObservation, (VecX(3) << 0.3, -0.2, 1.0).finished());
@@ -167,15 +167,15 @@ TEST(SparseTest, FactorInducingAddsTheFloorAndStepsOnlyWhenItMust) {
   ky.CrossMatrix(xu, xu, &kuu);
   const JitterOptions jitter;
   Eigen::LLT<MatX> llt;
-  const double ladder = FactorInducing(kuu, 0.0, jitter, &llt);
+  const double ladder = CholeskyWithJitter(kuu, jitter, &llt, 0.0);
   EXPECT_GT(ladder, 0.0) << "a singular K_uu needs a ladder step without a floor";
   const double floor = 1e-3;
-  ASSERT_EQ(FactorInducing(kuu, floor, jitter, &llt), floor);
+  ASSERT_EQ(CholeskyWithJitter(kuu, jitter, &llt, floor), floor);
   MatX expected = kuu;
   expected.diagonal().array() += floor;
   EXPECT_LT((llt.reconstructedMatrix() - expected).norm(), 1e-14 * expected.norm());
-  EXPECT_LT(FactorInducing(kuu, -1.0, jitter, &llt), 0.0);
-  EXPECT_LT(FactorInducing(kuu, std::nan(""), jitter, &llt), 0.0);
+  EXPECT_LT(CholeskyWithJitter(kuu, jitter, &llt, -1.0), 0.0);
+  EXPECT_LT(CholeskyWithJitter(kuu, jitter, &llt, std::nan("")), 0.0);
   JitterOptions bad;
   bad.inducing_relative = -1e-6;
   std::string error;
