@@ -265,7 +265,9 @@ void GuiWorker::Run() {
   std::unique_ptr<vision::FrameSource> source;
   std::unique_ptr<vision::SilhouetteDetector> detector;
   std::unique_ptr<Tracker> tracker;
-  int frame_width = 0;  // the clip's, for the assumed focal (docs/design.md: The assumed field of view)
+  // The clip's size, for the assumed focal and the principal point
+  // (docs/design.md: The assumed field of view).
+  int frame_width = 0, frame_height = 0;
   // Lives across frames, as in the video pipeline: it remembers the person
   // followed and restarts the tracker for a new one (docs/detector.md: A new
   // person). Made again with each new tracker and each detector restart.
@@ -335,6 +337,7 @@ void GuiWorker::Run() {
         state_.background = background;
       }
       frame_width = info.frame_size.width;
+      frame_height = info.frame_size.height;
       new_tracker = true;
       track.reset();  // the new detector numbers its people from 0 again
       // Skip to the frame; the detector warms up on the first frames it passes.
@@ -350,7 +353,7 @@ void GuiWorker::Run() {
       first = false;
       deadline = Clock::now();
     }
-    if (new_tracker) tracker = MakeTracker(kind_, models_, ForImageWidth(c.settings.tracker, frame_width));
+    if (new_tracker) tracker = MakeTracker(kind_, models_, ForImageSize(c.settings.tracker, frame_width, frame_height));
 
     vision::VideoFrame frame;
     if (source->Read(&frame) == vision::FrameStatus::kEndOfStream) {

@@ -292,7 +292,7 @@ void RunVideoTrackingInto(vision::FrameSource& source, vision::Detector* detecto
   }
   // docs/design.md: The assumed field of view.
   const std::unique_ptr<Tracker> tracker =
-      MakeTracker(options.kind, models, ForImageWidth(options.tracker, info.frame_size.width));
+      MakeTracker(options.kind, models, ForImageSize(options.tracker, info.frame_size.width, info.frame_size.height));
 
   // The sinks: the given ones and the result's record on the write stage;
   // the overlay MP4 and PNG on the encode stage after it.

@@ -7,10 +7,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include "core/common/error.h"
 #include "core/common/parallel_for.h"
+#include "core/geometry/pinhole.h"
 #include "core/tracking/counter_rng.h"
 #include "core/tracking/latent_map.h"
 #include "core/tracking/resampling.h"
@@ -35,6 +37,7 @@ bool TrackerOptions::Check(std::string* error) const {
   if (!(resample_threshold >= 0.0 && resample_threshold <= 1.0))
     return fail("resample_threshold must be in [0, 1] (got " + std::to_string(resample_threshold) + ")");
   if (!(focal_px >= 0.0)) return fail("focal_px must be >= 0 (got " + std::to_string(focal_px) + ")");
+  if (principal_point_px && !principal_point_px->allFinite()) return fail("principal_point_px must be finite");
   if (!(assumed_fov_deg >= 0.0 && assumed_fov_deg <= 170.0))
     return fail("assumed_fov_deg must be in [0, 170] (got " + std::to_string(assumed_fov_deg) + ")");
   if (!(initial_view_spread_deg >= 0.0))
@@ -115,7 +118,7 @@ class ParticleTracker : public Tracker {
         grid_(models.grid_options),
         joints_(FindExtremityJoints(models.skeleton)),
         arena_(options.max_threads > 0 ? options.max_threads : tbb::task_arena::automatic),
-        motion_cue_(options.motion_cue, std::vector<Vec3>{}, options.focal_px) {
+        motion_cue_(options.motion_cue, std::vector<Vec3>{}, options.focal_px, options.principal_point_px) {
     ThrowIfInvalid(options_);
     for (int m = 0; m < models.NumMotions(); ++m) {
       const HierarchicalModelSet& motion = models.MotionModels(m);
@@ -136,7 +139,7 @@ class ParticleTracker : public Tracker {
     // Each motion's own speed (docs/design.md 4.1: Motion cue).
     std::vector<Vec3> velocities;
     for (const HierarchicalModelSet* motion : motions_) velocities.push_back(models.fps * MeanTrainingStep(*motion));
-    motion_cue_ = MotionCue(options_.motion_cue, std::move(velocities), options_.focal_px);
+    motion_cue_ = MotionCue(options_.motion_cue, std::move(velocities), options_.focal_px, options_.principal_point_px);
     const int n = options_.num_particles;
     view_.resize(n);
     view_index_.resize(n);
@@ -160,6 +163,7 @@ class ParticleTracker : public Tracker {
     step_ = 0;
     initialized_ = false;
     have_previous_ = false;
+    last_pelvis_px_.reset();
     motion_cue_.Reset();
   }
 
@@ -191,6 +195,10 @@ class ParticleTracker : public Tracker {
     RootMotion step_motion;
     const bool move_view = initialized_ && !options_.fixed_view && options_.view_dynamics && have_previous_;
     if (move_view) step_motion = motions_[previous_motion_]->NextStep(previous_nearest_);
+    // The camera's distance is along the ray to the pelvis: f / S times the
+    // ray's length in the image plane at depth 1 (docs/design.md: The pelvis
+    // off the optical axis), from where the pelvis was last seen.
+    const double ray_length = RayLengthAtUnitDepth();
     // docs/design.md 4.1: the grid search seeds an automatic start; the
     // motion cue sees every frame the filter runs on. The search runs on
     // motion 0's models (the view does not depend on the motion).
@@ -204,7 +212,7 @@ class ParticleTracker : public Tracker {
         if (!initialized_) {
           InitParticle(i, obs, pelvis_known);
         } else {
-          Propagate(i, move_view ? &step_motion : nullptr);
+          Propagate(i, move_view ? &step_motion : nullptr, ray_length);
         }
         log_w_[i] = Weigh(i, obs, pelvis, pelvis_known);
       });
@@ -247,6 +255,7 @@ class ParticleTracker : public Tracker {
     est.motion = motion_index_[best];
     est.motion_posterior = MotionPosteriorOfSet(posterior);
     previous_nearest_ = est.nearest_training_frame;
+    if (obs.visible[kPelvisIndex]) last_pelvis_px_ = pelvis;
     previous_motion_ = best;
     have_previous_ = true;
 
@@ -279,6 +288,14 @@ class ParticleTracker : public Tracker {
   }
 
   int NumMotions() const { return static_cast<int>(motions_.size()); }
+
+  // |((u - cx) / f, (v - cy) / f, 1)| of the pelvis last seen: 1 on the
+  // optical axis, or without a focal length, a principal point or a pelvis.
+  double RayLengthAtUnitDepth() const {
+    if (!(options_.focal_px > 0.0) || !options_.principal_point_px || !last_pelvis_px_) return 1.0;
+    const Vec2 off = (*last_pelvis_px_ - *options_.principal_point_px) / options_.focal_px;
+    return std::sqrt(1.0 + off.squaredNorm());
+  }
 
   // The posterior over the tracker's motions as one over all the set's
   // motions (a motion left out by fixed_motion has 0).
@@ -372,7 +389,7 @@ class ParticleTracker : public Tracker {
     log_scale_[i] = std::log(s0) + 0.1 * rng.Normal();
   }
 
-  void Propagate(int i, const RootMotion* step_motion) {
+  void Propagate(int i, const RootMotion* step_motion, double ray_length) {
     CounterRng rv(options_.seed, step_, i, RandomStream::kView);
     CounterRng rx(options_.seed, step_, i, RandomStream::kLatent);
     CounterRng rs(options_.seed, step_, i, RandomStream::kScale);
@@ -380,7 +397,8 @@ class ParticleTracker : public Tracker {
     if (!options_.fixed_view) {
       ViewAngles v = view_[i];
       if (step_motion != nullptr) {
-        const double distance = options_.focal_px > 0.0 ? options_.focal_px / std::exp(log_scale_[i]) : 0.0;
+        const double distance =
+            options_.focal_px > 0.0 ? ray_length * options_.focal_px / std::exp(log_scale_[i]) : 0.0;
         v = PredictViewAfterStep(v, *step_motion, distance);
       }
       const double s = options_.view_noise_deg;
@@ -498,6 +516,7 @@ class ParticleTracker : public Tracker {
   bool have_previous_ = false;
   int previous_nearest_ = 0;
   int previous_motion_ = 0;
+  std::optional<Vec2> last_pelvis_px_;  // the newest observed pelvis
 
   std::vector<ViewAngles> view_;
   std::vector<int> view_index_;
@@ -529,8 +548,10 @@ double EffectiveFocalPx(const TrackerOptions& options, int image_width) {
   return 0.5 * image_width / std::tan(0.5 * options.assumed_fov_deg * M_PI / 180.0);
 }
 
-TrackerOptions ForImageWidth(TrackerOptions options, int image_width) {
+TrackerOptions ForImageSize(TrackerOptions options, int image_width, int image_height) {
   options.focal_px = EffectiveFocalPx(options, image_width);
+  if (!options.principal_point_px && image_width > 0 && image_height > 0)
+    options.principal_point_px = ImageCentrePx(image_width, image_height);
   return options;
 }
 

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,12 +63,17 @@ struct TrackerOptions {
   bool view_dynamics = true;
   // Focal length of the camera in pixels, for the translation part of the
   // view change (camera distance = focal / S). 0 ignores the translation,
-  // unless a video pipeline fills it in from assumed_fov_deg (ForImageWidth).
+  // unless a video pipeline fills it in from assumed_fov_deg (ForImageSize).
   double focal_px = 0.0;
   // Horizontal field of view, degrees, assumed for a video whose focal_px is
   // not given (docs/design.md: The assumed field of view); 0: none, the
   // translation part is ignored. In [0, 170].
   double assumed_fov_deg = 60.0;
+  // The camera's principal point, pixels. With focal_px, the motion cue and
+  // the view dynamics see the pelvis where it is in the image, off the
+  // optical axis (docs/design.md: The pelvis off the optical axis); unset,
+  // the pelvis is taken on the axis. ForImageSize sets the image centre.
+  std::optional<Vec2> principal_point_px;
   // Prior of the view at the first frame.
   ViewAngles initial_view{0.0, 0.0};
   // Std of that prior, degrees.
@@ -170,7 +176,9 @@ Extremities3D ReconstructExtremities(const HierarchicalModelSet& models, const V
 // else (no assumed view, or no width) 0.
 double EffectiveFocalPx(const TrackerOptions& options, int image_width);
 
-// `options` with focal_px set to EffectiveFocalPx(options, image_width).
-TrackerOptions ForImageWidth(TrackerOptions options, int image_width);
+// `options` for a video of that size: focal_px set to
+// EffectiveFocalPx(options, image_width), and an unset principal point to the
+// image centre (ImageCentrePx) when the size is known.
+TrackerOptions ForImageSize(TrackerOptions options, int image_width, int image_height);
 
 }  // namespace hgpt

@@ -18,6 +18,7 @@
 // observed one (a walker to the image left is seen from the left side,
 // theta = 90; an approaching one from the front) is down-weighted.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -110,6 +111,18 @@ ViewSearchResult SearchGridViews(const HierarchicalModelSet& models, const Frame
 ViewAngles FrontBackMirror(const ViewAngles& view);
 ViewAngles LeftRightMirror(const ViewAngles& view);
 
+// The image rates a static camera shows of a pelvis that moves at
+// `velocity_m_per_s` (heading frame, x left, z forward) seen from `view` at
+// scale S = `scale_px_per_m`: x = du/dt of the pelvis in px/s, y = d ln S / dt
+// in 1/s (docs/design.md: The pelvis off the optical axis). With focal_px > 0
+// the camera is a level pinhole (no roll) of that focal length, the pelvis
+// at `off_axis` = ((u - cx) / f, (v - cy) / f) in its image, at depth f / S
+// along the optical axis; the camera's pitch is the one that puts it at the
+// view's elevation. With focal_px 0 the projection is weak perspective about
+// the pelvis (off_axis unused) and the camera `distance_m` away.
+Vec2 PredictImageRates(const ViewAngles& view, const Vec3& velocity_m_per_s, double scale_px_per_m, double focal_px,
+                       const Vec2& off_axis, double distance_m);
+
 // The observed image motion of the pelvis and of the scale over a sliding
 // window, and the per-particle factor it gives.
 class MotionCue {
@@ -119,10 +132,16 @@ class MotionCue {
   // the tracker's motion order; a particle is compared with its own
   // motion's velocity (docs/design.md 4.1: Motion cue). Empty, or every
   // speed 0: the cue is never active. `focal_px` 0 uses nominal_distance_m.
-  MotionCue(const MotionCueOptions& options, std::vector<Vec3> velocities_m_per_s, double focal_px);
+  // With focal_px > 0 and a principal point, the prediction is a pinhole
+  // camera's, with the pelvis where it was last seen in the image
+  // (PredictImageRates); without a principal point the pelvis is taken on
+  // the optical axis.
+  MotionCue(const MotionCueOptions& options, std::vector<Vec3> velocities_m_per_s, double focal_px,
+            std::optional<Vec2> principal_point_px = std::nullopt);
   // One motion.
-  MotionCue(const MotionCueOptions& options, const Vec3& velocity_m_per_s, double focal_px)
-      : MotionCue(options, std::vector<Vec3>{velocity_m_per_s}, focal_px) {}
+  MotionCue(const MotionCueOptions& options, const Vec3& velocity_m_per_s, double focal_px,
+            std::optional<Vec2> principal_point_px = std::nullopt)
+      : MotionCue(options, std::vector<Vec3>{velocity_m_per_s}, focal_px, principal_point_px) {}
   void Reset();
   // Adds a frame's observed pelvis u and head-to-pelvis distance (the scale
   // signal) at its time_ns; a frame without the pelvis adds nothing. Rates
@@ -148,6 +167,8 @@ class MotionCue {
   std::vector<double> speed_m_;  // their norms
   double min_speed_m_ = 0.0;     // the slowest positive one
   double focal_px_ = 0.0;
+  std::optional<Vec2> principal_point_px_;
+  Vec2 off_axis_ = Vec2::Zero();  // the newest pelvis's ((u - cx) / f, (v - cy) / f)
   std::vector<Vec2> pelvis_;   // (t in s, u)
   std::vector<Vec2> log_s_;    // (t, ln head-to-pelvis distance)
   double scale_px_per_m_ = 0.0;

@@ -200,8 +200,11 @@ TEST(VideoPipeline, EveryFrameOnceInOrderAndEqualToTheSingleThreadedRun) {
   // on this thread, the filter on one thread.
   vision::VideoFileSource again(scene.mp4);
   vision::SilhouetteDetector detector(o.detector);
-  TrackerOptions one_thread = o.tracker;
+  // The pipeline's camera for the tracker: focal length and principal point
+  // from the video's size (ForImageSize).
+  TrackerOptions one_thread = ForImageSize(o.tracker, again.Info().frame_size.width, again.Info().frame_size.height);
   one_thread.max_threads = 1;
+  ASSERT_TRUE(one_thread.principal_point_px.has_value());
   std::unique_ptr<Tracker> tracker = MakeTracker(o.kind, scene.models, one_thread);
   int i = 0;
   int person_frames = 0;
@@ -386,8 +389,9 @@ TEST(VideoPipeline, PointsGoThroughTheSamePipelineAsAVideo) {
   ASSERT_EQ(r.frames.size(), seq.frames.size());
   EXPECT_EQ(r.decode_failures, 0);
 
-  // The reference: the tracker stepped on each points frame, as `track --points` does.
-  TrackerOptions one_thread = o.tracker;
+  // The reference: the tracker stepped on each points frame, as `track
+  // --points` does, with the camera of the points' image size.
+  TrackerOptions one_thread = ForImageSize(o.tracker, seq.image_width, seq.image_height);
   one_thread.max_threads = 1;
   std::unique_ptr<Tracker> tracker = MakeTracker(o.kind, scene.models, one_thread);
   int started = 0;

@@ -412,11 +412,14 @@ TEST_F(TrackerTest, AutomaticStartFindsTheViewAtEightAzimuths) {
   // seen (the static camera at 5 m sees the crossing walkers leave its image
   // from frame 40 or so), the goals of 10 and 20 deg (docs/design.md:
   // Finding the view without a prior) plus a margin: 12 deg from the sides
-  // and obliques, 25 deg front and back. Measured at seed 5: 0.9 to 5.3 deg
-  // over the eight views.
+  // and obliques, 25 deg front and back. Measured at seed 5: 1.0 to 4.2 deg
+  // over the eight views (0.9 to 5.3 with the pelvis taken on the axis).
   for (double theta = 0.0; theta < 360.0; theta += 45.0) {
     const SyntheticClip clip = StaticCameraClip(*motion_, theta, 60);
-    const TrackingRun run = RunTracker(FineRing(), clip, TrackerKind::kHierarchical, AutoViewOptionsForTest());
+    // The camera's principal point, as the video pipeline gives it (ForImageSize).
+    TrackerOptions o = AutoViewOptionsForTest();
+    o.principal_point_px = clip.camera.PrincipalPoint();
+    const TrackingRun run = RunTracker(FineRing(), clip, TrackerKind::kHierarchical, o);
     int end = 60;
     while (end > 10 && !clip.observations.frames[end - 1].visible[kPelvisIndex]) --end;
     ASSERT_GE(end, 30) << "theta " << theta << ": the walker leaves the image too soon";
@@ -487,7 +490,14 @@ TEST(TrackerFocal, AGivenFocalWinsElseTheAssumedFieldOfViewGivesAClosedForm) {
   EXPECT_NEAR(EffectiveFocalPx(o, 640), 320.0, 1e-9);
   o.assumed_fov_deg = 60.0;  // (W / 2) / tan 30 = W * sqrt(3) / 2
   EXPECT_NEAR(EffectiveFocalPx(o, 768), 768.0 * std::sqrt(3.0) / 2.0, 1e-9);
-  EXPECT_NEAR(ForImageWidth(o, 768).focal_px, 768.0 * std::sqrt(3.0) / 2.0, 1e-9);
+  const TrackerOptions sized = ForImageSize(o, 768, 432);
+  EXPECT_NEAR(sized.focal_px, 768.0 * std::sqrt(3.0) / 2.0, 1e-9);
+  ASSERT_TRUE(sized.principal_point_px.has_value());  // the image centre
+  EXPECT_EQ(*sized.principal_point_px, Vec2(383.5, 215.5));
+  TrackerOptions given = o;
+  given.principal_point_px = Vec2(400.0, 200.0);  // a given one is kept
+  EXPECT_EQ(*ForImageSize(given, 768, 432).principal_point_px, Vec2(400.0, 200.0));
+  EXPECT_FALSE(ForImageSize(o, 0, 0).principal_point_px.has_value());
   EXPECT_EQ(EffectiveFocalPx(o, 0), 0.0);  // no width known: no focal
   o.focal_px = 579.4;
   EXPECT_EQ(EffectiveFocalPx(o, 768), 579.4);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/common/error.h"
+#include "core/geometry/pinhole.h"
 #include "core/tracking/view_prior.h"
 
 namespace hgpt {
@@ -160,6 +161,90 @@ TEST(ViewPrior, MotionCueTellsALeftWalkerFromARightWalker) {
   }
   EXPECT_FALSE(still.Active());
   EXPECT_EQ(still.LogFactor({270.0, 0.0}, 200.0), 0.0);
+}
+
+// docs/design.md: The pelvis off the optical axis. A level pinhole camera,
+// pitched down at a point beside the walker; the pelvis moves along its
+// heading. The rates PredictImageRates gives at the relative view must be
+// the ones the camera's projection gives by central differences: du/dt of
+// the pelvis and d ln S/dt, S = f / Z.
+Mat3 YawDeg(double deg) { return Eigen::AngleAxisd(deg * M_PI / 180.0, Vec3::UnitY()).toRotationMatrix(); }
+
+TEST(ViewPrior, PredictedImageRatesAreAPinholeCamerasOffTheAxis) {
+  const double f = 579.0;
+  const Vec3 velocity_heading(0.05, 0.0, 1.3);  // m/s: forward, a little left
+  int cases = 0;
+  for (const Vec3& camera_at : {Vec3(0.5, 1.6, 5.0), Vec3(-1.0, 3.5, -4.0), Vec3(2.0, 0.9, 3.0)}) {
+    const PinholeCamera camera = PinholeCamera::LookAt(camera_at, Vec3(0.3, 0.9, 0.2), Vec3::UnitY(), f, 640, 480);
+    for (const Vec3& pelvis : {Vec3(-1.2, 0.95, 0.4), Vec3(1.5, 0.9, -0.6), Vec3(0.3, 0.9, 0.2)}) {
+      for (double heading : {0.0, 70.0, 160.0, 250.0}) {
+        const Vec3 velocity = YawDeg(heading) * velocity_heading;
+        const double h = 1e-4;
+        const Vec2 before = camera.Project(pelvis - h * velocity), after = camera.Project(pelvis + h * velocity);
+        const double z_before = camera.ToCamera(pelvis - h * velocity).z(), z_after = camera.ToCamera(pelvis + h * velocity).z();
+        const double du = (after.x() - before.x()) / (2 * h);
+        const double dlns = (std::log(f / z_after) - std::log(f / z_before)) / (2 * h);
+        const ViewAngles view = ViewFromDirection(YawDeg(-heading) * (camera.position_m - pelvis));
+        const double s = f / camera.ToCamera(pelvis).z();
+        const Vec2 off_axis = (camera.Project(pelvis) - camera.PrincipalPoint()) / f;
+        const Vec2 rates = PredictImageRates(view, velocity_heading, s, f, off_axis, 0.0);
+        EXPECT_NEAR(rates.x(), du, 1e-5 * std::max(1.0, std::abs(du))) << "heading " << heading;
+        EXPECT_NEAR(rates.y(), dlns, 1e-6 * std::max(1.0, std::abs(dlns))) << "heading " << heading;
+        // On the axis the off-axis terms vanish: the weak-perspective form at R = f / S.
+        const Vec2 on_axis = PredictImageRates(view, velocity_heading, s, f, Vec2::Zero(), 0.0);
+        const Vec2 weak = PredictImageRates(view, velocity_heading, s, 0.0, off_axis, f / s);
+        EXPECT_NEAR(on_axis.x(), weak.x(), 1e-9);
+        EXPECT_NEAR(on_axis.y(), weak.y(), 1e-12);
+        ++cases;
+      }
+    }
+  }
+  EXPECT_EQ(cases, 36);
+}
+
+// A walker crossing a static camera's image at constant depth, well off the
+// axis: its scale does not change although its view is not a side view.
+// Taking the pelvis on the axis explains the constant scale with a pure
+// side view; seeing it where it is puts the cue's best view on the true one.
+TEST(ViewPrior, MotionCueSeesAPelvisOffTheAxisWithoutBias) {
+  const double f = 579.0;
+  const PinholeCamera camera = PinholeCamera::LookAt(Vec3(0.0, 0.9, 5.0), Vec3(0.0, 0.9, 0.0), Vec3::UnitY(), f, 640, 480);
+  const double speed = 1.3;  // along world +X (the heading 90 deg), to the image right
+  MotionCueOptions o;
+  o.enabled = true;
+  o.window_s = 0.5;
+  MotionCue perspective(o, Vec3(0.0, 0.0, speed), f, camera.PrincipalPoint());
+  MotionCue on_axis(o, Vec3(0.0, 0.0, speed), f);
+  Vec3 pelvis;
+  for (int t = 0; t < 16; ++t) {
+    pelvis = Vec3(1.6 + speed * t / 30.0, 0.9, 0.0);  // 18-22 deg right of the axis
+    FrameObservation obs;
+    obs.visible[kPelvisIndex] = obs.visible[kHeadIndex] = true;
+    obs.points_px[kPelvisIndex] = camera.Project(pelvis);
+    obs.points_px[kHeadIndex] = camera.Project(pelvis + Vec3(0.0, 0.55, 0.0));
+    obs.time_ns = static_cast<int64_t>(t * 1e9 / 30.0);
+    const double s = f / camera.ToCamera(pelvis).z();
+    for (MotionCue* cue : {&perspective, &on_axis}) {
+      cue->AddObservation(obs);
+      cue->AddScale(s);
+    }
+  }
+  ASSERT_TRUE(perspective.Active());
+  const double s = f / camera.ToCamera(pelvis).z();
+  const ViewAngles truth = ViewFromDirection(YawDeg(-90.0) * (camera.position_m - pelvis));
+  EXPECT_LT(truth.theta_deg, 250.0);  // about 246 deg (the right side, 24 deg off): not a side view
+  // The best azimuth of each cue at the true elevation, on a 1-degree ring.
+  const auto best_theta = [&](const MotionCue& cue) {
+    double best = -1e300, at = 0.0;
+    for (int th = 0; th < 360; ++th) {
+      const double l = cue.LogFactor({static_cast<double>(th), truth.phi_deg}, s);
+      if (l > best) best = l, at = th;
+    }
+    return at;
+  };
+  EXPECT_NEAR(best_theta(perspective), truth.theta_deg, 2.0);
+  EXPECT_NEAR(best_theta(on_axis), 270.0, 4.0);  // the bias this removes
+  EXPECT_NEAR(perspective.LogFactor(truth, s), 0.0, 0.01);
 }
 
 TEST(ViewPrior, MotionCueTellsAnApproachingWalkerFromAReceding) {
