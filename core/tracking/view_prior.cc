@@ -275,9 +275,17 @@ double MotionCue::LogFactor(const ViewAngles& view, double scale_px_per_m, int m
   // (-sin theta, cos theta cos phi) times its speed in those units.
   const Vec3& step = step_m_[static_cast<size_t>(motion)];
   const double distance = focal_px_ > 0.0 ? focal_px_ / scale_px_per_m : options_.nominal_distance_m;
-  const Vec2 rates = PredictImageRates(view, step, scale_px_per_m, focal_px_, off_axis_, distance);
-  const double pred_lateral = rates.x() / (scale_px_per_m * min_speed_m_);
-  const double pred_depth = rates.y() * distance / min_speed_m_;
+  double pred_lateral = 0.0, pred_depth = 0.0;
+  if (focal_px_ > 0.0 && principal_point_px_) {
+    const Vec2 rates = PredictImageRates(view, step, scale_px_per_m, focal_px_, off_axis_, distance);
+    pred_lateral = rates.x() / (scale_px_per_m * min_speed_m_);
+    pred_depth = rates.y() * distance / min_speed_m_;
+  } else {
+    // The pelvis on the axis: PredictImageRates's weak-perspective form in
+    // these units, written out so that the protocols' figures stay the same.
+    pred_lateral = ProjectionRows(view).row(0).dot(step) / min_speed_m_;
+    pred_depth = ViewDirection(view).dot(step) / min_speed_m_;
+  }
   const double obs_lateral = u_rate_ / (scale_px_per_m * min_speed_m_);
   const double obs_depth = log_s_rate_ * distance / min_speed_m_;
   const double wl = 1.0 / (options_.lateral_sigma * options_.lateral_sigma);
