@@ -99,6 +99,8 @@ OptionTable<DetectorOptions> BuildDetectorFields() {
       [](auto& o) -> auto& { return o.max_jump; }, {0.05, 1.0});
   add("max_track_gap_frames", "a label unseen this many frames is assigned afresh",
       [](auto& o) -> auto& { return o.max_track_gap_frames; });
+  add("no_pelvis_when_cut", "no pelvis from a blob cut by the side or bottom of the image (a body partly out of the picture)",
+      [](auto& o) -> auto& { return o.no_pelvis_when_cut; }, {0, 1});
   add("pelvis_from_shape", "pelvis from where the legs split, anchored by the head top (else the fixed fraction)",
       [](auto& o) -> auto& { return o.pelvis_from_shape; }, {0, 1});
   add("kalman_measurement_sigma", "a star-skeleton tip's noise in the extremity filters (blob heights)",

@@ -169,6 +169,10 @@ PelvisEstimate EstimatePelvis(const cv::Mat& silhouette, const cv::Rect& blob_bo
 }
 
 
+bool CutBySideOrBottom(const cv::Rect& box, cv::Size image) {
+  return box.x <= 0 || box.x + box.width >= image.width || box.y + box.height >= image.height;
+}
+
 bool LabellingOptions::Check(std::string* error) const {
   constexpr auto Fail = FailField;
   if (!(full_confidence_prominence > 0.0) || !std::isfinite(full_confidence_prominence))
@@ -431,6 +435,7 @@ void ExtremityLabeller::Label(const DetectorReport& report, FrameObservation* ob
       obs->visible[kHeadIndex] && chosen[kHeadIndex] >= 0 ? std::optional<double>(obs->points_px[kHeadIndex].y())
                                                           : std::nullopt;
   last_pelvis_ = EstimatePelvis(report.silhouette, report.blob_box, c, head_top, options_);
+  if (options_.no_pelvis_when_cut && CutBySideOrBottom(report.blob_box, size)) return;
   obs->points_px[kPelvisIndex] = Vec2(last_pelvis_.point_px.x, last_pelvis_.point_px.y);
   obs->visible[kPelvisIndex] = true;
   obs->confidence[kPelvisIndex] = last_pelvis_.confidence;

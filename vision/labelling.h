@@ -81,6 +81,13 @@ struct LabellingOptions {
   // detected head top and blob bottom; docs/detector.md: Pelvis from the
   // shape.)
   double pelvis_height_fraction = 0.39;
+  // A blob that reaches the side or the bottom of the image is a body
+  // partly out of the picture: its shape gives no pelvis (the fixed
+  // fraction runs to the cut, the row's middle is the cut's), and a pelvis
+  // held at the border is not the person's image motion. True: such a frame
+  // reports no pelvis (CutBySideOrBottom; docs/detector.md: A body cut by
+  // the image border).
+  bool no_pelvis_when_cut = true;
 
   // --- Temporal association (docs/detector.md: Extremities over time) ---
   // A point farther than this (fraction of the blob height, relative to the
@@ -115,6 +122,13 @@ struct LabellingOptions {
   // False (with the field and value in *error unless error is null) when a field is out of range.
   bool Check(std::string* error) const;
 };
+
+// True when `box` reaches the first or last column or the last row of an
+// image of `image` size: the body is cut by the side or the bottom of the
+// picture. The top row is left out: a head cut off there still leaves the
+// fixed fraction's pelvis close (docs/detector.md: A body cut by the image
+// border).
+bool CutBySideOrBottom(const cv::Rect& box, cv::Size image);
 
 // Where a frame's pelvis came from (docs/detector.md: Pelvis from the shape).
 enum class PelvisSource {

@@ -75,13 +75,14 @@ const Scene& TheScene() {
 }
 
 // The second half's mean view error of a `track`-like run.
-double SecondHalfViewError(bool prior) {
+double SecondHalfViewError(bool prior, bool no_pelvis_when_cut) {
   const Scene& s = TheScene();
   const AppSettings settings = TrackCommandDefaults(true);
   VideoTrackOptions o;
   o.tracker = settings.tracker;
   o.detector = settings.detector;
   if (!prior) o.tracker.auto_view.elevation_sigma_deg = 0.0;
+  o.detector.no_pelvis_when_cut = no_pelvis_when_cut;
   vision::SilhouetteDetector detector(o.detector);
   vision::VideoFileSource source(s.mp4);
   vision::SeedBackgroundForSource(&detector, s.mp4, "", source.Info().frame_size);
@@ -99,14 +100,24 @@ double SecondHalfViewError(bool prior) {
 }
 
 TEST(ElevationPrior, KeepsARenderedWalkerSeenFromBehindAndAboveOffItsMirror) {
-  const double with = SecondHalfViewError(true);
-  const double without = SecondHalfViewError(false);
-  std::printf("second-half view error: %.1f deg with the elevation prior, %.1f without\n", with, without);
-  // Measured 12.1 and 144.9 degrees (with the 84-view g30 model of
-  // docs/design.md on the same render, 7.2 and 150.0); the bounds: the
-  // goal of 20 degrees for front and back views, and the mirror's neighbourhood.
-  EXPECT_LT(with, 20.0);
-  EXPECT_GT(without, 90.0);
+  // The render starts with the walker cut by the image border. A start on
+  // that cut body's pelvis settled on the front/back mirror, which the
+  // elevation prior corrects; a cut body reporting no pelvis
+  // (docs/detector.md: A body cut by the image border) avoids that start.
+  const double both = SecondHalfViewError(true, true);
+  const double prior_only = SecondHalfViewError(true, false);
+  const double cut_only = SecondHalfViewError(false, true);
+  const double neither = SecondHalfViewError(false, false);
+  std::printf("second-half view error: %.1f deg with the elevation prior and no pelvis when cut, %.1f with the prior "
+              "alone, %.1f with the cut rule alone, %.1f with neither\n",
+              both, prior_only, cut_only, neither);
+  // Measured 7.8, 5.9, 3.9 and 141.4 degrees in that order (before the cut
+  // rule, the prior alone gave 12.1 and neither 144.9). The bounds: the goal
+  // of 20 degrees for front and back views, and the mirror's neighbourhood.
+  EXPECT_LT(both, 20.0);
+  EXPECT_LT(prior_only, 20.0);
+  EXPECT_LT(cut_only, 20.0);
+  EXPECT_GT(neither, 90.0);
 }
 
 }  // namespace

@@ -245,6 +245,33 @@ TEST(ExtremityLabeller, OnePointOfATrackedPairGoesToTheNearerPrediction) {
   EXPECT_FALSE(o.visible[kRightFootIndex]);
 }
 
+// docs/detector.md: A body cut by the image border. The 100 x 200 blob moved
+// so that its box reaches each border of the 640 x 320 mask in turn: cut at a
+// side or the bottom, the frame has no pelvis (the extremities stay); cut at
+// the top, or inside the image, it has one; with the rule off, always.
+TEST(ExtremityLabeller, ABodyCutBySideOrBottomHasNoPelvis) {
+  const std::vector<Peak> peaks{{150, 55, 40}, {125, 245, 40}, {175, 245, 40}};
+  struct Case {
+    cv::Point2d shift;
+    bool cut;
+  };
+  const std::vector<Case> cases{{{0, 0}, false},     {{-100, 0}, true},  {{440, 0}, true},
+                                {{0, 70}, true},     {{0, -50}, false},  {{439, 69}, false}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE("shift " + std::to_string(c.shift.x) + ", " + std::to_string(c.shift.y));
+    const DetectorReport r = Blob(peaks, c.shift);
+    EXPECT_EQ(CutBySideOrBottom(r.blob_box, r.silhouette.size()), c.cut);
+    LabellingOptions o;
+    ExtremityLabeller on(o);
+    const FrameObservation seen = Label(on, r);
+    EXPECT_EQ(seen.visible[kPelvisIndex], !c.cut);
+    EXPECT_EQ(seen.NumVisibleExtremities(), 3);  // the head and both feet, cut or not
+    o.no_pelvis_when_cut = false;
+    ExtremityLabeller off(o);
+    EXPECT_TRUE(Label(off, r).visible[kPelvisIndex]);
+  }
+}
+
 TEST(LabellingOptions, BadFieldsAreNamed) {
   EXPECT_TRUE(LabellingOptions{}.Check(nullptr));
   const auto expect_bad = [](const LabellingOptions& o, const std::string& field) {

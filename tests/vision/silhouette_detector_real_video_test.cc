@@ -11,6 +11,7 @@
 
 #include "core/mocap/extremities.h"
 #include "tests/test_data.h"
+#include "vision/labelling.h"
 #include "vision/silhouette_detector.h"
 #include "vision/overlay.h"
 #include "vision/video_source.h"
@@ -63,7 +64,7 @@ TEST(DetectorOnRealVideo, FindsThePeopleOfTheIntelClip) {
   // detector achieves on this clip with a margin, so a regression shows.
   const std::pair<uint64_t, uint64_t> standing[] = {{90, 180},   {260, 430},   {540, 680},
                                                     {780, 850},  {950, 1170},  {1260, 1340}};
-  int frames = 0, person = 0, head = 0, foot = 0, head_in_top_fifth = 0;
+  int frames = 0, person = 0, head = 0, foot = 0, head_in_top_fifth = 0, cut = 0;
   for (const auto& [first, last] : standing) {
     for (uint64_t f = first; f <= last; f += 10) {
       const Detection& d = detections.at(f);
@@ -77,6 +78,16 @@ TEST(DetectorOnRealVideo, FindsThePeopleOfTheIntelClip) {
         const bool top_fifth = d.observation.points_px[0].y() < d.report.blob_box.y + 0.2 * d.report.blob_box.height;
         head_in_top_fifth += top_fifth ? 1 : 0;
         if (!top_fifth) std::cout << "frame " << f << ": head below the blob's top fifth\n";
+        // A blob cut by the side or the bottom has no pelvis (docs/detector.md:
+        // A body cut by the image border).
+        if (!d.observation.visible[kPelvisIndex]) {
+          // (The clip's 432 rows are under the working height: the mask is the frame's size.)
+          ASSERT_EQ(d.report.mask_scale, cv::Point2d(1.0, 1.0));
+          EXPECT_TRUE(CutBySideOrBottom(d.report.blob_box, d.report.silhouette.size())) << f;
+          ++cut;
+          std::cout << "frame " << f << ": cut by the border, no pelvis (box " << d.report.blob_box << ")\n";
+          continue;
+        }
         EXPECT_NEAR(d.observation.points_px[kPelvisIndex].y(), d.report.blob_box.y + 0.5 * d.report.blob_box.height,
                     0.15 * d.report.blob_box.height)
             << f;
@@ -84,8 +95,9 @@ TEST(DetectorOnRealVideo, FindsThePeopleOfTheIntelClip) {
     }
   }
   std::cout << "standing frames " << frames << ": person " << person << ", head " << head << ", a foot " << foot
-            << "\n";
+            << ", cut by the border " << cut << "\n";
   EXPECT_GE(person, 0.9 * frames);
+  EXPECT_LE(cut, frames / 20);  // 1 of 83: frame 800's feet on the bottom row
   EXPECT_GE(head, 0.6 * frames);
   // The man in the grey shirt against the white wall (frames 1260-1340) is
   // segmented without his head and upper back in most frames, and a
