@@ -6,6 +6,7 @@
 
 #include "core/common/error.h"
 #include "core/eval/pose_floor.h"
+#include "core/geometry/pinhole.h"
 #include "core/mocap/extremities.h"
 
 namespace hgpt {
@@ -149,6 +150,10 @@ void SetE4Scene(TrackingScenario* s) {
   s->observations.frame_whole_path = true;
   s->tracker.initial_view = s->observations.view;
   s->tracker.focal_px = s->observations.focal_px;
+  // The camera's principal point, as a video gives it (docs/design.md: The
+  // pelvis off the optical axis): the static camera frames the whole path,
+  // so the pelvis crosses its image well off the axis.
+  s->tracker.principal_point_px = ImageCentrePx(s->observations.image_width, s->observations.image_height);
 }
 
 // The paper reference of rows beyond the paper.
