@@ -220,7 +220,17 @@ int RunDemo(DemoArgs a) {
       bar.Callback());
   bar.Finish();
   input.Close();
-  WriteTruthFiles(truth, a.output + "_truth.json", "");
+  {
+    // The truth file counts video frames, as render-mocap's does and as the
+    // track files do (docs/formats.md: Render ground truth): the walk starts
+    // after the empty opening. The scoring below pairs frames by position.
+    TrialTruth in_video = truth;
+    for (FrameTruth& t : in_video.frames) {
+      t.frame += static_cast<uint64_t>(a.warmup_frames);
+      t.time_ns = static_cast<int64_t>(std::llround(static_cast<double>(t.frame) * 1e9 / models.fps));
+    }
+    WriteTruthFiles(in_video, a.output + "_truth.json", "");
+  }
   std::printf("video       %s: %d empty + %zu frames of %s, %dx%d, static camera at view (%.0f, %.0f), %.1f m\n",
               input_video.c_str(), a.warmup_frames, truth.frames.size(), test_name.c_str(), size.width, size.height,
               a.view[0], a.view[1], a.distance_m);

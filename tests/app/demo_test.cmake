@@ -34,6 +34,16 @@ foreach(f demo.bvh demo.json demo.jsonl demo.csv demo.mp4 demo.png demo_input.mp
     message(FATAL_ERROR "demo did not write ${f}")
   endif()
 endforeach()
+# The truth and the track count the same video frames (docs/formats.md:
+# Render ground truth): both start at the first frame after the empty opening.
+file(READ "${WORK_DIR}/demo_truth.json" truth_doc)
+file(READ "${WORK_DIR}/demo.json" track_doc)
+string(JSON truth_first GET "${truth_doc}" frames 0 frame)
+string(JSON track_first GET "${track_doc}" frames 0 frame)
+if(NOT truth_first EQUAL track_first OR truth_first EQUAL 0)
+  message(FATAL_ERROR "demo_truth.json starts at frame ${truth_first}, demo.json at ${track_first}: "
+                      "both should be the first frame after the empty opening")
+endif()
 # The summary (docs/formats.md: Demo summary), read as JSON.
 file(READ "${WORK_DIR}/summary.json" summary)
 string(JSON format GET "${summary}" format)
