@@ -225,10 +225,7 @@ int RunDemo(DemoArgs a) {
     // track files do (docs/formats.md: Render ground truth): the walk starts
     // after the empty opening. The scoring below pairs frames by position.
     TrialTruth in_video = truth;
-    for (FrameTruth& t : in_video.frames) {
-      t.frame += static_cast<uint64_t>(a.warmup_frames);
-      t.time_ns = static_cast<int64_t>(std::llround(static_cast<double>(t.frame) * 1e9 / models.fps));
-    }
+    ShiftToVideoFrames(static_cast<uint64_t>(a.warmup_frames), &in_video);
     WriteTruthFiles(in_video, a.output + "_truth.json", "");
   }
   std::printf("video       %s: %d empty + %zu frames of %s, %dx%d, static camera at view (%.0f, %.0f), %.1f m\n",

@@ -178,10 +178,7 @@ int RunRenderMocap(const RenderArgs& a) {
   truth.asf = a.asf;
   truth.amc = a.amc;
   // Truth frames are video frames: after the empty opening.
-  for (FrameTruth& t : truth.frames) {
-    t.frame += shift;
-    t.time_ns = static_cast<int64_t>(std::llround(t.frame * 1e9 / motion.fps));
-  }
+  ShiftToVideoFrames(shift, &truth);
   WriteTruthFiles(truth, a.truth_json, a.truth_csv);
   if (!a.marks_out.empty()) WriteTextFile(a.marks_out, vision::FormatMarksJson(MarksFromTruth(truth, a.marks_every)));
 

@@ -342,6 +342,13 @@ std::string Truth3dCsvPath(const std::string& points_csv_path) {
   return p.string();
 }
 
+void ShiftToVideoFrames(uint64_t empty_frames, TrialTruth* truth) {
+  for (FrameTruth& t : truth->frames) {
+    t.frame += empty_frames;
+    t.time_ns = static_cast<int64_t>(std::llround(t.frame * 1e9 / truth->fps));
+  }
+}
+
 void WriteTruthFiles(const TrialTruth& truth, const std::string& json_path, const std::string& csv_path) {
   if (!json_path.empty()) WriteTextFile(json_path, FormatTruthJson(truth));
   if (!csv_path.empty()) {

@@ -163,6 +163,10 @@ std::string FormatTruthJson(const TrialTruth& truth);
 std::string FormatTruthCsv3d(const TrialTruth& truth);
 // X.csv -> X.3d.csv.
 std::string Truth3dCsvPath(const std::string& points_csv_path);
+// Renumbers the frames as video frames after `empty_frames` frames of the
+// empty scene: frame += empty_frames, time_ns from the new frame at
+// truth->fps (docs/formats.md: Render ground truth).
+void ShiftToVideoFrames(uint64_t empty_frames, TrialTruth* truth);
 // Writes the JSON (when json_path is not empty) and the two CSVs (when
 // csv_path is not empty). Throws InputError when a file cannot be written.
 void WriteTruthFiles(const TrialTruth& truth, const std::string& json_path, const std::string& csv_path);
