@@ -170,20 +170,20 @@ double LeastSquaresSlope(const std::vector<Vec2>& samples) {
   return sxx > 0.0 ? sxy / sxx : 0.0;
 }
 
-Vec2 PredictImageRates(const ViewAngles& view, const Vec3& velocity_m_per_s, double scale_px_per_m, double focal_px,
-                       const Vec2& off_axis, double distance_m) {
+Vec2 PredictImageRates(const ViewAngles& view, const Vec3& velocity_m_per_s, const std::optional<Vec2>& off_axis) {
   // The velocity in the view's own camera frame: right, down, away from the
   // camera along the ray (ProjectionRows).
   const Mat23 rows = ProjectionRows(view);
-  const double right = rows.row(0).dot(velocity_m_per_s), down = rows.row(1).dot(velocity_m_per_s);
+  const double right = rows.row(0).dot(velocity_m_per_s);
+  if (!off_axis) return Vec2(right, ViewDirection(view).dot(velocity_m_per_s));
+  const double down = rows.row(1).dot(velocity_m_per_s);
   const double away = -ViewDirection(view).dot(velocity_m_per_s);
-  if (!(focal_px > 0.0)) return Vec2(scale_px_per_m * right, -away / distance_m);
   // docs/design.md: The pelvis off the optical axis. The ray to the pelvis in
   // the camera's frame (x right, y down, z forward); world up of a level
   // camera pitched down by p is (0, -cos p, -sin p), and the camera is at the
   // view's elevation seen from the pelvis: up . (-ray) = sin phi, that is
   // A cos p + B sin p = sin phi with (A, B) = (ray_y, ray_z).
-  const Vec3 ray = Vec3(off_axis.x(), off_axis.y(), 1.0).normalized();
+  const Vec3 ray = Vec3(off_axis->x(), off_axis->y(), 1.0).normalized();
   const double a = ray.y(), b = ray.z();
   const double c = std::clamp(std::sin(view.phi_deg * M_PI / 180.0) / std::hypot(a, b), -1.0, 1.0);
   const double pitch = std::atan2(b, a) - std::acos(c);
@@ -191,8 +191,8 @@ Vec2 PredictImageRates(const ViewAngles& view, const Vec3& velocity_m_per_s, dou
   const Vec3 right_axis = ray.cross(up).normalized();
   const Vec3 down_axis = ray.cross(right_axis);
   const Vec3 v = right * right_axis + down * down_axis + away * ray;
-  // u = cx + f X / Z with Z = f / S: du/dt = S (dX/dt - x_n dZ/dt); S ~ 1 / Z.
-  return Vec2(scale_px_per_m * (v.x() - off_axis.x() * v.z()), -v.z() * scale_px_per_m / focal_px);
+  // u = cx + f X / Z: du/dt = (f / Z) (dX/dt - x_n dZ/dt); S ~ 1 / Z.
+  return Vec2(v.x() - off_axis->x() * v.z(), -v.z());
 }
 
 MotionCue::MotionCue(const MotionCueOptions& options, std::vector<Vec3> velocities_m_per_s, double focal_px,
@@ -213,7 +213,7 @@ void MotionCue::Reset() {
   log_s_.clear();
   u_rate_ = log_s_rate_ = 0.0;
   scale_px_per_m_ = 0.0;
-  off_axis_ = Vec2::Zero();
+  off_axis_.reset();
   active_ = false;
 }
 
@@ -275,17 +275,9 @@ double MotionCue::LogFactor(const ViewAngles& view, double scale_px_per_m, int m
   // (-sin theta, cos theta cos phi) times its speed in those units.
   const Vec3& step = step_m_[static_cast<size_t>(motion)];
   const double distance = focal_px_ > 0.0 ? focal_px_ / scale_px_per_m : options_.nominal_distance_m;
-  double pred_lateral = 0.0, pred_depth = 0.0;
-  if (focal_px_ > 0.0 && principal_point_px_) {
-    const Vec2 rates = PredictImageRates(view, step, scale_px_per_m, focal_px_, off_axis_, distance);
-    pred_lateral = rates.x() / (scale_px_per_m * min_speed_m_);
-    pred_depth = rates.y() * distance / min_speed_m_;
-  } else {
-    // The pelvis on the axis: PredictImageRates's weak-perspective form in
-    // these units, written out so that the protocols' figures stay the same.
-    pred_lateral = ProjectionRows(view).row(0).dot(step) / min_speed_m_;
-    pred_depth = ViewDirection(view).dot(step) / min_speed_m_;
-  }
+  // The pelvis where it is in the image with a camera model, else on the axis.
+  const Vec2 rates = PredictImageRates(view, step, off_axis_);
+  const double pred_lateral = rates.x() / min_speed_m_, pred_depth = rates.y() / min_speed_m_;
   const double obs_lateral = u_rate_ / (scale_px_per_m * min_speed_m_);
   const double obs_depth = log_s_rate_ * distance / min_speed_m_;
   const double wl = 1.0 / (options_.lateral_sigma * options_.lateral_sigma);

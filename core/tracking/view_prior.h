@@ -111,17 +111,16 @@ ViewSearchResult SearchGridViews(const HierarchicalModelSet& models, const Frame
 ViewAngles FrontBackMirror(const ViewAngles& view);
 ViewAngles LeftRightMirror(const ViewAngles& view);
 
-// The image rates a static camera shows of a pelvis that moves at
-// `velocity_m_per_s` (heading frame, x left, z forward) seen from `view` at
-// scale S = `scale_px_per_m`: x = du/dt of the pelvis in px/s, y = d ln S / dt
-// in 1/s (docs/design.md: The pelvis off the optical axis). With focal_px > 0
-// the camera is a level pinhole (no roll) of that focal length, the pelvis
-// at `off_axis` = ((u - cx) / f, (v - cy) / f) in its image, at depth f / S
-// along the optical axis; the camera's pitch is the one that puts it at the
-// view's elevation. With focal_px 0 the projection is weak perspective about
-// the pelvis (off_axis unused) and the camera `distance_m` away.
-Vec2 PredictImageRates(const ViewAngles& view, const Vec3& velocity_m_per_s, double scale_px_per_m, double focal_px,
-                       const Vec2& off_axis, double distance_m);
+// The image motion a static camera shows of a pelvis that moves at
+// `velocity_m_per_s` (heading frame, x left, z forward) seen from `view`, in
+// metres per second at the pelvis: x = (du/dt) / S, the sideways rate, and
+// y = (d ln S / dt) Z with Z = f / S, the rate of approach (docs/design.md:
+// The pelvis off the optical axis). Without `off_axis`, weak perspective
+// about the pelvis: x = r_V . v and y = d_V . v. With off_axis = ((u - cx) /
+// f, (v - cy) / f), the pelvis's place in the image, a level pinhole camera
+// (no roll) whose pitch puts it at the view's elevation: x = dX/dt - x_n
+// dZ/dt and y = -dZ/dt in the camera's frame.
+Vec2 PredictImageRates(const ViewAngles& view, const Vec3& velocity_m_per_s, const std::optional<Vec2>& off_axis);
 
 // The observed image motion of the pelvis and of the scale over a sliding
 // window, and the per-particle factor it gives.
@@ -168,7 +167,9 @@ class MotionCue {
   double min_speed_m_ = 0.0;     // the slowest positive one
   double focal_px_ = 0.0;
   std::optional<Vec2> principal_point_px_;
-  Vec2 off_axis_ = Vec2::Zero();  // the newest pelvis's ((u - cx) / f, (v - cy) / f)
+  // The newest pelvis's ((u - cx) / f, (v - cy) / f); unset without a
+  // focal length and a principal point.
+  std::optional<Vec2> off_axis_;
   std::vector<Vec2> pelvis_;   // (t in s, u)
   std::vector<Vec2> log_s_;    // (t, ln head-to-pelvis distance)
   double scale_px_per_m_ = 0.0;

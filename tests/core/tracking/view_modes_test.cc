@@ -187,12 +187,13 @@ TEST(ViewPrior, PredictedImageRatesAreAPinholeCamerasOffTheAxis) {
         const ViewAngles view = ViewFromDirection(YawDeg(-heading) * (camera.position_m - pelvis));
         const double s = f / camera.ToCamera(pelvis).z();
         const Vec2 off_axis = (camera.Project(pelvis) - camera.PrincipalPoint()) / f;
-        const Vec2 rates = PredictImageRates(view, velocity_heading, s, f, off_axis, 0.0);
-        EXPECT_NEAR(rates.x(), du, 1e-5 * std::max(1.0, std::abs(du))) << "heading " << heading;
-        EXPECT_NEAR(rates.y(), dlns, 1e-6 * std::max(1.0, std::abs(dlns))) << "heading " << heading;
-        // On the axis the off-axis terms vanish: the weak-perspective form at R = f / S.
-        const Vec2 on_axis = PredictImageRates(view, velocity_heading, s, f, Vec2::Zero(), 0.0);
-        const Vec2 weak = PredictImageRates(view, velocity_heading, s, 0.0, off_axis, f / s);
+        // In pixels: du/dt = S x, d ln S/dt = y / Z with Z = f / S.
+        const Vec2 rates = PredictImageRates(view, velocity_heading, off_axis);
+        EXPECT_NEAR(s * rates.x(), du, 1e-5 * std::max(1.0, std::abs(du))) << "heading " << heading;
+        EXPECT_NEAR(rates.y() * s / f, dlns, 1e-6 * std::max(1.0, std::abs(dlns))) << "heading " << heading;
+        // On the axis the off-axis terms vanish: the weak-perspective form.
+        const Vec2 on_axis = PredictImageRates(view, velocity_heading, Vec2::Zero());
+        const Vec2 weak = PredictImageRates(view, velocity_heading, std::nullopt);
         EXPECT_NEAR(on_axis.x(), weak.x(), 1e-9);
         EXPECT_NEAR(on_axis.y(), weak.y(), 1e-12);
         ++cases;
