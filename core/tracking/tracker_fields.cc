@@ -101,6 +101,10 @@ OptionTable<TrackerOptions> BuildTrackerFields() {
   add(MakeOptionField<O>(vp, "motion_depth_sigma", "motion-depth-sigma",
                          "std of the depth rate (from d ln S), in units of the training walking speed",
                          [](auto& o) -> auto& { return o.motion_cue.depth_sigma; }, {0.05, 3.0}));
+  add(MakeOptionField<O>(vp, "motion_vertical_sigma", "motion-vertical-sigma",
+                         "std of the pelvis's vertical image rate, in units of the training walking speed "
+                         "(0: leave it out, for a camera with roll)",
+                         [](auto& o) -> auto& { return o.motion_cue.vertical_sigma; }, {0.0, 3.0}));
   add(MakeOptionField<O>(vp, "motion_nominal_distance_m", "motion-distance",
                          "camera distance for the depth rate when --focal is 0, metres",
                          [](auto& o) -> auto& { return o.motion_cue.nominal_distance_m; }, {0.5, 50.0}));

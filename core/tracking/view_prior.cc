@@ -38,6 +38,8 @@ bool MotionCueOptions::Check(std::string* error) const {
   if (!(window_s > 0.0)) return fail("window_s must be > 0 (got " + std::to_string(window_s) + ")");
   if (!(lateral_sigma > 0.0)) return fail("lateral_sigma must be > 0 (got " + std::to_string(lateral_sigma) + ")");
   if (!(depth_sigma > 0.0)) return fail("depth_sigma must be > 0 (got " + std::to_string(depth_sigma) + ")");
+  if (!(vertical_sigma >= 0.0) || !std::isfinite(vertical_sigma))
+    return fail("vertical_sigma must be >= 0 (got " + std::to_string(vertical_sigma) + ")");
   if (!(nominal_distance_m > 0.0))
     return fail("nominal_distance_m must be > 0 (got " + std::to_string(nominal_distance_m) + ")");
   if (!(speed_ratio_max >= 1.0))
@@ -170,13 +172,37 @@ double LeastSquaresSlope(const std::vector<Vec2>& samples) {
   return sxx > 0.0 ? sxy / sxx : 0.0;
 }
 
-Vec2 PredictImageRates(const ViewAngles& view, const Vec3& velocity_m_per_s, const std::optional<Vec2>& off_axis) {
+namespace {
+
+// docs/design.md: The vertical rate. The image length of a short vertical
+// segment at the pelvis (the head-to-pelvis distance the cue observes) is
+// (f / Z) |U_xy - n U_z| per metre, with U the world's up in the camera's
+// frame and n the pelvis's normalised image place. Its log rate times Z is
+// the depth rate plus the change of foreshortening as the ray turns,
+// dn/dt = (lateral, vertical) / Z.
+double TorsoRate(const Vec3& up_in_camera, const Vec2& n, double lateral, double vertical, double depth) {
+  const Vec2 w = up_in_camera.head<2>() - n * up_in_camera.z();
+  const double w2 = w.squaredNorm();
+  if (!(w2 > 1e-12)) return depth;  // looking straight down: the segment has no length
+  return depth - up_in_camera.z() * w.dot(Vec2(lateral, vertical)) / w2;
+}
+
+}  // namespace
+
+ImageRates PredictImageRates(const ViewAngles& view, const Vec3& velocity_m_per_s,
+                             const std::optional<Vec2>& off_axis) {
   // The velocity in the view's own camera frame: right, down, away from the
   // camera along the ray (ProjectionRows).
   const Mat23 rows = ProjectionRows(view);
   const double right = rows.row(0).dot(velocity_m_per_s);
-  if (!off_axis) return Vec2(right, ViewDirection(view).dot(velocity_m_per_s));
   const double down = rows.row(1).dot(velocity_m_per_s);
+  if (!off_axis) {
+    // Weak perspective: the view's own frame is the camera's, the pelvis on its axis.
+    const double depth = ViewDirection(view).dot(velocity_m_per_s);
+    const Vec3 world_up = Vec3::UnitY();
+    const Vec3 up(rows.row(0).dot(world_up), rows.row(1).dot(world_up), -ViewDirection(view).dot(world_up));
+    return {right, depth, down, TorsoRate(up, Vec2::Zero(), right, down, depth)};
+  }
   const double away = -ViewDirection(view).dot(velocity_m_per_s);
   // docs/design.md: The pelvis off the optical axis. The ray to the pelvis in
   // the camera's frame (x right, y down, z forward); world up of a level
@@ -191,8 +217,10 @@ Vec2 PredictImageRates(const ViewAngles& view, const Vec3& velocity_m_per_s, con
   const Vec3 right_axis = ray.cross(up).normalized();
   const Vec3 down_axis = ray.cross(right_axis);
   const Vec3 v = right * right_axis + down * down_axis + away * ray;
-  // u = cx + f X / Z: du/dt = (f / Z) (dX/dt - x_n dZ/dt); S ~ 1 / Z.
-  return Vec2(v.x() - off_axis->x() * v.z(), -v.z());
+  // u = cx + f X / Z: du/dt = (f / Z) (dX/dt - x_n dZ/dt), the same in v;
+  // S ~ 1 / Z.
+  const double lateral = v.x() - off_axis->x() * v.z(), vertical = v.y() - off_axis->y() * v.z();
+  return {lateral, -v.z(), vertical, TorsoRate(up, *off_axis, lateral, vertical, -v.z())};
 }
 
 MotionCue::MotionCue(const MotionCueOptions& options, std::vector<Vec3> velocities_m_per_s, double focal_px,
@@ -210,8 +238,9 @@ MotionCue::MotionCue(const MotionCueOptions& options, std::vector<Vec3> velociti
 
 void MotionCue::Reset() {
   pelvis_.clear();
+  pelvis_v_.clear();
   log_s_.clear();
-  u_rate_ = log_s_rate_ = 0.0;
+  u_rate_ = v_rate_ = log_s_rate_ = 0.0;
   scale_px_per_m_ = 0.0;
   off_axis_.reset();
   active_ = false;
@@ -221,6 +250,7 @@ void MotionCue::AddObservation(const FrameObservation& obs) {
   const double t = static_cast<double>(obs.time_ns) * 1e-9;
   if (obs.visible[kPelvisIndex]) {
     pelvis_.emplace_back(t, obs.points_px[kPelvisIndex].x());
+    pelvis_v_.emplace_back(t, obs.points_px[kPelvisIndex].y());
     if (focal_px_ > 0.0 && principal_point_px_)
       off_axis_ = (obs.points_px[kPelvisIndex] - *principal_point_px_) / focal_px_;
     // The head-to-pelvis distance follows S and hardly moves with the gait.
@@ -249,11 +279,13 @@ void MotionCue::Update() {
              s->end());
   };
   trim(&pelvis_);
+  trim(&pelvis_v_);
   trim(&log_s_);
   const size_t need = 4;
   active_ = false;
   if (pelvis_.size() < need || log_s_.size() < need || !(min_speed_m_ > 0.0)) return;
   u_rate_ = LeastSquaresSlope(pelvis_);
+  v_rate_ = LeastSquaresSlope(pelvis_v_);
   log_s_rate_ = LeastSquaresSlope(log_s_);
   // Observed speed against the slowest motion's training speed at the
   // current scale: a person slower than that is standing or turning.
@@ -261,7 +293,8 @@ void MotionCue::Update() {
   const double s = scale_px_per_m_;
   const double distance = focal_px_ > 0.0 ? focal_px_ / s : options_.nominal_distance_m;
   const double lateral = u_rate_ / (s * min_speed_m_), depth = log_s_rate_ * distance / min_speed_m_;
-  active_ = std::hypot(lateral, depth) >= options_.min_speed;
+  const double vertical = options_.vertical_sigma > 0.0 ? v_rate_ / (s * min_speed_m_) : 0.0;
+  active_ = std::sqrt(lateral * lateral + depth * depth + vertical * vertical) >= options_.min_speed;
 }
 
 double MotionCue::LogFactor(const ViewAngles& view, double scale_px_per_m, int motion) const {
@@ -276,18 +309,23 @@ double MotionCue::LogFactor(const ViewAngles& view, double scale_px_per_m, int m
   const Vec3& step = step_m_[static_cast<size_t>(motion)];
   const double distance = focal_px_ > 0.0 ? focal_px_ / scale_px_per_m : options_.nominal_distance_m;
   // The pelvis where it is in the image with a camera model, else on the axis.
-  const Vec2 rates = PredictImageRates(view, step, off_axis_);
-  const double pred_lateral = rates.x() / min_speed_m_, pred_depth = rates.y() / min_speed_m_;
-  const double obs_lateral = u_rate_ / (scale_px_per_m * min_speed_m_);
-  const double obs_depth = log_s_rate_ * distance / min_speed_m_;
-  const double wl = 1.0 / (options_.lateral_sigma * options_.lateral_sigma);
-  const double wd = 1.0 / (options_.depth_sigma * options_.depth_sigma);
+  const ImageRates rates = PredictImageRates(view, step, off_axis_);
+  // Observed and predicted rates with their weights: lateral, depth, vertical.
+  const double pred[3] = {rates.lateral / min_speed_m_, rates.torso / min_speed_m_, rates.vertical / min_speed_m_};
+  const double seen[3] = {u_rate_ / (scale_px_per_m * min_speed_m_), log_s_rate_ * distance / min_speed_m_,
+                          v_rate_ / (scale_px_per_m * min_speed_m_)};
+  const auto weight = [](double sigma) { return sigma > 0.0 ? 1.0 / (sigma * sigma) : 0.0; };
+  const double w[3] = {weight(options_.lateral_sigma), weight(options_.depth_sigma), weight(options_.vertical_sigma)};
   // The person's own speed: the best ratio to the motion's training speed, within bounds.
-  const double den = wl * pred_lateral * pred_lateral + wd * pred_depth * pred_depth;
-  double a = den > 1e-12 ? (wl * obs_lateral * pred_lateral + wd * obs_depth * pred_depth) / den : 1.0;
-  a = std::clamp(a, 1.0 / options_.speed_ratio_max, options_.speed_ratio_max);
-  const double el = obs_lateral - a * pred_lateral, ed = obs_depth - a * pred_depth;
-  return -0.5 * (wl * el * el + wd * ed * ed);
+  double num = 0.0, den = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    num += w[i] * seen[i] * pred[i];
+    den += w[i] * pred[i] * pred[i];
+  }
+  const double a = std::clamp(den > 1e-12 ? num / den : 1.0, 1.0 / options_.speed_ratio_max, options_.speed_ratio_max);
+  double chi2 = 0.0;
+  for (int i = 0; i < 3; ++i) chi2 += w[i] * (seen[i] - a * pred[i]) * (seen[i] - a * pred[i]);
+  return -0.5 * chi2;
 }
 
 }  // namespace hgpt

@@ -11,12 +11,15 @@
 // labels), so both stay populated until the motion cue separates them.
 //
 // Motion cue: with a static camera a walker's pelvis moves across the image at
-// S * (r_V . v) px per frame and the scale changes at d ln S = (d_V . v) / R per
-// frame, where v is the mean training step in the heading frame, r_V the
-// camera's right axis, d_V the direction to the camera and R = focal / S the
-// camera distance. A view whose predicted image motion disagrees with the
-// observed one (a walker to the image left is seen from the left side,
-// theta = 90; an approaching one from the front) is down-weighted.
+// S * (r_V . v) px per frame, down it at S * (d_V' . v) (d_V' the camera's
+// down axis), and the scale changes at d ln S = (d_V . v) / R per frame,
+// where v is the mean training step in the heading frame, r_V the camera's
+// right axis, d_V the direction to the camera and R = focal / S the camera
+// distance. A view whose predicted image motion disagrees with the observed
+// one (a walker to the image left is seen from the left side, theta = 90; an
+// approaching one from the front; one that comes down the picture from
+// above) is down-weighted. docs/design.md: The pelvis off the optical axis,
+// The vertical rate.
 
 #include <optional>
 #include <string>
@@ -76,6 +79,12 @@ struct MotionCueOptions {
   double lateral_sigma = 0.35;
   // Std of the depth rate, same units, > 0 (larger: R is often a guess).
   double depth_sigma = 0.6;
+  // Std of the vertical rate of the pelvis, same units, >= 0; 0 leaves the
+  // vertical rate out (a camera with roll, a walk up a slope). A walker who
+  // approaches a camera that looks down moves down the image at speed x
+  // sin phi: the one rate that sees the camera's elevation (docs/design.md:
+  // The vertical rate).
+  double vertical_sigma = 0.35;
   // Camera distance used when TrackerOptions::focal_px is 0, metres, > 0.
   double nominal_distance_m = 5.0;
   // The walker's speed may differ from the training speed by this factor
@@ -111,16 +120,29 @@ ViewSearchResult SearchGridViews(const HierarchicalModelSet& models, const Frame
 ViewAngles FrontBackMirror(const ViewAngles& view);
 ViewAngles LeftRightMirror(const ViewAngles& view);
 
+// The image motion of a pelvis, in metres per second at the pelvis.
+struct ImageRates {
+  double lateral = 0.0;   // (du/dt) / S, to the image right
+  double depth = 0.0;     // (d ln S / dt) Z with Z = f / S, towards the camera
+  double vertical = 0.0;  // (dv/dt) / S, down the image
+  // (d ln h / dt) Z, h the image length of a short vertical segment at the
+  // pelvis: what the head-to-pelvis distance shows. The depth rate plus the
+  // change of the segment's foreshortening, which a camera that looks down
+  // at an approaching walker sees (22 % of the depth rate at 25 degrees).
+  double torso = 0.0;
+};
+
 // The image motion a static camera shows of a pelvis that moves at
-// `velocity_m_per_s` (heading frame, x left, z forward) seen from `view`, in
-// metres per second at the pelvis: x = (du/dt) / S, the sideways rate, and
-// y = (d ln S / dt) Z with Z = f / S, the rate of approach (docs/design.md:
-// The pelvis off the optical axis). Without `off_axis`, weak perspective
-// about the pelvis: x = r_V . v and y = d_V . v. With off_axis = ((u - cx) /
-// f, (v - cy) / f), the pelvis's place in the image, a level pinhole camera
-// (no roll) whose pitch puts it at the view's elevation: x = dX/dt - x_n
-// dZ/dt and y = -dZ/dt in the camera's frame.
-Vec2 PredictImageRates(const ViewAngles& view, const Vec3& velocity_m_per_s, const std::optional<Vec2>& off_axis);
+// `velocity_m_per_s` (heading frame, x left, z forward) seen from `view`
+// (docs/design.md: The pelvis off the optical axis, The vertical rate).
+// Without `off_axis`, weak perspective about the pelvis: lateral = r_V . v,
+// vertical = the view's down axis . v, depth = d_V . v. With off_axis =
+// ((u - cx) / f, (v - cy) / f), the pelvis's place in the image, a level
+// pinhole camera (no roll) whose pitch puts it at the view's elevation:
+// lateral = dX/dt - x_n dZ/dt, vertical = dY/dt - y_n dZ/dt and depth =
+// -dZ/dt in the camera's frame. The motion cue compares the observed scale
+// signal with `torso`.
+ImageRates PredictImageRates(const ViewAngles& view, const Vec3& velocity_m_per_s, const std::optional<Vec2>& off_axis);
 
 // The observed image motion of the pelvis and of the scale over a sliding
 // window, and the per-particle factor it gives.
@@ -142,8 +164,8 @@ class MotionCue {
             std::optional<Vec2> principal_point_px = std::nullopt)
       : MotionCue(options, std::vector<Vec3>{velocity_m_per_s}, focal_px, principal_point_px) {}
   void Reset();
-  // Adds a frame's observed pelvis u and head-to-pelvis distance (the scale
-  // signal) at its time_ns; a frame without the pelvis adds nothing. Rates
+  // Adds a frame's observed pelvis (u, v) and head-to-pelvis distance (the
+  // scale signal) at its time_ns; a frame without the pelvis adds nothing. Rates
   // are per second, so a video at another rate than the models' is fine.
   void AddObservation(const FrameObservation& obs);
   // The filter's latest scale estimate, for the speed check of Active().
@@ -151,8 +173,9 @@ class MotionCue {
   // True when both windows hold enough samples and the image motion is at
   // least min_speed of the slowest motion's training speed.
   bool Active() const { return active_; }
-  // Observed rates over the windows: pelvis u in px per s, ln S per s.
+  // Observed rates over the windows: pelvis u and v in px per s, ln S per s.
   double LateralRatePx() const { return u_rate_; }
+  double VerticalRatePx() const { return v_rate_; }
   double LogScaleRate() const { return log_s_rate_; }
   // log factor of a particle of motion `motion` (index into the velocities)
   // at `view` and scale S (0 when not Active() or that motion has no speed).
@@ -171,9 +194,11 @@ class MotionCue {
   // focal length and a principal point.
   std::optional<Vec2> off_axis_;
   std::vector<Vec2> pelvis_;   // (t in s, u)
+  std::vector<Vec2> pelvis_v_;  // (t in s, v)
   std::vector<Vec2> log_s_;    // (t, ln head-to-pelvis distance)
   double scale_px_per_m_ = 0.0;
   double u_rate_ = 0.0;
+  double v_rate_ = 0.0;
   double log_s_rate_ = 0.0;
   bool active_ = false;
 };

@@ -182,20 +182,29 @@ TEST(ViewPrior, PredictedImageRatesAreAPinholeCamerasOffTheAxis) {
         const double h = 1e-4;
         const Vec2 before = camera.Project(pelvis - h * velocity), after = camera.Project(pelvis + h * velocity);
         const double z_before = camera.ToCamera(pelvis - h * velocity).z(), z_after = camera.ToCamera(pelvis + h * velocity).z();
-        const double du = (after.x() - before.x()) / (2 * h);
+        const double du = (after.x() - before.x()) / (2 * h), dv = (after.y() - before.y()) / (2 * h);
         const double dlns = (std::log(f / z_after) - std::log(f / z_before)) / (2 * h);
         const ViewAngles view = ViewFromDirection(YawDeg(-heading) * (camera.position_m - pelvis));
         const double s = f / camera.ToCamera(pelvis).z();
         const Vec2 off_axis = (camera.Project(pelvis) - camera.PrincipalPoint()) / f;
-        // In pixels: du/dt = S x, d ln S/dt = y / Z with Z = f / S.
-        const Vec2 rates = PredictImageRates(view, velocity_heading, off_axis);
-        EXPECT_NEAR(s * rates.x(), du, 1e-5 * std::max(1.0, std::abs(du))) << "heading " << heading;
-        EXPECT_NEAR(rates.y() * s / f, dlns, 1e-6 * std::max(1.0, std::abs(dlns))) << "heading " << heading;
+        // In pixels: du/dt = S lateral, dv/dt = S vertical, d ln S/dt = depth / Z with Z = f / S.
+        const ImageRates rates = PredictImageRates(view, velocity_heading, off_axis);
+        EXPECT_NEAR(s * rates.lateral, du, 1e-5 * std::max(1.0, std::abs(du))) << "heading " << heading;
+        EXPECT_NEAR(s * rates.vertical, dv, 1e-5 * std::max(1.0, std::abs(dv))) << "heading " << heading;
+        EXPECT_NEAR(rates.depth * s / f, dlns, 1e-6 * std::max(1.0, std::abs(dlns))) << "heading " << heading;
+        // The log rate of the image length of a short vertical segment at the pelvis, times Z.
+        const auto segment_px = [&](const Vec3& p) {
+          return (camera.Project(p + Vec3(0.0, 1e-4, 0.0)) - camera.Project(p)).norm();
+        };
+        const double dlnh = (std::log(segment_px(pelvis + h * velocity)) - std::log(segment_px(pelvis - h * velocity))) / (2 * h);
+        EXPECT_NEAR(rates.torso * s / f, dlnh, 1e-3 * std::max(0.1, std::abs(dlnh))) << "heading " << heading;
         // On the axis the off-axis terms vanish: the weak-perspective form.
-        const Vec2 on_axis = PredictImageRates(view, velocity_heading, Vec2::Zero());
-        const Vec2 weak = PredictImageRates(view, velocity_heading, std::nullopt);
-        EXPECT_NEAR(on_axis.x(), weak.x(), 1e-9);
-        EXPECT_NEAR(on_axis.y(), weak.y(), 1e-12);
+        const ImageRates on_axis = PredictImageRates(view, velocity_heading, Vec2::Zero());
+        const ImageRates weak = PredictImageRates(view, velocity_heading, std::nullopt);
+        EXPECT_NEAR(on_axis.lateral, weak.lateral, 1e-9);
+        EXPECT_NEAR(on_axis.vertical, weak.vertical, 1e-9);
+        EXPECT_NEAR(on_axis.depth, weak.depth, 1e-12);
+        EXPECT_NEAR(on_axis.torso, weak.torso, 1e-9);
         ++cases;
       }
     }
@@ -268,6 +277,63 @@ TEST(ViewPrior, MotionCueTellsAnApproachingWalkerFromAReceding) {
   ASSERT_TRUE(cue.Active());
   const double s = 200.0 * std::exp(0.01 * 14);
   EXPECT_GT(cue.LogFactor({0.0, 0.0}, s), cue.LogFactor({180.0, 0.0}, s) + 2.0);
+}
+
+// docs/design.md: The vertical rate. A camera 3.4 m up looks down at a
+// walker who comes towards it: the pelvis moves down the image as it comes.
+// The lateral and depth rates cannot tell the elevation (the speed ratio
+// absorbs the depth rate's cos phi); the vertical rate can.
+TEST(ViewPrior, MotionCueSeesTheElevationOfAnApproachingWalker) {
+  const double f = 579.0;
+  const PinholeCamera camera = PinholeCamera::LookAt(Vec3(0.0, 3.4, 6.0), Vec3(0.0, 0.9, 1.5), Vec3::UnitY(), f, 640, 480);
+  const double speed = 1.3;  // along world +Z, towards the camera: heading 0
+  MotionCueOptions with_vertical, without;
+  with_vertical.enabled = without.enabled = true;
+  without.vertical_sigma = 0.0;
+  MotionCue on(with_vertical, Vec3(0.0, 0.0, speed), f, camera.PrincipalPoint());
+  MotionCue off(without, Vec3(0.0, 0.0, speed), f, camera.PrincipalPoint());
+  Vec3 pelvis;
+  for (int t = 0; t < 16; ++t) {
+    pelvis = Vec3(0.0, 0.9, speed * t / 30.0);
+    FrameObservation obs;
+    obs.visible[kPelvisIndex] = obs.visible[kHeadIndex] = true;
+    obs.points_px[kPelvisIndex] = camera.Project(pelvis);
+    obs.points_px[kHeadIndex] = camera.Project(pelvis + Vec3(0.0, 0.55, 0.0));
+    obs.time_ns = static_cast<int64_t>(t * 1e9 / 30.0);
+    const double s = f / camera.ToCamera(pelvis).z();
+    for (MotionCue* cue : {&on, &off}) {
+      cue->AddObservation(obs);
+      cue->AddScale(s);
+    }
+  }
+  ASSERT_TRUE(on.Active());
+  ASSERT_TRUE(off.Active());
+  EXPECT_GT(on.VerticalRatePx(), 0.0);  // down the image
+  const double s = f / camera.ToCamera(pelvis).z();
+  const ViewAngles truth = ViewFromDirection(camera.position_m - pelvis);
+  EXPECT_NEAR(truth.theta_deg, 0.0, 1e-9);
+  EXPECT_GT(truth.phi_deg, 25.0);  // about 27 deg
+  // The best elevation of each cue at the true azimuth, on a 1-degree arc
+  // from 0 to 30 deg, and how much the factor varies along it.
+  const auto best_phi = [&](const MotionCue& cue, double* spread) {
+    double best = -1e300, worst = 1e300, at = 0.0;
+    for (int ph = 0; ph <= 30; ++ph) {
+      const double l = cue.LogFactor({0.0, static_cast<double>(ph)}, s);
+      if (l > best) best = l, at = ph;
+      worst = std::min(worst, l);
+    }
+    *spread = best - worst;
+    return at;
+  };
+  double spread_on = 0.0, spread_off = 0.0;
+  // The rates are slopes over the window, so they see the walker about a
+  // quarter-metre back, where the elevation was 24 deg.
+  EXPECT_NEAR(best_phi(on, &spread_on), truth.phi_deg, 2.5);
+  best_phi(off, &spread_off);
+  // Without the vertical rate the speed ratio absorbs the depth rate's
+  // dependence on the elevation: blind to it over 0-30 deg.
+  EXPECT_LT(spread_off, 0.01);
+  EXPECT_GT(spread_on, 0.1);  // per frame; the factor is applied every frame
 }
 
 // Ten frames at 30 fps of a person at S = 200 px/m whose pelvis and head
