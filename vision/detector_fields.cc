@@ -101,6 +101,8 @@ OptionTable<DetectorOptions> BuildDetectorFields() {
       [](auto& o) -> auto& { return o.max_track_gap_frames; });
   add("no_pelvis_when_cut", "no pelvis from a blob cut by the side or bottom of the image (a body partly out of the picture)",
       [](auto& o) -> auto& { return o.no_pelvis_when_cut; }, {0, 1});
+  add("no_feet_when_cut_below", "no feet from a blob cut by the bottom of the image (its lowest tips are hands or cut legs)",
+      [](auto& o) -> auto& { return o.no_feet_when_cut_below; }, {0, 1});
   add("pelvis_from_shape", "pelvis from where the legs split, anchored by the head top (else the fixed fraction)",
       [](auto& o) -> auto& { return o.pelvis_from_shape; }, {0, 1});
   add("kalman_measurement_sigma", "a star-skeleton tip's noise in the extremity filters (blob heights)",

@@ -326,7 +326,11 @@ void ExtremityLabeller::Label(const DetectorReport& report, FrameObservation* ob
   }
   if (head >= 0) used[head] = true;
 
-  // Feet: the two lowest candidates well below the centroid.
+  // Feet: the two lowest candidates well below the centroid. When the blob
+  // is cut by the bottom of the image they are dropped, labelled neither feet
+  // nor hands (docs/detector.md: A body cut by the image border).
+  const bool cut_below = report.blob_box.y + report.blob_box.height >= size.height;
+  const bool no_feet = options_.no_feet_when_cut_below && cut_below;
   std::vector<int> feet;
   for (int i : candidates) {
     if (!used[i] && report.peaks[i].point_px.y - c.y >= options_.feet_min_below_centroid * height) feet.push_back(i);
@@ -335,6 +339,7 @@ void ExtremityLabeller::Label(const DetectorReport& report, FrameObservation* ob
             [&](int a, int b) { return report.peaks[a].point_px.y > report.peaks[b].point_px.y; });
   if (feet.size() > 2) feet.resize(2);
   for (int i : feet) used[i] = true;
+  if (no_feet) feet.clear();
 
   // Hands: the two most prominent remaining candidates far enough out.
   std::vector<int> hands;
@@ -404,8 +409,10 @@ void ExtremityLabeller::Label(const DetectorReport& report, FrameObservation* ob
       const bool was_active = track.active;
       const std::optional<cv::Point2d> predicted = was_active ? PredictedOffset(label) : std::nullopt;
       Miss(&track);
-      // Reported at the prediction for a few frames, with less confidence.
-      if (predicted && track.active && track.frames_unseen <= options_.predicted_frames) {
+      // Reported at the prediction for a few frames, with less confidence
+      // (not a foot below the picture).
+      const bool foot = label == kLeftFootIndex || label == kRightFootIndex;
+      if (predicted && track.active && track.frames_unseen <= options_.predicted_frames && !(foot && no_feet)) {
         const cv::Point2d p = c + *predicted * height;
         if (p.x >= 0.0 && p.y >= 0.0 && p.x <= size.width - 1.0 && p.y <= size.height - 1.0) {
           obs->visible[label] = true;

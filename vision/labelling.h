@@ -88,6 +88,12 @@ struct LabellingOptions {
   // reports no pelvis (CutBySideOrBottom; docs/detector.md: A body cut by
   // the image border).
   bool no_pelvis_when_cut = true;
+  // A blob that reaches the bottom row has its lower body out of the
+  // picture: its lowest tips may be hands, cut legs or feet, and the rules'
+  // centroid and height are the cut blob's. True: such a frame reports
+  // neither feet nor hands from the tips the feet rule picks (docs/detector.md:
+  // A body cut by the image border).
+  bool no_feet_when_cut_below = true;
 
   // --- Temporal association (docs/detector.md: Extremities over time) ---
   // A point farther than this (fraction of the blob height, relative to the

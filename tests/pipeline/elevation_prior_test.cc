@@ -75,14 +75,17 @@ const Scene& TheScene() {
 }
 
 // The second half's mean view error of a `track`-like run.
-double SecondHalfViewError(bool prior, bool no_pelvis_when_cut) {
+// `cut_rules`: a blob cut by the border gives no pelvis, nor feet when the
+// bottom cuts it (docs/detector.md: A body cut by the image border).
+double SecondHalfViewError(bool prior, bool cut_rules) {
   const Scene& s = TheScene();
   const AppSettings settings = TrackCommandDefaults(true);
   VideoTrackOptions o;
   o.tracker = settings.tracker;
   o.detector = settings.detector;
   if (!prior) o.tracker.auto_view.elevation_sigma_deg = 0.0;
-  o.detector.no_pelvis_when_cut = no_pelvis_when_cut;
+  o.detector.no_pelvis_when_cut = cut_rules;
+  o.detector.no_feet_when_cut_below = cut_rules;
   vision::SilhouetteDetector detector(o.detector);
   vision::VideoFileSource source(s.mp4);
   vision::SeedBackgroundForSource(&detector, s.mp4, "", source.Info().frame_size);
@@ -108,11 +111,12 @@ TEST(ElevationPrior, KeepsARenderedWalkerSeenFromBehindAndAboveOffItsMirror) {
   const double prior_only = SecondHalfViewError(true, false);
   const double cut_only = SecondHalfViewError(false, true);
   const double neither = SecondHalfViewError(false, false);
-  std::printf("second-half view error: %.1f deg with the elevation prior and no pelvis when cut, %.1f with the prior "
-              "alone, %.1f with the cut rule alone, %.1f with neither\n",
+  std::printf("second-half view error: %.1f deg with the elevation prior and the cut rules, %.1f with the prior "
+              "alone, %.1f with the cut rules alone, %.1f with neither\n",
               both, prior_only, cut_only, neither);
-  // Measured 7.8, 5.9, 3.9 and 141.4 degrees in that order (before the cut
-  // rule, the prior alone gave 12.1 and neither 144.9). The bounds: the goal
+  // Measured 7.1, 6.0, 4.3 and 146.4 degrees in that order (before the
+  // vertical rate and the feet rule 7.8, 5.9, 3.9 and 141.4; before the cut
+  // rules, the prior alone gave 12.1 and neither 144.9). The bounds: the goal
   // of 20 degrees for front and back views, and the mirror's neighbourhood.
   EXPECT_LT(both, 20.0);
   EXPECT_LT(prior_only, 20.0);

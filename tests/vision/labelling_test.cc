@@ -254,9 +254,10 @@ TEST(ExtremityLabeller, ABodyCutBySideOrBottomHasNoPelvis) {
   struct Case {
     cv::Point2d shift;
     bool cut;
+    bool below;  // cut by the bottom row
   };
-  const std::vector<Case> cases{{{0, 0}, false},     {{-100, 0}, true},  {{440, 0}, true},
-                                {{0, 70}, true},     {{0, -50}, false},  {{439, 69}, false}};
+  const std::vector<Case> cases{{{0, 0}, false, false},   {{-100, 0}, true, false}, {{440, 0}, true, false},
+                                {{0, 70}, true, true},     {{0, -50}, false, false}, {{439, 69}, false, false}};
   for (const Case& c : cases) {
     SCOPED_TRACE("shift " + std::to_string(c.shift.x) + ", " + std::to_string(c.shift.y));
     const DetectorReport r = Blob(peaks, c.shift);
@@ -265,11 +266,35 @@ TEST(ExtremityLabeller, ABodyCutBySideOrBottomHasNoPelvis) {
     ExtremityLabeller on(o);
     const FrameObservation seen = Label(on, r);
     EXPECT_EQ(seen.visible[kPelvisIndex], !c.cut);
-    EXPECT_EQ(seen.NumVisibleExtremities(), 3);  // the head and both feet, cut or not
+    // The head, and both feet unless the bottom row cuts the body: its
+    // lowest tips are then not known to be feet, nor hands.
+    EXPECT_TRUE(seen.visible[kHeadIndex]);
+    EXPECT_EQ(seen.NumVisibleExtremities(), c.below ? 1 : 3);
     o.no_pelvis_when_cut = false;
+    o.no_feet_when_cut_below = false;
     ExtremityLabeller off(o);
-    EXPECT_TRUE(Label(off, r).visible[kPelvisIndex]);
+    const FrameObservation all = Label(off, r);
+    EXPECT_TRUE(all.visible[kPelvisIndex]);
+    EXPECT_EQ(all.NumVisibleExtremities(), 3);
   }
+}
+
+// A walker who comes towards the camera and out of the bottom of the
+// picture: the frames before the cut have feet, tracked; on the cut frames
+// their tracks are not reported at their predictions either.
+TEST(ExtremityLabeller, FeetTrackedBeforeTheBottomCutAreNotReportedOnIt) {
+  const std::vector<Peak> peaks{{150, 55, 40}, {125, 245, 40}, {175, 245, 40}};
+  LabellingOptions o;
+  o.predicted_frames = 3;
+  ExtremityLabeller labeller(o);
+  for (int t = 0; t < 4; ++t) {
+    const FrameObservation seen = Label(labeller, Blob(peaks, {0.0, 10.0 * t}));
+    ASSERT_TRUE(seen.visible[kLeftFootIndex] && seen.visible[kRightFootIndex]) << t;
+  }
+  const FrameObservation cut = Label(labeller, Blob(peaks, {0.0, 70.0}));
+  EXPECT_FALSE(cut.visible[kLeftFootIndex]);
+  EXPECT_FALSE(cut.visible[kRightFootIndex]);
+  EXPECT_TRUE(cut.visible[kHeadIndex]);
 }
 
 TEST(LabellingOptions, BadFieldsAreNamed) {
