@@ -99,6 +99,10 @@ OptionTable<DetectorOptions> BuildDetectorFields() {
       [](auto& o) -> auto& { return o.max_jump; }, {0.05, 1.0});
   add("max_track_gap_frames", "a label unseen this many frames is assigned afresh",
       [](auto& o) -> auto& { return o.max_track_gap_frames; });
+  add("head_on_top_row_max_width", "a tip on the top row stays a head candidate when the silhouette there is at most this wide (blob heights; 0: never)",
+      [](auto& o) -> auto& { return o.head_on_top_row_max_width; }, {0.0, 0.5});
+  add("top_row_head_confidence", "confidence factor of a head on the top row (it may reach above the picture)",
+      [](auto& o) -> auto& { return o.top_row_head_confidence; }, {0.05, 1.0});
   add("no_pelvis_when_cut", "no pelvis from a blob cut by the side or bottom of the image (a body partly out of the picture)",
       [](auto& o) -> auto& { return o.no_pelvis_when_cut; }, {0, 1});
   add("no_feet_when_cut_below", "no feet from a blob cut by the bottom of the image (its lowest tips are hands or cut legs)",

@@ -169,6 +169,18 @@ PelvisEstimate EstimatePelvis(const cv::Mat& silhouette, const cv::Rect& blob_bo
 }
 
 
+double TopRowRunWidth(const cv::Mat& silhouette, double x) {
+  if (silhouette.empty() || silhouette.type() != CV_8UC1)
+    throw std::invalid_argument("TopRowRunWidth: the silhouette must be a non-empty 8-bit mask");
+  const int cx = std::clamp(static_cast<int>(std::lround(x)), 0, silhouette.cols - 1);
+  const uchar* row = silhouette.ptr<uchar>(0);
+  if (row[cx] == 0) return 0.0;
+  int left = cx, right = cx;
+  while (left > 0 && row[left - 1] != 0) --left;
+  while (right + 1 < silhouette.cols && row[right + 1] != 0) ++right;
+  return right - left + 1;
+}
+
 bool CutBySideOrBottom(const cv::Rect& box, cv::Size image) {
   return box.x <= 0 || box.x + box.width >= image.width || box.y + box.height >= image.height;
 }
@@ -181,6 +193,10 @@ bool LabellingOptions::Check(std::string* error) const {
     return Fail(error, "head_min_above_centroid", "in (0, 1)", head_min_above_centroid);
   if (!InUnit(head_max_axis_offset)) return Fail(error, "head_max_axis_offset", "in (0, 1)", head_max_axis_offset);
   if (!InUnit(head_max_below_top)) return Fail(error, "head_max_below_top", "in (0, 1)", head_max_below_top);
+  if (!(head_on_top_row_max_width >= 0.0 && head_on_top_row_max_width < 1.0))
+    return Fail(error, "head_on_top_row_max_width", "in [0, 1)", head_on_top_row_max_width);
+  if (!(top_row_head_confidence > 0.0 && top_row_head_confidence <= 1.0))
+    return Fail(error, "top_row_head_confidence", "in (0, 1]", top_row_head_confidence);
   if (!InUnit(feet_min_below_centroid))
     return Fail(error, "feet_min_below_centroid", "in (0, 1)", feet_min_below_centroid);
   if (!(hand_min_distance >= 0.0) || !(hand_min_distance < 1.0))
@@ -299,11 +315,18 @@ void ExtremityLabeller::Label(const DetectorReport& report, FrameObservation* ob
     return std::min(1.0, p.prominence_px / (options_.full_confidence_prominence * height));
   };
 
-  // A tip on the image border is where the body is cut off, not an extremity.
-  std::vector<int> candidates;
+  // A tip on the image border is where the body is cut off, not an extremity,
+  // except a head on the top row (head_on_top_row_max_width).
+  std::vector<int> candidates, head_candidates;
   for (int i = 0; i < static_cast<int>(report.peaks.size()); ++i) {
     const cv::Point2d& p = report.peaks[i].point_px;
-    if (p.x > 1.0 && p.y > 1.0 && p.x < size.width - 2.0 && p.y < size.height - 2.0) candidates.push_back(i);
+    if (!(p.x > 1.0 && p.x < size.width - 2.0 && p.y < size.height - 2.0)) continue;
+    if (p.y > 1.0) {
+      candidates.push_back(i);
+      head_candidates.push_back(i);
+    } else if (TopRowRunWidth(report.silhouette, p.x) <= options_.head_on_top_row_max_width * height) {
+      head_candidates.push_back(i);
+    }
   }
   std::vector<bool> used(report.peaks.size(), false);
 
@@ -313,7 +336,7 @@ void ExtremityLabeller::Label(const DetectorReport& report, FrameObservation* ob
   // Head: above the centroid, near the body axis, nearest the upward vertical.
   double best_angle = 1e9;
   int head = -1;
-  for (int i : candidates) {
+  for (int i : head_candidates) {
     const cv::Point2d d = report.peaks[i].point_px - c;
     if (-d.y < options_.head_min_above_centroid * height) continue;
     if (std::abs(d.x) > options_.head_max_axis_offset * height) continue;
@@ -425,7 +448,8 @@ void ExtremityLabeller::Label(const DetectorReport& report, FrameObservation* ob
     }
     const StarPeak& p = report.peaks[peak];
     obs->visible[label] = true;
-    obs->confidence[label] = confidence_of(p);
+    // A head on the top row is cut there: its top may be higher.
+    obs->confidence[label] = confidence_of(p) * (p.point_px.y > 1.0 ? 1.0 : options_.top_row_head_confidence);
     obs->points_px[label] = Vec2(p.point_px.x, p.point_px.y);
     if (track.active) {
       track.filter.correct((cv::Mat_<double>(2, 1) << offset.x, offset.y));

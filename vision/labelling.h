@@ -41,6 +41,16 @@ struct LabellingOptions {
   // ... and within this distance of the blob top (a lower candidate is a
   // shoulder or a table edge: the head is then not visible), in (0, 1).
   double head_max_below_top = 0.25;
+  // A tip on the image's top row is a cut, except where a head stands
+  // there: such a tip stays a head candidate (never a hand or a foot) when
+  // the silhouette's run along the top row at it is at most this wide
+  // (fraction of the blob height; a head is about 0.13 of a body's height,
+  // shoulders 0.25), in [0, 1); 0: no tip on the top row is a candidate
+  // (docs/detector.md: A body cut by the image border).
+  double head_on_top_row_max_width = 0.16;
+  // Such a head's confidence is multiplied by this, in (0, 1]: the head may
+  // reach above the picture.
+  double top_row_head_confidence = 0.5;
   // Feet are the (up to two) lowest candidates at least this far below the centroid.
   double feet_min_below_centroid = 0.2;
   // Hands are the (up to two) most prominent remaining candidates at least
@@ -135,6 +145,12 @@ struct LabellingOptions {
 // fixed fraction's pelvis close (docs/detector.md: A body cut by the image
 // border).
 bool CutBySideOrBottom(const cv::Rect& box, cv::Size image);
+
+// The width in pixels of the run of set pixels on the top row of
+// `silhouette` (8-bit) through column x (rounded, clamped into the image);
+// 0 when that pixel is not set. Throws std::invalid_argument for an empty or
+// non-8-bit mask.
+double TopRowRunWidth(const cv::Mat& silhouette, double x);
 
 // Where a frame's pelvis came from (docs/detector.md: Pelvis from the shape).
 enum class PelvisSource {

@@ -297,6 +297,59 @@ TEST(ExtremityLabeller, FeetTrackedBeforeTheBottomCutAreNotReportedOnIt) {
   EXPECT_TRUE(cut.visible[kHeadIndex]);
 }
 
+// A person standing close under the camera with the head on the top row:
+// the head's tip there is a cut, but still the head (within half its
+// width), and the hand holding a sheet beside the shoulder is not.
+DetectorReport HeadOnTopRow(int head_width_px) {
+  DetectorReport r;
+  r.status = DetectionStatus::kOk;
+  r.num_blobs = 1;
+  r.silhouette = cv::Mat::zeros(320, 640, CV_8UC1);
+  cv::rectangle(r.silhouette, cv::Rect(100, 20, 101, 231), cv::Scalar(255), cv::FILLED);
+  cv::rectangle(r.silhouette, cv::Rect(150 - head_width_px / 2, 0, head_width_px, 20), cv::Scalar(255), cv::FILLED);
+  r.blob_box = cv::boundingRect(r.silhouette);
+  r.centroid_px = cv::Point2d(150, 135);
+  const std::vector<Peak> peaks{{150, 0, 40}, {195, 60, 30}, {125, 245, 40}, {175, 245, 40}};
+  for (const Peak& p : peaks) {
+    StarPeak sp;
+    sp.point_px = cv::Point2d(p.x, p.y);
+    sp.distance_px = cv::norm(sp.point_px - r.centroid_px);
+    sp.prominence_px = p.prominence;
+    r.peaks.push_back(sp);
+  }
+  return r;
+}
+
+TEST(ExtremityLabeller, AHeadOnTheTopRowIsStillTheHead) {
+  EXPECT_EQ(TopRowRunWidth(HeadOnTopRow(31).silhouette, 150.0), 31.0);
+  EXPECT_EQ(TopRowRunWidth(HeadOnTopRow(31).silhouette, 300.0), 0.0);
+  EXPECT_EQ(TopRowRunWidth(HeadOnTopRow(31).silhouette, -5.0), 0.0);  // clamped to column 0, not set
+  EXPECT_THROW(TopRowRunWidth(cv::Mat(), 0.0), std::invalid_argument);
+  {
+    ExtremityLabeller labeller;  // 31 px of a 251 px blob: 0.12, a head
+    const FrameObservation o = Label(labeller, HeadOnTopRow(31));
+    ExpectAt(o, kHeadIndex, 150, 0);
+    // With less confidence: the head may reach above the picture.
+    LabellingOptions full;
+    full.top_row_head_confidence = 1.0;
+    ExtremityLabeller full_labeller(full);
+    const FrameObservation f = Label(full_labeller, HeadOnTopRow(31));
+    EXPECT_GT(f.confidence[kHeadIndex], 0.0);
+    EXPECT_DOUBLE_EQ(o.confidence[kHeadIndex], 0.5 * f.confidence[kHeadIndex]);
+  }
+  {
+    LabellingOptions off;
+    off.head_on_top_row_max_width = 0.0;  // every tip on the top row a cut: the sheet is taken for the head
+    ExtremityLabeller labeller(off);
+    ExpectAt(Label(labeller, HeadOnTopRow(31)), kHeadIndex, 195, 60);
+  }
+  {
+    ExtremityLabeller labeller;  // 61 px, 0.24: shoulders cut by the top, not a head
+    const FrameObservation o = Label(labeller, HeadOnTopRow(61));
+    EXPECT_FALSE(o.visible[kHeadIndex] && o.points_px[kHeadIndex] == Vec2(150, 0));
+  }
+}
+
 TEST(LabellingOptions, BadFieldsAreNamed) {
   EXPECT_TRUE(LabellingOptions{}.Check(nullptr));
   const auto expect_bad = [](const LabellingOptions& o, const std::string& field) {
@@ -324,6 +377,12 @@ TEST(LabellingOptions, BadFieldsAreNamed) {
   o = {};
   o.max_track_gap_frames = -1;
   expect_bad(o, "max_track_gap_frames");
+  o = {};
+  o.head_on_top_row_max_width = 1.0;
+  expect_bad(o, "head_on_top_row_max_width");
+  o = {};
+  o.top_row_head_confidence = 0.0;
+  expect_bad(o, "top_row_head_confidence");
 }
 
 }  // namespace

@@ -98,7 +98,9 @@ TEST(DetectorOnRealVideo, FindsThePeopleOfTheIntelClip) {
             << ", cut by the border " << cut << "\n";
   EXPECT_GE(person, 0.9 * frames);
   EXPECT_LE(cut, frames / 20);  // 1 of 83: frame 800's feet on the bottom row
-  EXPECT_GE(head, 0.6 * frames);
+  // 55 of 83 before a head on the top row counted (docs/detector.md: A body
+  // cut by the image border), 63 since.
+  EXPECT_GE(head, 0.7 * frames);
   // The man in the grey shirt against the white wall (frames 1260-1340) is
   // segmented without his head and upper back in most frames, and a
   // shoulder corner is then taken for the head now and then: 1 of 55 heads
