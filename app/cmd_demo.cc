@@ -70,6 +70,9 @@ struct DemoArgs {
 AppSettings DemoDefaults() {
   AppSettings s = DetectorInputDefaults();
   s.tracker.num_particles = 300;
+  // The demo's camera is static, as `track --view` assumes: the motion cue
+  // is on there too (docs/design.md: End to end: the demo).
+  s.tracker.motion_cue.enabled = true;
   return s;
 }
 

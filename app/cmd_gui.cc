@@ -65,6 +65,7 @@ int RunGui(const GuiArgs& a) {
     demo.view = {a.demo_view[0], a.demo_view[1]};
     demo.fps = models.fps;
     settings.tracker.initial_view = demo.view;  // the demo knows its camera
+    settings.tracker.motion_cue.enabled = true;  // a static one, as `hgptrack demo`'s
     settings.tracker.focal_px = demo.FocalPx();
     clip = MakeDemoClip(demo);
   } else {

@@ -96,6 +96,8 @@ endif()
 # 1-5 gave 30.5, 17.3, 34.4, 15.1, 18.7 (mean of 1-3: 27.4); the unweighted
 # eq. 23 gave 21.3, 45.4, 43.9, 17.0, 42.0 (36.9), and a filter that
 # diffused through the empty warm-up frames 30 and more on every seed.
+# With the motion cue on in the demo (docs/design.md: End to end: the demo)
+# seeds 1-3 gave 14.7, 14.0 and 10.0 (mean 12.9).
 # CMake's math() is integer-only: the errors are summed in tenths of a degree.
 function(tenths value out)
   if(NOT value MATCHES "^([0-9]+)(\\.([0-9]))?")
