@@ -86,12 +86,17 @@ void PrintStageStats(const VideoTrackResult& r) {
   }
 }
 
-// The dynamics were learned at the models' rate: another rate plays them
-// faster or slower than the person moves.
-void WarnOnFpsMismatch(const std::string& input, double fps, double model_fps) {
-  if (std::abs(fps - model_fps) > 0.01 * model_fps)
-    Warn(input + " is at " + FormatNumber(fps) + " fps but the models were trained at " + FormatNumber(model_fps) +
-         " fps");
+// The dynamics were learned at the models' rate. With dynamics_at_frame_time
+// the tracker steps them by the frames' own times (docs/design.md: Frames at
+// another rate than the models'): say so; without it, another rate plays them
+// faster or slower than the person moves: warn.
+void NoteFpsMismatch(const std::string& input, double fps, double model_fps, bool at_frame_time) {
+  if (!(std::abs(fps - model_fps) > 0.01 * model_fps)) return;
+  const std::string rates = input + " is at " + FormatNumber(fps) + " fps and the models at " + FormatNumber(model_fps);
+  if (at_frame_time)
+    Info(rates + " fps: the dynamics advance " + FormatNumber(model_fps / fps) + " model frames per video frame");
+  else
+    Warn(rates + " fps, and --dynamics-at-frame-time is off: the dynamics play at the wrong pace");
 }
 
 int RunTrack(const TrackArgs& a) {
@@ -154,7 +159,7 @@ int RunTrack(const TrackArgs& a) {
   if (!a.no_overlay && !a.video.empty()) vo.overlay_mp4 = a.output + ".mp4";
   vo.overlay_codec = ParseVideoCodec(a.video_codec);
   const double fps = source->Info().fps > 0 ? source->Info().fps : models.fps;
-  WarnOnFpsMismatch(input, fps, models.fps);
+  NoteFpsMismatch(input, fps, models.fps, settings.tracker.dynamics_at_frame_time);
   const std::string name = TrackerKindName(vo.kind);
   TrackFileOptions file_options;
   file_options.bvh_unit_m = a.bvh_unit_m;

@@ -140,6 +140,7 @@ class ParticleTracker : public Tracker {
     std::vector<Vec3> velocities;
     for (const HierarchicalModelSet* motion : motions_) velocities.push_back(models.fps * MeanTrainingStep(*motion));
     motion_cue_ = MotionCue(options_.motion_cue, std::move(velocities), options_.focal_px, options_.principal_point_px);
+    model_fps_ = models.fps;
     const int n = options_.num_particles;
     view_.resize(n);
     view_index_.resize(n);
@@ -163,6 +164,8 @@ class ParticleTracker : public Tracker {
     step_ = 0;
     initialized_ = false;
     have_previous_ = false;
+    last_time_ns_.reset();
+    model_frames_owed_ = 0.0;
     last_pelvis_px_.reset();
     motion_cue_.Reset();
   }
@@ -206,13 +209,15 @@ class ParticleTracker : public Tracker {
       search_ = SearchGridViews(*motions_.front(), obs, pelvis_known, options_.likelihood, options_.auto_view,
                                 options_.max_threads);
     if (UseMotionCue()) motion_cue_.AddObservation(obs);
+    const int model_frames = initialized_ ? ModelFramesSinceLast(obs.time_ns) : 0;
+    last_time_ns_ = obs.time_ns;
 
     arena_.execute([&] {
       ParallelFor(0, n, [&](int i) {
         if (!initialized_) {
           InitParticle(i, obs, pelvis_known);
         } else {
-          Propagate(i, move_view ? &step_motion : nullptr, ray_length);
+          Propagate(i, move_view ? &step_motion : nullptr, ray_length, model_frames);
         }
         log_w_[i] = Weigh(i, obs, pelvis, pelvis_known);
       });
@@ -288,6 +293,21 @@ class ParticleTracker : public Tracker {
   }
 
   int NumMotions() const { return static_cast<int>(motions_.size()); }
+
+  // docs/design.md: Frames at another rate than the models'. The model frames
+  // that the time since the last frame spans, rounded, with the remainder
+  // carried to the next frame (so 60 fps alternates 1 and 0, 25 fps gives
+  // 1, 1, 1, 1, 2); at most kMaxModelFramesPerStep. 1 without the option or a
+  // previous time, and for a time that goes backwards.
+  static constexpr int kMaxModelFramesPerStep = 10;
+  int ModelFramesSinceLast(int64_t time_ns) {
+    if (!options_.dynamics_at_frame_time || !last_time_ns_ || !(model_fps_ > 0.0) || time_ns <= *last_time_ns_)
+      return 1;
+    model_frames_owed_ += static_cast<double>(time_ns - *last_time_ns_) * 1e-9 * model_fps_;
+    const int k = std::min(kMaxModelFramesPerStep, static_cast<int>(std::floor(model_frames_owed_ + 0.5)));
+    model_frames_owed_ = std::clamp(model_frames_owed_ - k, -0.5, 0.5);
+    return k;
+  }
 
   // |((u - cx) / f, (v - cy) / f, 1)| of the pelvis last seen: 1 on the
   // optical axis, or without a focal length, a principal point or a pelvis.
@@ -389,19 +409,24 @@ class ParticleTracker : public Tracker {
     log_scale_[i] = std::log(s0) + 0.1 * rng.Normal();
   }
 
-  void Propagate(int i, const RootMotion* step_motion, double ray_length) {
+  // One video frame of the particle's dynamics, spanning `model_frames`
+  // model frames (>= 0; 0: the particle stays as it is): the mean dynamics
+  // that many times, the random walks' noise scaled by its square root.
+  void Propagate(int i, const RootMotion* step_motion, double ray_length, int model_frames) {
+    if (model_frames <= 0) return;
+    const double noise = std::sqrt(static_cast<double>(model_frames));
     CounterRng rv(options_.seed, step_, i, RandomStream::kView);
     CounterRng rx(options_.seed, step_, i, RandomStream::kLatent);
     CounterRng rs(options_.seed, step_, i, RandomStream::kScale);
-    log_scale_[i] += options_.scale_noise * rs.Normal();
+    log_scale_[i] += noise * options_.scale_noise * rs.Normal();
     if (!options_.fixed_view) {
       ViewAngles v = view_[i];
       if (step_motion != nullptr) {
         const double distance =
             options_.focal_px > 0.0 ? ray_length * options_.focal_px / std::exp(log_scale_[i]) : 0.0;
-        v = PredictViewAfterStep(v, *step_motion, distance);
+        for (int k = 0; k < model_frames; ++k) v = PredictViewAfterStep(v, *step_motion, distance);
       }
-      const double s = options_.view_noise_deg;
+      const double s = noise * options_.view_noise_deg;
       v = NormalizeView(v.theta_deg + s * rv.Normal(), v.phi_deg + s * rv.Normal());
       if (AutoStart() && step_ < static_cast<uint64_t>(options_.auto_view.hold_frames)) {
         // docs/design.md 4.1: keep both mirrors alive until the motion cue decides.
@@ -437,9 +462,11 @@ class ParticleTracker : public Tracker {
     }
     if (NumMotions() > 1) SwitchMotion(i);
     const GpdmModel& model = TrackedModel(motion_[i], view_index_[i]);
-    const double sx = options_.latent_noise * MeanStep(motion_[i], view_index_[i]);
-    // Eq. 19 plus transition noise (eq. 17).
-    x_[i] = model.MeanDynamics(x_[i]) + sx * LatentPoint(rx.Normal(), rx.Normal(), rx.Normal());
+    const double sx = noise * options_.latent_noise * MeanStep(motion_[i], view_index_[i]);
+    // Eq. 19 plus transition noise (eq. 17), once per model frame.
+    LatentPoint x = x_[i];
+    for (int k = 0; k < model_frames; ++k) x = model.MeanDynamics(x);
+    x_[i] = x + sx * LatentPoint(rx.Normal(), rx.Normal(), rx.Normal());
   }
 
   double Weigh(int i, const FrameObservation& obs, const Vec2& pelvis, bool pelvis_known) const {
@@ -514,6 +541,9 @@ class ParticleTracker : public Tracker {
   uint64_t step_ = 0;
   bool initialized_ = false;
   bool have_previous_ = false;
+  double model_fps_ = 0.0;
+  std::optional<int64_t> last_time_ns_;  // of the last frame the filter ran on
+  double model_frames_owed_ = 0.0;       // the rounding's remainder, in [-0.5, 0.5]
   int previous_nearest_ = 0;
   int previous_motion_ = 0;
   std::optional<Vec2> last_pelvis_px_;  // the newest observed pelvis

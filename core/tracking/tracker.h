@@ -61,6 +61,11 @@ struct TrackerOptions {
   // Move the view with the root motion of the nearest training frame (paper
   // 5.2, Fig. 9). Off: a plain random walk.
   bool view_dynamics = true;
+  // Advance the dynamics by the frames' own times (time_ns) at the models'
+  // rate: a 10 fps video steps 30 fps models three model frames per video
+  // frame, a 60 fps one every other video frame (docs/design.md: Frames at
+  // another rate than the models'). False: one model frame per video frame.
+  bool dynamics_at_frame_time = true;
   // Focal length of the camera in pixels, for the translation part of the
   // view change (camera distance = focal / S). 0 ignores the translation,
   // unless a video pipeline fills it in from assumed_fov_deg (ForImageSize).

@@ -43,6 +43,10 @@ OptionTable<TrackerOptions> BuildTrackerFields() {
   add(MakeOptionField<O>(tr, "view_dynamics", "view-dynamics",
                          "move the view with the learned root motion (paper Fig. 9)",
                          [](auto& o) -> auto& { return o.view_dynamics; }, {0, 1}));
+  add(MakeOptionField<O>(tr, "dynamics_at_frame_time", "dynamics-at-frame-time",
+                         "advance the dynamics by the frames' own times at the models' rate (a 10 fps video steps 30 "
+                         "fps models 3 frames per frame)",
+                         [](auto& o) -> auto& { return o.dynamics_at_frame_time; }, {0, 1}));
   add(MakeOptionField<O>(tr, "focal_px", "focal",
                          "camera focal length in pixels (translation part of the view change; 0: from --assumed-fov)",
                          [](auto& o) -> auto& { return o.focal_px; }));

@@ -83,6 +83,36 @@ TEST_F(TrackerTest, ConvergesToTheTruthOnTrainingObservationsAtAKnownView) {
   }
 }
 
+// docs/design.md: Frames at another rate than the models'. The same walk
+// at 10 fps, tracked with the 30 fps models: stepping the dynamics three
+// model frames per video frame follows the gait; one model frame per video
+// frame plays it at a third of its pace.
+TEST_F(TrackerTest, ATenFpsVideoStepsThreeModelFramesPerFrame) {
+  const Skeleton sk = ReadAsf(testing::DataPath("mocap/cmu/35.asf"));
+  const Motion walk10 = Subsample(ReadAmc(testing::DataPath("mocap/cmu/35_01.amc"), sk), 10.0);
+  SyntheticOptions so;
+  so.view = {90.0, 0.0};
+  const SyntheticClip clip = MakeSyntheticClip(walk10, 0, 28, so);
+  ASSERT_NEAR(static_cast<double>(clip.observations.frames[1].time_ns - clip.observations.frames[0].time_ns), 1e8, 1.0);
+  const auto late_error = [&](bool at_frame_time) {
+    TrackerOptions o;
+    o.num_particles = 200;
+    o.fixed_view = true;
+    o.initial_view = {90.0, 0.0};
+    o.dynamics_at_frame_time = at_frame_time;
+    const TrackingRun run = RunTracker(*models_, clip, TrackerKind::kHierarchical, o);
+    MatX est(20, models_->y_all.cols());
+    for (int i = 0; i < 20; ++i) est.row(i) = run.estimates[8 + i].y_all.transpose();
+    return RmsAngleErrorDeg(est, clip.y_all_truth.middleRows(8, 20), MovingColumns(models_->y_all));
+  };
+  const double stepped = late_error(true), one_step = late_error(false);
+  std::printf("10 fps clip, 30 fps models: late joint-angle RMS %.2f deg with the frames' times, %.2f with one "
+              "model frame per frame\n",
+              stepped, one_step);
+  EXPECT_LT(stepped, 10.0);
+  EXPECT_LT(stepped, one_step);
+}
+
 TEST_F(TrackerTest, AllObservationsMissingKeepsPredictingWithoutCollapse) {
   SyntheticClip clip = Clip(90.0);
   // Seen on the first frame only (which starts the filter), then lost.
