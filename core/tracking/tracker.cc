@@ -460,7 +460,7 @@ class ParticleTracker : public Tracker {
         }
       }
     }
-    if (NumMotions() > 1) SwitchMotion(i);
+    if (NumMotions() > 1) SwitchMotion(i, model_frames);
     const GpdmModel& model = TrackedModel(motion_[i], view_index_[i]);
     const double sx = noise * options_.latent_noise * MeanStep(motion_[i], view_index_[i]);
     // Eq. 19 plus transition noise (eq. 17), once per model frame.
@@ -483,14 +483,18 @@ class ParticleTracker : public Tracker {
                                                : x_[i];
   }
 
-  // With probability motion_switch_probability the particle takes another
-  // motion (uniformly among the others): its full-body pose (from the last
+  // With probability motion_switch_probability per model frame the particle
+  // takes another motion (uniformly among the others): its full-body pose (from the last
   // lift, x_all) picks the other motion's nearest training frame by y_all,
   // and the particle continues from that frame's latent point in the same
   // view (docs/design.md: Several motions).
-  void SwitchMotion(int i) {
+  // `model_frames` (>= 1) model frames in this video frame: the chance of a
+  // switch in any of them.
+  void SwitchMotion(int i, int model_frames) {
     CounterRng rng(options_.seed, step_, i, RandomStream::kMotion);
-    if (!(rng.Uniform() < options_.motion_switch_probability)) return;
+    const double p = options_.motion_switch_probability;
+    const double p_frame = model_frames == 1 ? p : 1.0 - std::pow(1.0 - p, model_frames);
+    if (!(rng.Uniform() < p_frame)) return;
     const int from = motion_[i];
     int to = static_cast<int>(rng.Uniform() * (NumMotions() - 1));
     to = std::min(to, NumMotions() - 2);

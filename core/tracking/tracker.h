@@ -100,9 +100,10 @@ struct TrackerOptions {
   // Threads of the particle loop (0: all cores). Results do not depend on it.
   int max_threads = 0;
   // Several motions (docs/design.md: Several motions): each particle carries
-  // a motion label; at every frame it moves to another motion of the set
-  // with this probability, at the other motion's training frame nearest to
-  // its pose. In [0, 1]; ignored for a single-motion set.
+  // a motion label; at every model frame (dynamics_at_frame_time) it moves
+  // to another motion of the set with this probability, at the other
+  // motion's training frame nearest to its pose. In [0, 1]; ignored for a
+  // single-motion set.
   double motion_switch_probability = 0.03;
   // Label of the only motion the particles may take (e.g. "walk"); empty:
   // every motion of the set, the particles split evenly at the start.

@@ -62,7 +62,7 @@ OptionTable<TrackerOptions> BuildTrackerFields() {
                          "measure points from the observed pelvis (paper eq. 23); false: pelvis as one more point",
                          [](auto& o) -> auto& { return o.pelvis_anchor; }, {0, 1}));
   add(MakeOptionField<O>(tr, "motion_switch_probability", "motion-switch",
-                         "per-frame probability that a particle moves to another motion of the set",
+                         "probability per model frame that a particle moves to another motion of the set",
                          [](auto& o) -> auto& { return o.motion_switch_probability; }, {0.0, 1.0}));
   const char* vp = "view_prior";
   add(MakeOptionField<O>(vp, "theta_deg", "", "azimuth of the view prior, degrees (0 = front, 180 = back)",
