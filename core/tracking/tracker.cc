@@ -211,6 +211,7 @@ class ParticleTracker : public Tracker {
     if (UseMotionCue()) motion_cue_.AddObservation(obs);
     const int model_frames = initialized_ ? ModelFramesSinceLast(obs.time_ns) : 0;
     last_time_ns_ = obs.time_ns;
+    if (!initialized_) model_frames_run_ = 0;
 
     arena_.execute([&] {
       ParallelFor(0, n, [&](int i) {
@@ -223,6 +224,7 @@ class ParticleTracker : public Tracker {
       });
     });
     initialized_ = true;
+    model_frames_run_ += model_frames;
 
     PoseEstimate est;
     est.started = true;
@@ -428,16 +430,18 @@ class ParticleTracker : public Tracker {
       }
       const double s = noise * options_.view_noise_deg;
       v = NormalizeView(v.theta_deg + s * rv.Normal(), v.phi_deg + s * rv.Normal());
-      if (AutoStart() && step_ < static_cast<uint64_t>(options_.auto_view.hold_frames)) {
-        // docs/design.md 4.1: keep both mirrors alive until the motion cue decides.
+      if (AutoStart() && model_frames_run_ + model_frames < options_.auto_view.hold_frames) {
+        // docs/design.md 4.1: keep both mirrors alive until the motion cue
+        // decides. The hold and the chance are per model frame.
         CounterRng rj(options_.seed, step_, i, RandomStream::kViewJump);
-        if (rj.Uniform() < options_.auto_view.mirror_jump_probability) v = LeftRightMirror(v);
+        const double pj = options_.auto_view.mirror_jump_probability;
+        const double jump = model_frames == 1 ? pj : 1.0 - std::pow(1.0 - pj, model_frames);
+        if (rj.Uniform() < jump) v = LeftRightMirror(v);
         // docs/design.md: The elevation prior. A camera below the floor has a
         // front/back mirror above it that fits alike: the prior prefers it,
         // and the jump lets a population that settled below reach it.
         const AutoViewOptions& av = options_.auto_view;
-        if (av.elevation_sigma_deg > 0.0 && v.phi_deg < av.elevation_floor_deg &&
-            rj.Uniform() < av.mirror_jump_probability)
+        if (av.elevation_sigma_deg > 0.0 && v.phi_deg < av.elevation_floor_deg && rj.Uniform() < jump)
           v = FrontBackMirror(v);
       }
       if (AutoStart()) {
@@ -548,6 +552,7 @@ class ParticleTracker : public Tracker {
   double model_fps_ = 0.0;
   std::optional<int64_t> last_time_ns_;  // of the last frame the filter ran on
   double model_frames_owed_ = 0.0;       // the rounding's remainder, in [-0.5, 0.5]
+  int64_t model_frames_run_ = 0;          // model frames stepped since the filter started
   int previous_nearest_ = 0;
   int previous_motion_ = 0;
   std::optional<Vec2> last_pelvis_px_;  // the newest observed pelvis

@@ -82,7 +82,7 @@ OptionTable<TrackerOptions> BuildTrackerFields() {
                          "share of the automatic start drawn uniformly over the view grid",
                          [](auto& o) -> auto& { return o.auto_view.uniform_fraction; }, {0.0, 1.0}));
   add(MakeOptionField<O>(vp, "hold_frames", "view-hold-frames",
-                         "frames after an automatic start during which particles may jump to their mirror views",
+                         "model frames after an automatic start during which particles may jump to their mirror views",
                          [](auto& o) -> auto& { return o.auto_view.hold_frames; }, {0, 300}));
   add(MakeOptionField<O>(vp, "mirror_jump_probability", "view-mirror-jump",
                          "per-frame probability of that jump to the left/right mirror (360 - theta)",

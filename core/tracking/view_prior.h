@@ -42,10 +42,12 @@ struct AutoViewOptions {
   double search_sigma_factor = 3.0;
   // Share of the particles drawn uniformly over the grid's range, in [0, 1].
   double uniform_fraction = 0.25;
-  // During the first hold_frames frames (>= 0) of the filter ...
+  // During the first hold_frames model frames (>= 0) of the filter (video
+  // frames at the models' rate; docs/design.md: Frames at another rate than
+  // the models') ...
   int hold_frames = 45;
   // ... each particle jumps to its left/right mirror (360 - theta) with this
-  // probability per frame, in [0, 1], so that the side the search liked less
+  // probability per model frame, in [0, 1], so that the side the search liked less
   // is not lost before the motion cue has spoken. The front/back mirror
   // (180 - theta) scores exactly as well in the search, so both are seeded;
   // jumping there too let a walker seen at 252 deg flip to 288 deg once the
