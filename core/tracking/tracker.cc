@@ -306,7 +306,8 @@ class ParticleTracker : public Tracker {
     if (!options_.dynamics_at_frame_time || !last_time_ns_ || !(model_fps_ > 0.0) || time_ns <= *last_time_ns_)
       return 1;
     model_frames_owed_ += static_cast<double>(time_ns - *last_time_ns_) * 1e-9 * model_fps_;
-    const int k = std::min(kMaxModelFramesPerStep, static_cast<int>(std::floor(model_frames_owed_ + 0.5)));
+    // Clamped before the conversion: a gap of hours is not an int's worth of frames.
+    const int k = static_cast<int>(std::min<double>(kMaxModelFramesPerStep, std::floor(model_frames_owed_ + 0.5)));
     model_frames_owed_ = std::clamp(model_frames_owed_ - k, -0.5, 0.5);
     return k;
   }

@@ -113,6 +113,28 @@ TEST_F(TrackerTest, ATenFpsVideoStepsThreeModelFramesPerFrame) {
   EXPECT_LT(stepped, one_step);
 }
 
+// Frame times that jump by days, or go backwards, step a bounded number of
+// model frames (under UBSan: no overflowing conversion) and keep the
+// estimates finite.
+TEST_F(TrackerTest, FrameTimesThatJumpOrGoBackKeepTheFilterFinite) {
+  SyntheticClip clip = Clip(90.0, 0, 12);
+  const int64_t day_ns = 86400LL * 1000000000LL;
+  for (size_t k = 0; k < clip.observations.frames.size(); ++k) {
+    FrameObservation& obs = clip.observations.frames[k];
+    obs.time_ns = k % 3 == 1 ? obs.time_ns + static_cast<int64_t>(k) * day_ns : (k % 3 == 2 ? 0 : obs.time_ns);
+  }
+  TrackerOptions o;
+  o.num_particles = 50;
+  o.fixed_view = true;
+  o.initial_view = {90.0, 0.0};
+  const TrackingRun run = RunTracker(*models_, clip, TrackerKind::kHierarchical, o);
+  ASSERT_EQ(run.estimates.size(), 12u);
+  for (const PoseEstimate& e : run.estimates) {
+    EXPECT_TRUE(e.y_all.allFinite());
+    EXPECT_TRUE(std::isfinite(e.scale_px_per_m));
+  }
+}
+
 TEST_F(TrackerTest, AllObservationsMissingKeepsPredictingWithoutCollapse) {
   SyntheticClip clip = Clip(90.0);
   // Seen on the first frame only (which starts the filter), then lost.
