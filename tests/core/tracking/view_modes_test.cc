@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 #include <vector>
 
@@ -212,6 +213,28 @@ TEST(ViewPrior, PredictedImageRatesAreAPinholeCamerasOffTheAxis) {
   EXPECT_EQ(cases, 36);
 }
 
+// Sixteen frames at 30 fps of a pelvis at pelvis_at(t) and a head 0.55 m
+// above it, seen by `camera`, fed to each cue with the true scale f / Z.
+// Returns the last pelvis.
+Vec3 FeedWalker(const PinholeCamera& camera, const std::function<Vec3(int)>& pelvis_at,
+                const std::vector<MotionCue*>& cues) {
+  Vec3 pelvis;
+  for (int t = 0; t < 16; ++t) {
+    pelvis = pelvis_at(t);
+    FrameObservation obs;
+    obs.visible[kPelvisIndex] = obs.visible[kHeadIndex] = true;
+    obs.points_px[kPelvisIndex] = camera.Project(pelvis);
+    obs.points_px[kHeadIndex] = camera.Project(pelvis + Vec3(0.0, 0.55, 0.0));
+    obs.time_ns = static_cast<int64_t>(t * 1e9 / 30.0);
+    const double s = camera.focal_px / camera.ToCamera(pelvis).z();
+    for (MotionCue* cue : cues) {
+      cue->AddObservation(obs);
+      cue->AddScale(s);
+    }
+  }
+  return pelvis;
+}
+
 // A walker crossing a static camera's image at constant depth, well off the
 // axis: its scale does not change although its view is not a side view.
 // Taking the pelvis on the axis explains the constant scale with a pure
@@ -225,20 +248,9 @@ TEST(ViewPrior, MotionCueSeesAPelvisOffTheAxisWithoutBias) {
   o.window_s = 0.5;
   MotionCue perspective(o, Vec3(0.0, 0.0, speed), f, camera.PrincipalPoint());
   MotionCue on_axis(o, Vec3(0.0, 0.0, speed), f);
-  Vec3 pelvis;
-  for (int t = 0; t < 16; ++t) {
-    pelvis = Vec3(1.6 + speed * t / 30.0, 0.9, 0.0);  // 18-22 deg right of the axis
-    FrameObservation obs;
-    obs.visible[kPelvisIndex] = obs.visible[kHeadIndex] = true;
-    obs.points_px[kPelvisIndex] = camera.Project(pelvis);
-    obs.points_px[kHeadIndex] = camera.Project(pelvis + Vec3(0.0, 0.55, 0.0));
-    obs.time_ns = static_cast<int64_t>(t * 1e9 / 30.0);
-    const double s = f / camera.ToCamera(pelvis).z();
-    for (MotionCue* cue : {&perspective, &on_axis}) {
-      cue->AddObservation(obs);
-      cue->AddScale(s);
-    }
-  }
+  // 18-22 deg right of the axis.
+  const Vec3 pelvis = FeedWalker(camera, [&](int t) { return Vec3(1.6 + speed * t / 30.0, 0.9, 0.0); },
+                                 {&perspective, &on_axis});
   ASSERT_TRUE(perspective.Active());
   const double s = f / camera.ToCamera(pelvis).z();
   const ViewAngles truth = ViewFromDirection(YawDeg(-90.0) * (camera.position_m - pelvis));
@@ -292,20 +304,7 @@ TEST(ViewPrior, MotionCueSeesTheElevationOfAnApproachingWalker) {
   without.vertical_sigma = 0.0;
   MotionCue on(with_vertical, Vec3(0.0, 0.0, speed), f, camera.PrincipalPoint());
   MotionCue off(without, Vec3(0.0, 0.0, speed), f, camera.PrincipalPoint());
-  Vec3 pelvis;
-  for (int t = 0; t < 16; ++t) {
-    pelvis = Vec3(0.0, 0.9, speed * t / 30.0);
-    FrameObservation obs;
-    obs.visible[kPelvisIndex] = obs.visible[kHeadIndex] = true;
-    obs.points_px[kPelvisIndex] = camera.Project(pelvis);
-    obs.points_px[kHeadIndex] = camera.Project(pelvis + Vec3(0.0, 0.55, 0.0));
-    obs.time_ns = static_cast<int64_t>(t * 1e9 / 30.0);
-    const double s = f / camera.ToCamera(pelvis).z();
-    for (MotionCue* cue : {&on, &off}) {
-      cue->AddObservation(obs);
-      cue->AddScale(s);
-    }
-  }
+  const Vec3 pelvis = FeedWalker(camera, [&](int t) { return Vec3(0.0, 0.9, speed * t / 30.0); }, {&on, &off});
   ASSERT_TRUE(on.Active());
   ASSERT_TRUE(off.Active());
   EXPECT_GT(on.VerticalRatePx(), 0.0);  // down the image
