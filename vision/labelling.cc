@@ -181,8 +181,10 @@ double TopRowRunWidth(const cv::Mat& silhouette, double x) {
   return right - left + 1;
 }
 
+bool CutByBottom(const cv::Rect& box, cv::Size image) { return box.y + box.height >= image.height; }
+
 bool CutBySideOrBottom(const cv::Rect& box, cv::Size image) {
-  return box.x <= 0 || box.x + box.width >= image.width || box.y + box.height >= image.height;
+  return box.x <= 0 || box.x + box.width >= image.width || CutByBottom(box, image);
 }
 
 bool LabellingOptions::Check(std::string* error) const {
@@ -317,11 +319,12 @@ void ExtremityLabeller::Label(const DetectorReport& report, FrameObservation* ob
 
   // A tip on the image border is where the body is cut off, not an extremity,
   // except a head on the top row (head_on_top_row_max_width).
+  const auto on_top_row = [](const StarPeak& p) { return !(p.point_px.y > 1.0); };
   std::vector<int> candidates, head_candidates;
   for (int i = 0; i < static_cast<int>(report.peaks.size()); ++i) {
     const cv::Point2d& p = report.peaks[i].point_px;
     if (!(p.x > 1.0 && p.x < size.width - 2.0 && p.y < size.height - 2.0)) continue;
-    if (p.y > 1.0) {
+    if (!on_top_row(report.peaks[i])) {
       candidates.push_back(i);
       head_candidates.push_back(i);
     } else if (TopRowRunWidth(report.silhouette, p.x) <= options_.head_on_top_row_max_width * height) {
@@ -352,8 +355,7 @@ void ExtremityLabeller::Label(const DetectorReport& report, FrameObservation* ob
   // Feet: the two lowest candidates well below the centroid. When the blob
   // is cut by the bottom of the image they are dropped, labelled neither feet
   // nor hands (docs/detector.md: A body cut by the image border).
-  const bool cut_below = report.blob_box.y + report.blob_box.height >= size.height;
-  const bool no_feet = options_.no_feet_when_cut_below && cut_below;
+  const bool no_feet = options_.no_feet_when_cut_below && CutByBottom(report.blob_box, size);
   std::vector<int> feet;
   for (int i : candidates) {
     if (!used[i] && report.peaks[i].point_px.y - c.y >= options_.feet_min_below_centroid * height) feet.push_back(i);
@@ -449,7 +451,7 @@ void ExtremityLabeller::Label(const DetectorReport& report, FrameObservation* ob
     const StarPeak& p = report.peaks[peak];
     obs->visible[label] = true;
     // A head on the top row is cut there: its top may be higher.
-    obs->confidence[label] = confidence_of(p) * (p.point_px.y > 1.0 ? 1.0 : options_.top_row_head_confidence);
+    obs->confidence[label] = confidence_of(p) * (on_top_row(p) ? options_.top_row_head_confidence : 1.0);
     obs->points_px[label] = Vec2(p.point_px.x, p.point_px.y);
     if (track.active) {
       track.filter.correct((cv::Mat_<double>(2, 1) << offset.x, offset.y));

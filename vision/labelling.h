@@ -145,6 +145,9 @@ struct LabellingOptions {
 // fixed fraction's pelvis close (docs/detector.md: A body cut by the image
 // border).
 bool CutBySideOrBottom(const cv::Rect& box, cv::Size image);
+// True when `box` reaches the last row: the body's lower part is below the
+// picture (no_feet_when_cut_below).
+bool CutByBottom(const cv::Rect& box, cv::Size image);
 
 // The width in pixels of the run of set pixels on the top row of
 // `silhouette` (8-bit) through column x (rounded, clamped into the image);

@@ -302,6 +302,9 @@ class ParticleTracker : public Tracker {
   // 1, 1, 1, 1, 2); at most kMaxModelFramesPerStep. 1 without the option or a
   // previous time, and for a time that goes backwards.
   static constexpr int kMaxModelFramesPerStep = 10;
+  // The chance of an event of chance p per model frame in any of k model
+  // frames (p itself at k = 1, so the models' rate keeps its arithmetic).
+  static double ChanceInModelFrames(double p, int k) { return k == 1 ? p : 1.0 - std::pow(1.0 - p, k); }
   int ModelFramesSinceLast(int64_t time_ns) {
     if (!options_.dynamics_at_frame_time || !last_time_ns_ || !(model_fps_ > 0.0) || time_ns <= *last_time_ns_)
       return 1;
@@ -435,8 +438,7 @@ class ParticleTracker : public Tracker {
         // docs/design.md 4.1: keep both mirrors alive until the motion cue
         // decides. The hold and the chance are per model frame.
         CounterRng rj(options_.seed, step_, i, RandomStream::kViewJump);
-        const double pj = options_.auto_view.mirror_jump_probability;
-        const double jump = model_frames == 1 ? pj : 1.0 - std::pow(1.0 - pj, model_frames);
+        const double jump = ChanceInModelFrames(options_.auto_view.mirror_jump_probability, model_frames);
         if (rj.Uniform() < jump) v = LeftRightMirror(v);
         // docs/design.md: The elevation prior. A camera below the floor has a
         // front/back mirror above it that fits alike: the prior prefers it,
@@ -497,9 +499,7 @@ class ParticleTracker : public Tracker {
   // switch in any of them.
   void SwitchMotion(int i, int model_frames) {
     CounterRng rng(options_.seed, step_, i, RandomStream::kMotion);
-    const double p = options_.motion_switch_probability;
-    const double p_frame = model_frames == 1 ? p : 1.0 - std::pow(1.0 - p, model_frames);
-    if (!(rng.Uniform() < p_frame)) return;
+    if (!(rng.Uniform() < ChanceInModelFrames(options_.motion_switch_probability, model_frames))) return;
     const int from = motion_[i];
     int to = static_cast<int>(rng.Uniform() * (NumMotions() - 1));
     to = std::min(to, NumMotions() - 2);

@@ -24,6 +24,17 @@ struct Peak {
 };
 
 // The blob, moved by `shift`, with `peaks` (shifted too).
+// The star-skeleton peaks of `r`, moved by `shift`, their distances from its centroid.
+void AddPeaks(const std::vector<Peak>& peaks, cv::Point2d shift, DetectorReport* r) {
+  for (const Peak& p : peaks) {
+    StarPeak s;
+    s.point_px = cv::Point2d(p.x, p.y) + shift;
+    s.distance_px = std::hypot(s.point_px.x - r->centroid_px.x, s.point_px.y - r->centroid_px.y);
+    s.prominence_px = p.prominence;
+    r->peaks.push_back(s);
+  }
+}
+
 DetectorReport Blob(const std::vector<Peak>& peaks, cv::Point2d shift = {0, 0}) {
   DetectorReport r;
   r.status = DetectionStatus::kOk;
@@ -32,13 +43,7 @@ DetectorReport Blob(const std::vector<Peak>& peaks, cv::Point2d shift = {0, 0}) 
   r.centroid_px = cv::Point2d(150, 150) + shift;
   r.silhouette = cv::Mat::zeros(320, 640, CV_8UC1);
   cv::rectangle(r.silhouette, r.blob_box, cv::Scalar(255), cv::FILLED);
-  for (const Peak& p : peaks) {
-    StarPeak s;
-    s.point_px = cv::Point2d(p.x, p.y) + shift;
-    s.distance_px = std::hypot(s.point_px.x - r.centroid_px.x, s.point_px.y - r.centroid_px.y);
-    s.prominence_px = p.prominence;
-    r.peaks.push_back(s);
-  }
+  AddPeaks(peaks, shift, &r);
   return r;
 }
 
@@ -262,6 +267,7 @@ TEST(ExtremityLabeller, ABodyCutBySideOrBottomHasNoPelvis) {
     SCOPED_TRACE("shift " + std::to_string(c.shift.x) + ", " + std::to_string(c.shift.y));
     const DetectorReport r = Blob(peaks, c.shift);
     EXPECT_EQ(CutBySideOrBottom(r.blob_box, r.silhouette.size()), c.cut);
+    EXPECT_EQ(CutByBottom(r.blob_box, r.silhouette.size()), c.below);
     LabellingOptions o;
     ExtremityLabeller on(o);
     const FrameObservation seen = Label(on, r);
@@ -309,14 +315,7 @@ DetectorReport HeadOnTopRow(int head_width_px) {
   cv::rectangle(r.silhouette, cv::Rect(150 - head_width_px / 2, 0, head_width_px, 20), cv::Scalar(255), cv::FILLED);
   r.blob_box = cv::boundingRect(r.silhouette);
   r.centroid_px = cv::Point2d(150, 135);
-  const std::vector<Peak> peaks{{150, 0, 40}, {195, 60, 30}, {125, 245, 40}, {175, 245, 40}};
-  for (const Peak& p : peaks) {
-    StarPeak sp;
-    sp.point_px = cv::Point2d(p.x, p.y);
-    sp.distance_px = cv::norm(sp.point_px - r.centroid_px);
-    sp.prominence_px = p.prominence;
-    r.peaks.push_back(sp);
-  }
+  AddPeaks({{150, 0, 40}, {195, 60, 30}, {125, 245, 40}, {175, 245, 40}}, {0, 0}, &r);
   return r;
 }
 
