@@ -19,9 +19,10 @@ std::optional<std::array<Vec2, kNumTrackedPoints>> ReprojectedTrackedPoints(cons
   if (!anchor) return std::nullopt;
   const Eigen::Matrix<double, 3, kNumTrackedPoints> p = ExtremityPositions(frame.pose, joints);
   const Vec3 pelvis = frame.pose.position_m[0];
+  const EstimateProjection projection(e, *anchor);
   std::array<Vec2, kNumTrackedPoints> out = ZeroTrackedPoints();
   for (int j = 0; j < kNumTrackedPoints; ++j)
-    out[j] = *anchor + ProjectWeakPerspective(e.view, e.scale_px_per_m, p.col(j), pelvis);
+    if (!projection.Project(p.col(j), pelvis, &out[j])) return std::nullopt;
   return out;
 }
 
@@ -30,8 +31,10 @@ std::optional<Vec2> ReprojectedMidHipPx(const TrackedFrame& frame, const HipJoin
   if (!e.started || !(e.scale_px_per_m > 0.0) || frame.pose.position_m.empty()) return std::nullopt;
   const std::optional<Vec2> anchor = PelvisAnchorPx(frame.detection);
   if (!anchor) return std::nullopt;
-  return *anchor + ProjectWeakPerspective(e.view, e.scale_px_per_m, MidHipPosition(frame.pose, hips),
-                                          frame.pose.position_m[0]);
+  Vec2 px;
+  if (!EstimateProjection(e, *anchor).Project(MidHipPosition(frame.pose, hips), frame.pose.position_m[0], &px))
+    return std::nullopt;
+  return px;
 }
 
 StagePointsSink::StagePointsSink(const HierarchicalModelSet& models)

@@ -18,17 +18,44 @@ std::optional<Vec2> PelvisAnchorPx(const vision::Detection& detection) {
   return std::nullopt;
 }
 
-ReprojectedBones ReprojectPose(const SkeletonPose& pose, const ViewAngles& view, double scale_px_per_m,
-                               const Vec2& pelvis_px) {
+EstimateProjection::EstimateProjection(const ViewAngles& view, double scale_px_per_m, const Vec2& anchor_px,
+                                       double ray_camera_focal_px,
+                                       const std::optional<Vec2>& ray_camera_principal_point_px)
+    : view_(view), scale_px_per_m_(scale_px_per_m), anchor_px_(anchor_px) {
+  if (ray_camera_focal_px > 0.0 && ray_camera_principal_point_px)
+    camera_.emplace(ray_camera_focal_px, *ray_camera_principal_point_px, anchor_px, view.phi_deg);
+}
+
+bool EstimateProjection::Project(const Vec3& q, const Vec3& pelvis, Vec2* px) const {
+  const Vec2 rel = ProjectWeakPerspective(view_, scale_px_per_m_, q, pelvis);
+  if (!camera_) {
+    *px = anchor_px_ + rel;
+    return true;
+  }
+  // The anchor is on the virtual camera's axis, at the principal point.
+  Vec2 virtual_anchor;
+  if (!camera_->ToVirtual(anchor_px_, &virtual_anchor)) return false;
+  return camera_->FromVirtual(virtual_anchor + rel, px);
+}
+
+ReprojectedBones ReprojectPose(const SkeletonPose& pose, const EstimateProjection& projection) {
   ReprojectedBones bones;
   if (pose.position_m.empty()) return bones;
   const Vec3& pelvis = pose.position_m[0];
   bones.start_px.reserve(pose.position_m.size());
   bones.tip_px.reserve(pose.tip_m.size());
-  for (const Vec3& q : pose.position_m)
-    bones.start_px.push_back(pelvis_px + ProjectWeakPerspective(view, scale_px_per_m, q, pelvis));
-  for (const Vec3& q : pose.tip_m) bones.tip_px.push_back(pelvis_px + ProjectWeakPerspective(view, scale_px_per_m, q, pelvis));
+  for (size_t j = 0; j < pose.position_m.size() && j < pose.tip_m.size(); ++j) {
+    Vec2 a, b;
+    if (!projection.Project(pose.position_m[j], pelvis, &a) || !projection.Project(pose.tip_m[j], pelvis, &b)) continue;
+    bones.start_px.push_back(a);
+    bones.tip_px.push_back(b);
+  }
   return bones;
+}
+
+ReprojectedBones ReprojectPose(const SkeletonPose& pose, const ViewAngles& view, double scale_px_per_m,
+                               const Vec2& pelvis_px) {
+  return ReprojectPose(pose, EstimateProjection(view, scale_px_per_m, pelvis_px));
 }
 
 void DrawReprojectedBones(const ReprojectedBones& bones, cv::Mat* image) {
@@ -46,7 +73,7 @@ bool DrawEstimate(const vision::Detection& detection, const PoseEstimate& estima
   if (!estimate.started || !(estimate.scale_px_per_m > 0.0)) return false;
   const std::optional<Vec2> anchor = PelvisAnchorPx(detection);
   if (!anchor) return false;
-  DrawReprojectedBones(ReprojectPose(pose, estimate.view, estimate.scale_px_per_m, *anchor), image);
+  DrawReprojectedBones(ReprojectPose(pose, EstimateProjection(estimate, *anchor)), image);
   return true;
 }
 

@@ -10,6 +10,7 @@
 #include <optional>
 #include <vector>
 
+#include "core/geometry/pinhole.h"
 #include "core/mocap/skeleton.h"
 #include "core/tracking/tracker.h"
 #include "vision/detector.h"
@@ -21,11 +22,37 @@ namespace hgpt::pipeline {
 // nothing (the estimate is not drawn: there is nothing to anchor it to).
 std::optional<Vec2> PelvisAnchorPx(const vision::Detection& detection);
 
-// Every bone of `pose` (start, tip) in pixels about `pelvis_px`.
+// The image point of a pose point for an estimate drawn at an anchor: weak
+// perspective at the estimate's view and scale about the anchor and, when
+// the estimate's S and view belong to the virtual camera along the ray
+// (PoseEstimate::ray_camera_*), through that camera back to the image
+// (docs/design.md: The camera along the ray).
+class EstimateProjection {
+ public:
+  EstimateProjection(const ViewAngles& view, double scale_px_per_m, const Vec2& anchor_px,
+                     double ray_camera_focal_px = 0.0, const std::optional<Vec2>& ray_camera_principal_point_px = {});
+  EstimateProjection(const PoseEstimate& estimate, const Vec2& anchor_px)
+      : EstimateProjection(estimate.view, estimate.scale_px_per_m, anchor_px, estimate.ray_camera_focal_px,
+                           estimate.ray_camera_principal_point_px) {}
+  // The pixel of `q` (pose frame) for a pose whose pelvis is `pelvis`; false
+  // for a point the virtual camera cannot map back (behind the camera).
+  bool Project(const Vec3& q, const Vec3& pelvis, Vec2* px) const;
+
+ private:
+  ViewAngles view_;
+  double scale_px_per_m_;
+  Vec2 anchor_px_;
+  std::optional<RayCamera> camera_;
+};
+
+// Every bone of `pose` (start, tip) in pixels about `pelvis_px`; a bone with
+// an end that does not map back is left out.
 struct ReprojectedBones {
   std::vector<Vec2> start_px;
   std::vector<Vec2> tip_px;
 };
+ReprojectedBones ReprojectPose(const SkeletonPose& pose, const EstimateProjection& projection);
+// Weak perspective about the pelvis in the image.
 ReprojectedBones ReprojectPose(const SkeletonPose& pose, const ViewAngles& view, double scale_px_per_m,
                                const Vec2& pelvis_px);
 

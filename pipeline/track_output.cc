@@ -59,12 +59,14 @@ VecX TrackBvhMotion::Next(const TrackOutputFrame& f) {
   const FrameObservation& b = f.observation;
   const bool pelvis_seen = b.visible[kPelvisIndex] && e.started && e.scale_px_per_m > 0.0;
   const bool centred = options_.focal_px > 0.0 && options_.image_width > 0 && options_.image_height > 0;
-  // The pelvis in the camera's frame from the image: sideways (u - cx) / S
-  // (camera right = world +X), along the axis focal / S.
+  // The pelvis in the camera's frame from the image: sideways (u - cx) / s
+  // (camera right = world +X), along the axis focal / s, with s = f / Z (S
+  // itself, or S times the ray's length when S is along the ray).
+  const double s = pelvis_seen ? ImageScalePxPerM(e, b.points_px[kPelvisIndex]) : e.scale_px_per_m;
   Vec2 seen_m = Vec2::Zero();
   if (pelvis_seen && centred) {
     const double cx = ImageCentrePx(options_.image_width, options_.image_height).x();
-    seen_m = Vec2((b.points_px[kPelvisIndex].x() - cx) / e.scale_px_per_m, options_.focal_px / e.scale_px_per_m);
+    seen_m = Vec2((b.points_px[kPelvisIndex].x() - cx) / s, options_.focal_px / s);
   }
   if (have_previous_ && previous_.estimate.started) {
     // The training step of the frame nearest to the previous estimate, turned
@@ -81,13 +83,13 @@ VecX TrackBvhMotion::Next(const TrackOutputFrame& f) {
     } else if (g > 0.0 && pelvis_seen && previous_.observation.visible[kPelvisIndex]) {
       const double du = b.points_px[kPelvisIndex].x() - previous_.observation.points_px[kPelvisIndex].x();
       const double step_x = position_m_.x() - previous_position_x_;
-      position_m_.x() += g * (du / e.scale_px_per_m - step_x);
+      position_m_.x() += g * (du / s - step_x);
     }
   }
   // The camera, on the first frame with a scale: focal / S away along +Z
   // (and to the side the image puts it).
   if (!camera_known_ && options_.focal_px > 0.0 && e.started && e.scale_px_per_m > 0.0) {
-    const double along = options_.focal_px / e.scale_px_per_m;
+    const double along = options_.focal_px / s;
     camera_m_ = Vec3(position_m_.x() - seen_m.x(), 0.0, position_m_.z() + along);
     camera_known_ = true;
   }

@@ -162,7 +162,13 @@ TrackedFrame OverlayStage::Process(TrackedFrame f) {
     cv::resize(f.detection.image, left, size, 0, 0, cv::INTER_AREA);
     scaled_detection = ScaleDetectionForDrawing(f.detection, full, size);
     scaled_estimate = f.estimate;
-    scaled_estimate.scale_px_per_m *= static_cast<double>(size.height) / full.height;
+    const double k = static_cast<double>(size.height) / full.height;
+    scaled_estimate.scale_px_per_m *= k;
+    // The camera along the ray is the resized image's pinhole camera.
+    scaled_estimate.ray_camera_focal_px *= k;
+    if (const std::optional<Vec2>& c = f.estimate.ray_camera_principal_point_px)
+      scaled_estimate.ray_camera_principal_point_px = Vec2((c->x() + 0.5) * size.width / full.width - 0.5,
+                                                           (c->y() + 0.5) * k - 0.5);
   } else {
     left = f.detection.image.clone();
   }

@@ -2,6 +2,7 @@
 
 #include "core/common/check_option.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -123,6 +124,50 @@ Vec3 PinholeCamera::RayDirection(const Vec2& px) const {
   const Vec2 c = PrincipalPoint();
   const Vec3 in_camera((px.x() - c.x()) / focal_px, (px.y() - c.y()) / focal_px, 1.0);
   return (camera_from_world.transpose() * in_camera).normalized();
+}
+
+Vec3 LevelCameraUp(const Vec3& ray, double phi_deg) {
+  const Vec3 r = ray.normalized();
+  // up . (-r) = cos p r_y + sin p r_z = sin phi.
+  const double a = r.y(), b = r.z();
+  const double c = std::clamp(std::sin(phi_deg * M_PI / 180.0) / std::hypot(a, b), -1.0, 1.0);
+  const double pitch = std::atan2(b, a) - std::acos(c);
+  return Vec3(0.0, -std::cos(pitch), -std::sin(pitch));
+}
+
+RayCamera::RayCamera(double focal_px, const Vec2& principal_point_px, const Vec2& anchor_px, double phi_deg)
+    : focal_px_(focal_px), principal_point_px_(principal_point_px) {
+  if (!(focal_px > 0.0) || !std::isfinite(focal_px))
+    throw std::invalid_argument("RayCamera: focal_px must be > 0 (got " + std::to_string(focal_px) + ")");
+  if (!principal_point_px.allFinite() || !anchor_px.allFinite() || !std::isfinite(phi_deg))
+    throw std::invalid_argument("RayCamera: the principal point, the anchor and phi must be finite");
+  const Vec3 ray((anchor_px.x() - principal_point_px.x()) / focal_px,
+                 (anchor_px.y() - principal_point_px.y()) / focal_px, 1.0);
+  ray_length_ = ray.norm();
+  const Vec3 forward = ray / ray_length_;
+  const Vec3 up = LevelCameraUp(forward, phi_deg);
+  // The same axes as LookAtRotation with the world's up.
+  const Vec3 right = forward.cross(up).normalized();
+  const Vec3 down = forward.cross(right);
+  virtual_from_camera_.row(0) = right.transpose();
+  virtual_from_camera_.row(1) = down.transpose();
+  virtual_from_camera_.row(2) = forward.transpose();
+}
+
+bool RayCamera::ToVirtual(const Vec2& px, Vec2* out) const {
+  const Vec3 d = virtual_from_camera_ * Vec3((px.x() - principal_point_px_.x()) / focal_px_,
+                                             (px.y() - principal_point_px_.y()) / focal_px_, 1.0);
+  if (!(d.z() > 1e-9)) return false;
+  *out = principal_point_px_ + focal_px_ * d.head<2>() / d.z();
+  return true;
+}
+
+bool RayCamera::FromVirtual(const Vec2& px, Vec2* out) const {
+  const Vec3 d = virtual_from_camera_.transpose() * Vec3((px.x() - principal_point_px_.x()) / focal_px_,
+                                                         (px.y() - principal_point_px_.y()) / focal_px_, 1.0);
+  if (!(d.z() > 1e-9)) return false;
+  *out = principal_point_px_ + focal_px_ * d.head<2>() / d.z();
+  return true;
 }
 
 }  // namespace hgpt

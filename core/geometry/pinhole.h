@@ -76,4 +76,43 @@ struct PinholeCamera {
   Vec3 RayDirection(const Vec2& px) const;
 };
 
+// docs/design.md: The camera along the ray. The world's up in the frame of a
+// level camera (no roll: its x axis horizontal) pitched down so that a point
+// on `ray` (camera frame, any length, z > 0) sees the camera at elevation
+// phi_deg: up . (-ray / |ray|) = sin phi. A level camera pitched down by p
+// has up (0, -cos p, -sin p). When no pitch reaches phi (phi near +-90
+// with the ray far off the axis) the nearest one is taken.
+Vec3 LevelCameraUp(const Vec3& ray, double phi_deg);
+
+// docs/design.md: The camera along the ray. A virtual camera at the real
+// one's centre, with its focal length and principal point, turned to look
+// along the ray through `anchor_px`, with the world's up (LevelCameraUp at
+// phi_deg) shown as up. Weak perspective about its axis is what the view
+// models of eq. 23 assume; a real camera sees a body off its axis sheared and
+// rolled instead. ToVirtual maps a real pixel to the virtual camera's
+// (the anchor goes to the principal point), FromVirtual back (the homography
+// K R K^-1 and its inverse).
+class RayCamera {
+ public:
+  // focal_px > 0 and finite pixels; throws std::invalid_argument otherwise.
+  RayCamera(double focal_px, const Vec2& principal_point_px, const Vec2& anchor_px, double phi_deg);
+  // The pixel of the virtual camera that shows the real pixel's ray. False
+  // (and *out untouched) for a ray at 90 degrees or more from the anchor's.
+  bool ToVirtual(const Vec2& px, Vec2* out) const;
+  // The real pixel of a virtual one; false for a ray behind the real camera.
+  bool FromVirtual(const Vec2& px, Vec2* out) const;
+  // |((u - cx) / f, (v - cy) / f, 1)| of the anchor: the distance along its
+  // ray per unit of depth.
+  double ray_length() const { return ray_length_; }
+  // Rows: the virtual camera's right, down and forward axes in the real
+  // camera's frame.
+  const Mat3& virtual_from_camera() const { return virtual_from_camera_; }
+
+ private:
+  double focal_px_;
+  Vec2 principal_point_px_;
+  double ray_length_;
+  Mat3 virtual_from_camera_;
+};
+
 }  // namespace hgpt

@@ -89,4 +89,33 @@ LikelihoodTerm EvaluateLikelihoodFreePelvis(const Extremities2D& predicted_rel_p
   return Evaluate<true>(predicted_rel_px, obs, Vec2::Zero(), options);
 }
 
+std::optional<FrameRay> RayOfFrame(const FrameObservation& obs, double focal_px, const Vec2& principal_point_px) {
+  FrameRay ray{focal_px, principal_point_px, Vec2::Zero()};
+  if (obs.visible[kPelvisIndex]) {
+    ray.anchor_px = obs.points_px[kPelvisIndex];
+    return ray;
+  }
+  int n = 0;
+  for (int j = 0; j < kNumExtremities; ++j) {
+    if (!obs.visible[j]) continue;
+    ray.anchor_px += obs.points_px[j];
+    ++n;
+  }
+  if (n == 0) return std::nullopt;
+  ray.anchor_px /= n;
+  return ray;
+}
+
+FrameObservation SeenBy(const FrameObservation& obs, const RayCamera& camera) {
+  FrameObservation out = obs;
+  for (int j = 0; j < kNumTrackedPoints; ++j) {
+    if (!obs.visible[j]) continue;
+    if (!camera.ToVirtual(obs.points_px[j], &out.points_px[j])) {
+      out.visible[j] = false;
+      out.points_px[j] = Vec2::Zero();
+    }
+  }
+  return out;
+}
+
 }  // namespace hgpt

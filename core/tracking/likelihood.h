@@ -2,9 +2,11 @@
 // The observation model (paper eq. 23) over the extremities observed in a
 // frame, invariant to left/right label swaps of hands and of feet.
 
+#include <optional>
 #include <string>
 
 #include "core/common/eigen_types.h"
+#include "core/geometry/pinhole.h"
 #include "core/tracking/observation.h"
 
 namespace hgpt {
@@ -58,4 +60,26 @@ LikelihoodTerm EvaluateLikelihood(const Extremities2D& predicted_rel_px, const F
 LikelihoodTerm EvaluateLikelihoodFreePelvis(const Extremities2D& predicted_rel_px, const FrameObservation& obs,
                                             const LikelihoodOptions& options);
 
+// docs/design.md: The camera along the ray. A frame's ray: the real
+// camera's focal length and principal point, and the pixel the ray goes
+// through. The virtual camera along it depends on the elevation it is seen
+// at, which each particle (and each grid view of the start search) has its own.
+struct FrameRay {
+  double focal_px = 0.0;
+  Vec2 principal_point_px = Vec2::Zero();
+  Vec2 anchor_px = Vec2::Zero();
+  RayCamera CameraAt(double phi_deg) const { return RayCamera(focal_px, principal_point_px, anchor_px, phi_deg); }
+  // |((u - cx) / f, (v - cy) / f, 1)| of the anchor.
+  double RayLength() const { return std::hypot(1.0, ((anchor_px - principal_point_px) / focal_px).norm()); }
+};
+
+// The ray of a frame: through the observed pelvis, else through the mean of
+// the visible extremities; unset with no point seen.
+std::optional<FrameRay> RayOfFrame(const FrameObservation& obs, double focal_px, const Vec2& principal_point_px);
+
+// The frame as `camera` sees it: every visible point mapped by ToVirtual;
+// a point it cannot map (90 degrees or more off the ray) is left out.
+FrameObservation SeenBy(const FrameObservation& obs, const RayCamera& camera);
+
 }  // namespace hgpt
+

@@ -167,6 +167,7 @@ class ParticleTracker : public Tracker {
     last_time_ns_.reset();
     model_frames_owed_ = 0.0;
     last_pelvis_px_.reset();
+    frame_ray_.reset();
     motion_cue_.Reset();
   }
 
@@ -193,6 +194,9 @@ class ParticleTracker : public Tracker {
     const bool pelvis_known = obs.visible[kPelvisIndex] && options_.pelvis_anchor;
     const Vec2 pelvis = obs.points_px[kPelvisIndex];
     const int n = options_.num_particles;
+    // docs/design.md: The camera along the ray. Each particle compares the
+    // points in the virtual camera along this frame's ray at its elevation.
+    frame_ray_ = Rectifying() ? RayOfFrame(obs, options_.focal_px, *options_.principal_point_px) : std::nullopt;
     // The root step of the training frame nearest to the previous estimate
     // (paper 5.2): shared by every particle.
     RootMotion step_motion;
@@ -207,7 +211,7 @@ class ParticleTracker : public Tracker {
     // motion 0's models (the view does not depend on the motion).
     if (!initialized_ && AutoStart())
       search_ = SearchGridViews(*motions_.front(), obs, pelvis_known, options_.likelihood, options_.auto_view,
-                                options_.max_threads);
+                                options_.max_threads, frame_ray_);
     if (UseMotionCue()) motion_cue_.AddObservation(obs);
     const int model_frames = initialized_ ? ModelFramesSinceLast(obs.time_ns) : 0;
     last_time_ns_ = obs.time_ns;
@@ -220,7 +224,7 @@ class ParticleTracker : public Tracker {
         } else {
           Propagate(i, move_view ? &step_motion : nullptr, ray_length, model_frames);
         }
-        log_w_[i] = Weigh(i, obs, pelvis, pelvis_known);
+        log_w_[i] = Weigh(i, obs, pelvis_known);
       });
     });
     initialized_ = true;
@@ -257,7 +261,11 @@ class ParticleTracker : public Tracker {
     est.view_modes = ClusterViewModes(view_, w_, options_.view_modes);
     est.view = est.view_modes.front().view;
     est.scale_px_per_m = std::exp(mean_log_s);
-    if (UseMotionCue()) motion_cue_.AddScale(est.scale_px_per_m);
+    if (Rectifying()) {
+      est.ray_camera_focal_px = options_.focal_px;
+      est.ray_camera_principal_point_px = options_.principal_point_px;
+    }
+    if (UseMotionCue()) motion_cue_.AddScale(est.scale_px_per_m * ImageScalePerScale());
     est.nearest_training_frame = motion.NearestTrainingFrameY(est.y_all);
     est.motion = motion_index_[best];
     est.motion_posterior = MotionPosteriorOfSet(posterior);
@@ -313,6 +321,18 @@ class ParticleTracker : public Tracker {
     const int k = static_cast<int>(std::min<double>(kMaxModelFramesPerStep, std::floor(model_frames_owed_ + 0.5)));
     model_frames_owed_ = std::clamp(model_frames_owed_ - k, -0.5, 0.5);
     return k;
+  }
+
+  bool Rectifying() const {
+    return options_.rectify_to_ray && options_.focal_px > 0.0 && options_.principal_point_px.has_value();
+  }
+  // f / Z of the pelvis (the motion cue's scale) per unit of the particles'
+  // S: 1 in the real camera; along the ray S is f over the distance along it,
+  // which is the depth times the ray's length (docs/design.md: The camera
+  // along the ray).
+  double ImageScalePerScale() const {
+    if (!Rectifying()) return 1.0;
+    return frame_ray_ ? frame_ray_->RayLength() : RayLengthAtUnitDepth();
   }
 
   // |((u - cx) / f, (v - cy) / f, 1)| of the pelvis last seen: 1 on the
@@ -405,11 +425,12 @@ class ParticleTracker : public Tracker {
     const double sx = options_.initial_latent_noise * MeanStep(motion_[i], view_index_[i]);
     x_[i] = model.TrainingLatent(frame) + sx * LatentPoint(rng.Normal(), rng.Normal(), rng.Normal());
     // S from the observed body extent against this particle's shape.
+    const FrameObservation seen = SeenByParticle(i, obs);
     Extremities2D observed_rel;
     for (int j = 0; j < kNumExtremities; ++j)
-      observed_rel.col(j) = obs.points_px[j] - (pelvis_known ? obs.points_px[kPelvisIndex] : Vec2::Zero());
-    const double obs_extent = Extent(observed_rel, obs, pelvis_known);
-    const double model_extent = Extent(PredictShape(i), obs, pelvis_known);
+      observed_rel.col(j) = seen.points_px[j] - (pelvis_known ? seen.points_px[kPelvisIndex] : Vec2::Zero());
+    const double obs_extent = Extent(observed_rel, seen, pelvis_known);
+    const double model_extent = Extent(PredictShape(i), seen, pelvis_known);
     const double s0 = (obs_extent > 0.0 && model_extent > 1e-9) ? obs_extent / model_extent
                                                                  : options_.default_scale_px_per_m;
     log_scale_[i] = std::log(s0) + 0.1 * rng.Normal();
@@ -428,8 +449,10 @@ class ParticleTracker : public Tracker {
     if (!options_.fixed_view) {
       ViewAngles v = view_[i];
       if (step_motion != nullptr) {
-        const double distance =
-            options_.focal_px > 0.0 ? ray_length * options_.focal_px / std::exp(log_scale_[i]) : 0.0;
+        // Along the ray S is already f over the distance along it.
+        const double distance = options_.focal_px > 0.0 ? (Rectifying() ? 1.0 : ray_length) * options_.focal_px /
+                                                              std::exp(log_scale_[i])
+                                                        : 0.0;
         for (int k = 0; k < model_frames; ++k) v = PredictViewAfterStep(v, *step_motion, distance);
       }
       const double s = noise * options_.view_noise_deg;
@@ -476,12 +499,21 @@ class ParticleTracker : public Tracker {
     x_[i] = x + sx * LatentPoint(rx.Normal(), rx.Normal(), rx.Normal());
   }
 
-  double Weigh(int i, const FrameObservation& obs, const Vec2& pelvis, bool pelvis_known) const {
+  // The frame as particle i compares it: in the virtual camera along the
+  // frame's ray at the particle's elevation, else as observed.
+  FrameObservation SeenByParticle(int i, const FrameObservation& obs) const {
+    return frame_ray_ ? SeenBy(obs, frame_ray_->CameraAt(view_[i].phi_deg)) : obs;
+  }
+
+  double Weigh(int i, const FrameObservation& obs, bool pelvis_known) const {
     const Extremities2D pred = std::exp(log_scale_[i]) * PredictShape(i);
-    const LikelihoodTerm t = pelvis_known ? EvaluateLikelihood(pred, obs, pelvis, options_.likelihood)
-                                          : EvaluateLikelihoodFreePelvis(pred, obs, options_.likelihood);
+    const FrameObservation seen = SeenByParticle(i, obs);
+    const LikelihoodTerm t = pelvis_known
+                                 ? EvaluateLikelihood(pred, seen, seen.points_px[kPelvisIndex], options_.likelihood)
+                                 : EvaluateLikelihoodFreePelvis(pred, seen, options_.likelihood);
+    const double image_scale = std::exp(log_scale_[i]) * ImageScalePerScale();
     return ShapeTemper() * t.log_likelihood +
-           (UseMotionCue() ? motion_cue_.LogFactor(view_[i], std::exp(log_scale_[i]), motion_[i]) : 0.0) +
+           (UseMotionCue() ? motion_cue_.LogFactor(view_[i], image_scale, motion_[i]) : 0.0) +
            (AutoStart() ? ElevationLogPrior(options_.auto_view, view_[i]) : 0.0);
   }
 
@@ -557,6 +589,7 @@ class ParticleTracker : public Tracker {
   int previous_nearest_ = 0;
   int previous_motion_ = 0;
   std::optional<Vec2> last_pelvis_px_;  // the newest observed pelvis
+  std::optional<FrameRay> frame_ray_;   // this frame's ray (rectify_to_ray), set before the particle loops
 
   std::vector<ViewAngles> view_;
   std::vector<int> view_index_;
@@ -580,6 +613,12 @@ Extremities3D ReconstructExtremities(const HierarchicalModelSet& models, const V
 std::unique_ptr<Tracker> MakeTracker(TrackerKind kind, const HierarchicalModelSet& models,
                                      const TrackerOptions& options) {
   return std::make_unique<ParticleTracker>(kind, models, options);
+}
+
+double ImageScalePxPerM(const PoseEstimate& estimate, const Vec2& pelvis_px) {
+  if (!(estimate.ray_camera_focal_px > 0.0) || !estimate.ray_camera_principal_point_px) return estimate.scale_px_per_m;
+  const FrameRay ray{estimate.ray_camera_focal_px, *estimate.ray_camera_principal_point_px, pelvis_px};
+  return estimate.scale_px_per_m * ray.RayLength();
 }
 
 double EffectiveFocalPx(const TrackerOptions& options, int image_width) {

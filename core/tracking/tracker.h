@@ -66,6 +66,12 @@ struct TrackerOptions {
   // frame, a 60 fps one every other video frame (docs/design.md: Frames at
   // another rate than the models'). False: one model frame per video frame.
   bool dynamics_at_frame_time = true;
+  // Compare the points in a virtual camera that looks along the ray to the
+  // pelvis, each particle's at its own elevation (docs/design.md: The camera
+  // along the ray): eq. 23's weak perspective then holds off the optical
+  // axis too, where a real camera shears and rolls the body. Needs focal_px
+  // and principal_point_px; S is then f over the distance along the ray.
+  bool rectify_to_ray = true;
   // Focal length of the camera in pixels, for the translation part of the
   // view change (camera distance = focal / S). 0 ignores the translation,
   // unless a video pipeline fills it in from assumed_fov_deg (ForImageSize).
@@ -120,6 +126,13 @@ struct PoseEstimate {
   ViewAngles view;              // relative view estimate: the mean of the heaviest view mode
   std::vector<ViewMode> view_modes;  // the view posterior's main modes, heaviest first (docs/design.md 4.1)
   double scale_px_per_m = 0.0;  // S estimate
+  // Set when S and the view belong to the virtual camera along the ray to
+  // the pelvis (TrackerOptions::rectify_to_ray): the camera's focal length
+  // and principal point, through which a reprojection must go
+  // (docs/design.md: The camera along the ray). Unset: weak perspective
+  // about the pelvis in the image.
+  std::optional<Vec2> ray_camera_principal_point_px;
+  double ray_camera_focal_px = 0.0;
   double ess = 0.0;             // effective sample size before resampling
   bool resampled = false;
   double log_evidence = 0.0;    // log mean likelihood of the particles
@@ -135,6 +148,12 @@ struct PoseEstimate {
   // the initial view and the pose is the first training frame's.
   bool started = false;
 };
+
+// f / Z of the estimate's pelvis seen at `pelvis_px`, Z its depth along the
+// optical axis: S itself for weak perspective in the image; along the ray
+// (PoseEstimate::ray_camera_*) S is f over the distance along the ray, so
+// S times the ray's length (docs/design.md: The camera along the ray).
+double ImageScalePxPerM(const PoseEstimate& estimate, const Vec2& pelvis_px);
 
 // A read-only copy of the particles (for the GUI and tests).
 struct ParticleSnapshot {

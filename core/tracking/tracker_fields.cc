@@ -47,6 +47,10 @@ OptionTable<TrackerOptions> BuildTrackerFields() {
                          "advance the dynamics by the frames' own times at the models' rate (a 10 fps video steps 30 "
                          "fps models 3 frames per frame)",
                          [](auto& o) -> auto& { return o.dynamics_at_frame_time; }, {0, 1}));
+  add(MakeOptionField<O>(tr, "rectify_to_ray", "rectify-to-ray",
+                         "compare the points in a virtual camera that looks along the ray to the pelvis (a body off "
+                         "the optical axis; needs a focal length)",
+                         [](auto& o) -> auto& { return o.rectify_to_ray; }, {0, 1}));
   add(MakeOptionField<O>(tr, "focal_px", "focal",
                          "camera focal length in pixels (translation part of the view change; 0: from --assumed-fov)",
                          [](auto& o) -> auto& { return o.focal_px; }));

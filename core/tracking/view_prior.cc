@@ -7,6 +7,7 @@
 
 #include "core/common/check_option.h"
 #include "core/common/parallel_for.h"
+#include "core/geometry/pinhole.h"
 #include "core/mocap/features.h"
 
 namespace hgpt {
@@ -84,7 +85,7 @@ double FitScale(const Extremities2D& shape, const FrameObservation& obs, bool pe
 
 ViewSearchResult SearchGridViews(const HierarchicalModelSet& models, const FrameObservation& obs, bool pelvis_known,
                                  const LikelihoodOptions& likelihood, const AutoViewOptions& options,
-                                 int max_threads) {
+                                 int max_threads, const std::optional<FrameRay>& ray) {
   const ViewGrid grid = models.grid();
   const int nv = grid.Size();
   ViewSearchResult r;
@@ -98,16 +99,17 @@ ViewSearchResult SearchGridViews(const HierarchicalModelSet& models, const Frame
     arena.execute([&] {
       ParallelFor(0, nv, [&](int v) {
         const MatX proj = ProjectExtremities(models.extremities, grid.View(v), 1.0);
+        const FrameObservation seen = ray ? SeenBy(obs, ray->CameraAt(grid.View(v).phi_deg)) : obs;
         double best = -std::numeric_limits<double>::infinity();
         for (int k = 0; k < proj.rows(); ++k) {
           Extremities2D shape;
           for (int j = 0; j < kNumExtremities; ++j) shape.col(j) = Vec2(proj(k, 2 * j), proj(k, 2 * j + 1));
-          const double s = FitScale(shape, obs, pelvis_known);
+          const double s = FitScale(shape, seen, pelvis_known);
           if (!(s > 0.0)) continue;
           const Extremities2D pred = s * shape;
           const LikelihoodTerm t = pelvis_known
-                                       ? EvaluateLikelihood(pred, obs, obs.points_px[kPelvisIndex], tempered)
-                                       : EvaluateLikelihoodFreePelvis(pred, obs, tempered);
+                                       ? EvaluateLikelihood(pred, seen, seen.points_px[kPelvisIndex], tempered)
+                                       : EvaluateLikelihoodFreePelvis(pred, seen, tempered);
           if (t.log_likelihood > best) {
             best = t.log_likelihood;
             r.best_frame[v] = k;
@@ -205,15 +207,10 @@ ImageRates PredictImageRates(const ViewAngles& view, const Vec3& velocity_m_per_
   }
   const double away = -ViewDirection(view).dot(velocity_m_per_s);
   // docs/design.md: The pelvis off the optical axis. The ray to the pelvis in
-  // the camera's frame (x right, y down, z forward); world up of a level
-  // camera pitched down by p is (0, -cos p, -sin p), and the camera is at the
-  // view's elevation seen from the pelvis: up . (-ray) = sin phi, that is
-  // A cos p + B sin p = sin phi with (A, B) = (ray_y, ray_z).
+  // the camera's frame (x right, y down, z forward), and the world's up of a
+  // level camera at the view's elevation seen from the pelvis.
   const Vec3 ray = Vec3(off_axis->x(), off_axis->y(), 1.0).normalized();
-  const double a = ray.y(), b = ray.z();
-  const double c = std::clamp(std::sin(view.phi_deg * M_PI / 180.0) / std::hypot(a, b), -1.0, 1.0);
-  const double pitch = std::atan2(b, a) - std::acos(c);
-  const Vec3 up(0.0, -std::cos(pitch), -std::sin(pitch));
+  const Vec3 up = LevelCameraUp(ray, view.phi_deg);
   const Vec3 right_axis = ray.cross(up).normalized();
   const Vec3 down_axis = ray.cross(right_axis);
   const Vec3 v = right * right_axis + down * down_axis + away * ray;

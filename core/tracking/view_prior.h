@@ -110,9 +110,11 @@ struct ViewSearchResult {
 // seen, else every score is 0) and builds the start distribution.
 // `pelvis_known` as in the tracker (eq. 23 anchored on the pelvis, or the
 // free-pelvis form). Deterministic; `max_threads` as TrackerOptions.
+// With `ray`, each grid view compares the points as the virtual camera along
+// the ray at its elevation sees them (docs/design.md: The camera along the ray).
 ViewSearchResult SearchGridViews(const HierarchicalModelSet& models, const FrameObservation& obs, bool pelvis_known,
                                  const LikelihoodOptions& likelihood, const AutoViewOptions& options,
-                                 int max_threads);
+                                 int max_threads, const std::optional<FrameRay>& ray = std::nullopt);
 
 // The mirror views of a view. Orthographic projections from (theta, phi) and
 // from (180 - theta, -phi) are the same picture of a body mirrored left to

@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <filesystem>
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "core/common/error.h"
+#include "core/geometry/pinhole.h"
 #include "core/geometry/view_sphere.h"
 #include "core/mocap/asf_amc.h"
 #include "pipeline/latent_plot.h"
@@ -58,6 +60,38 @@ TEST(Reprojection, BackViewMirrorsTheFrontView) {
   const ReprojectedBones back = ReprojectPose(pose, ViewAngles{180.0, 0.0}, 100.0, anchor);
   EXPECT_NEAR(back.tip_px[0].x() - anchor.x(), -(front.tip_px[0].x() - anchor.x()), 1e-9);
   EXPECT_NEAR(back.tip_px[0].y(), front.tip_px[0].y(), 1e-9);
+}
+
+// docs/design.md: The camera along the ray. An estimate whose view and S
+// belong to the virtual camera along the ray is drawn through it: for body
+// points on the plane at right angles to the ray (one distance D from the
+// camera), the true view and S = f / D reproduce a real pinhole camera's
+// pixels exactly, far off its axis, where weak perspective about the pelvis
+// in the image is tens of pixels off.
+TEST(Reprojection, AnEstimateAlongTheRayIsDrawnThroughItsVirtualCamera) {
+  const PinholeCamera camera =
+      PinholeCamera::LookAt(Vec3(0.0, 3.5, -5.0), Vec3(0.0, 0.9, 0.0), Vec3::UnitY(), 500.0, 960, 540);
+  const Vec3 pelvis(-3.0, 0.9, 2.0);
+  const Vec3 to_camera = camera.position_m - pelvis;
+  PoseEstimate estimate;
+  estimate.view = ViewFromDirection(to_camera);
+  estimate.scale_px_per_m = camera.focal_px / to_camera.norm();
+  estimate.ray_camera_focal_px = camera.focal_px;
+  estimate.ray_camera_principal_point_px = camera.PrincipalPoint();
+  const Vec2 anchor = camera.Project(pelvis);
+  const EstimateProjection along_ray(estimate, anchor);
+  const EstimateProjection in_image(estimate.view, estimate.scale_px_per_m, anchor);
+  const Vec3 e1 = to_camera.cross(Vec3::UnitY()).normalized(), e2 = to_camera.normalized().cross(e1);
+  double image_error = 0.0;
+  for (const Vec2& ab : {Vec2(0.0, 0.0), Vec2(0.4, 0.0), Vec2(0.0, -0.9), Vec2(-0.3, 0.8)}) {
+    const Vec3 q = pelvis + ab.x() * e1 + ab.y() * e2;
+    Vec2 px, weak;
+    ASSERT_TRUE(along_ray.Project(q, pelvis, &px));
+    EXPECT_LT((px - camera.Project(q)).norm(), 1e-6) << ab.transpose();
+    ASSERT_TRUE(in_image.Project(q, pelvis, &weak));
+    image_error = std::max(image_error, (weak - camera.Project(q)).norm());
+  }
+  EXPECT_GT(image_error, 10.0);
 }
 
 // One rule for the anchor: the observed pelvis, else the silhouette's

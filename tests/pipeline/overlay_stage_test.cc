@@ -68,6 +68,11 @@ Scene MakeScene(const cv::Size& size, bool started) {
   f.estimate.started = started;
   f.estimate.view = {60.0, 10.0};
   f.estimate.scale_px_per_m = 200.0 * ky;
+  // S and the view along the ray of a camera whose axis is far from the
+  // anchor (docs/design.md: The camera along the ray): a downscaled overlay
+  // must scale that camera too.
+  f.estimate.ray_camera_focal_px = 700.0 * kx;
+  f.estimate.ray_camera_principal_point_px = Vec2(300.0 * kx, 200.0 * ky);
   f.pose = s.models.skeleton.ForwardKinematics(VecX::Zero(s.models.skeleton.NumChannels()));
   return s;
 }
@@ -192,8 +197,7 @@ TEST(OverlayStage, ATallFrameIsDrawnAtTheBoundWithItsMarksScaled) {
   // bone's midpoint is on a green line of the bounded overlay.
   const std::optional<Vec2> anchor = PelvisAnchorPx(s.frame.detection);
   ASSERT_TRUE(anchor.has_value());
-  const ReprojectedBones bones = ReprojectPose(s.frame.pose, s.frame.estimate.view, s.frame.estimate.scale_px_per_m,
-                                               *anchor);
+  const ReprojectedBones bones = ReprojectPose(s.frame.pose, EstimateProjection(s.frame.estimate, *anchor));
   ASSERT_GT(bones.start_px.size(), 20u);
   int inside = 0, off = 0;
   for (size_t b = 0; b < bones.start_px.size(); ++b) {

@@ -171,13 +171,14 @@ TEST(TrackBvhRoot, FollowsATurningWalkerSeenByAStaticCamera) {
   ASSERT_GT(with.truth_travel_m, 2.0);   // and travels
   // Bounds, measured (docs/formats.md: Track output BVH, "BVH root"). The heading
   // is the camera's bearing minus the tracked azimuth: as good as the
-  // tracker's view (7.9 degrees here), and far better than -theta alone
-  // (15.6), which ignores that the walker crosses the camera's field.
+  // tracker's view (5.1 degrees here, along the ray), and far better than
+  // -theta alone (12.6), which ignores that the walker crosses the camera's
+  // field.
   EXPECT_LT(with.heading_mean_deg, with.theta_error_deg + 2.0);
   EXPECT_LT(with.heading_mean_deg, 20.0);
   EXPECT_LT(with.heading_mean_deg, theta_only.heading_mean_deg - 5.0);
   // The path: the learned steps pulled toward the image's measurement
-  // (measured 0.21 m mean, 0.11 m after 3.1 m; 0.18 and 0.37 from the steps
+  // (measured 0.27 m mean, 0.05 m after 3.1 m; 0.14 and 0.25 from the steps
   // alone: the image keeps the end of the path, not its mean).
   EXPECT_LT(with.path_mean_m, 0.3);
   EXPECT_LT(with.path_final_m, 0.25);

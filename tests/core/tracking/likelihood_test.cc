@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -293,5 +294,44 @@ TEST(LikelihoodConfidence, OptionsCheckRejectsABadPower) {
   EXPECT_FALSE(o.Check(&err));
 }
 
+// docs/design.md: The camera along the ray.
+TEST(FrameRay, GoesThroughThePelvisElseTheMeanOfTheExtremitiesSeen) {
+  FrameObservation obs = MakeObservation(Pose(), Vec2(400.0, 300.0));
+  const Vec2 c(320.0, 240.0);
+  std::optional<FrameRay> ray = RayOfFrame(obs, 500.0, c);
+  ASSERT_TRUE(ray.has_value());
+  EXPECT_EQ(ray->anchor_px, Vec2(400.0, 300.0));
+  EXPECT_NEAR(ray->RayLength(), std::hypot(1.0, 100.0 / 500.0), 1e-12);
+  obs.visible[kPelvisIndex] = false;
+  obs.visible[kLeftHandIndex] = false;
+  ray = RayOfFrame(obs, 500.0, c);
+  ASSERT_TRUE(ray.has_value());
+  Vec2 mean = Vec2::Zero();
+  for (int j : {kHeadIndex, kRightHandIndex, kLeftFootIndex, kRightFootIndex}) mean += obs.points_px[j] / 4.0;
+  EXPECT_LT((ray->anchor_px - mean).norm(), 1e-12);
+  for (int j = 0; j < kNumExtremities; ++j) obs.visible[j] = false;
+  EXPECT_FALSE(RayOfFrame(obs, 500.0, c).has_value());
+}
+
+TEST(FrameRay, TheVirtualCameraMapsTheVisiblePointsAndDropsWhatItCannotSee) {
+  FrameObservation obs = MakeObservation(Pose(), Vec2(600.0, 100.0));
+  obs.visible[kLeftHandIndex] = false;
+  obs.points_px[kLeftFootIndex] = Vec2(-6000.0, 100.0);  // about 96 degrees from the pelvis's ray
+  const FrameRay ray = *RayOfFrame(obs, 500.0, Vec2(320.0, 240.0));
+  const RayCamera camera = ray.CameraAt(20.0);
+  const FrameObservation seen = SeenBy(obs, camera);
+  EXPECT_LT((seen.points_px[kPelvisIndex] - Vec2(320.0, 240.0)).norm(), 1e-9);
+  EXPECT_FALSE(seen.visible[kLeftHandIndex]);
+  EXPECT_FALSE(seen.visible[kLeftFootIndex]);
+  for (int j : {kHeadIndex, kRightHandIndex, kRightFootIndex}) {
+    ASSERT_TRUE(seen.visible[j]);
+    Vec2 back;
+    ASSERT_TRUE(camera.FromVirtual(seen.points_px[j], &back));
+    EXPECT_LT((back - obs.points_px[j]).norm(), 1e-9);
+    EXPECT_EQ(seen.confidence[j], obs.confidence[j]);
+  }
+}
+
 }  // namespace
 }  // namespace hgpt
+

@@ -487,6 +487,47 @@ TEST_F(TrackerTest, AutomaticStartFindsTheViewAtEightAzimuths) {
   }
 }
 
+TEST_F(TrackerTest, AWalkerFarOffTheAxisIsComparedAlongItsRay) {
+  // docs/design.md: The camera along the ray. A wide camera (focal 400 px,
+  // 77 degrees across 640 px) 5 m from a walker at 45 degrees: over two
+  // seconds the pelvis moves 25 degrees off the axis, where the real image
+  // stretches the body sideways. In the virtual camera along the ray the
+  // points are the view models' weak perspective again.
+  SyntheticOptions so;
+  so.camera = SyntheticCameraKind::kStaticCamera;
+  so.view = {45.0, 0.0};
+  so.focal_px = 400.0;
+  so.noise_px = 0.5;
+  const SyntheticClip clip = MakeSyntheticClip(*motion_, 0, 60, so);
+  double mean_error[2] = {0.0, 0.0};
+  double off_axis_deg = 0.0;
+  for (int rectify = 0; rectify < 2; ++rectify) {
+    TrackerOptions o;
+    o.num_particles = 200;
+    o.initial_view = so.view;
+    o.focal_px = so.focal_px;
+    o.principal_point_px = clip.camera.PrincipalPoint();
+    o.rectify_to_ray = rectify == 1;
+    const TrackingRun run = RunTracker(FineRing(), clip, TrackerKind::kHierarchical, o);
+    int seen = 0;
+    for (int i = 30; i < 60; ++i) {
+      if (!clip.observations.frames[i].visible[kPelvisIndex]) continue;
+      mean_error[rectify] += ViewDistanceDeg(run.estimates[i].view, clip.true_views[i]);
+      ++seen;
+      const Vec2 off = (clip.observations.frames[i].points_px[kPelvisIndex] - clip.camera.PrincipalPoint()) / so.focal_px;
+      off_axis_deg = std::max(off_axis_deg, std::atan(off.norm()) * 180.0 / M_PI);
+    }
+    ASSERT_GE(seen, 20);
+    mean_error[rectify] /= seen;
+  }
+  std::printf("pelvis up to %.0f deg off the axis: mean view error of frames 30-59 %.1f deg along the ray, %.1f in "
+              "the image\n", off_axis_deg, mean_error[1], mean_error[0]);
+  // Measured: 2.6 deg along the ray, 13.3 in the image.
+  EXPECT_GT(off_axis_deg, 20.0);
+  EXPECT_LT(mean_error[1], 6.0);
+  EXPECT_LT(mean_error[1], 0.5 * mean_error[0]);
+}
+
 TEST_F(TrackerTest, MotionCueTellsLeftWalkingFromRightWalkingSideViews) {
   // From theta = 90 the walker crosses to the image left, from 270 to the
   // right; with the cue both are found, and its log factor at the end favours
