@@ -55,12 +55,12 @@ cv::Mat BlobColourHistogram(const cv::Mat& bgr, const Blob& blob) {
                    cv::LINE_8, cv::noArray(), 0, -blob.box.tl());
   cv::Mat hsv;
   cv::cvtColor(bgr(blob.box), hsv, cv::COLOR_BGR2HSV);
-  const int channels[] = {0, 1};
-  const int sizes[] = {16, 8};
-  const float hue[] = {0, 180}, saturation[] = {0, 256};
-  const float* ranges[] = {hue, saturation};
+  const int channels[] = {0, 1, 2};
+  const int sizes[] = {8, 4, 4};
+  const float hue[] = {0, 180}, saturation[] = {0, 256}, value[] = {0, 256};
+  const float* ranges[] = {hue, saturation, value};
   cv::Mat histogram;
-  cv::calcHist(&hsv, 1, channels, mask, histogram, 2, sizes, ranges);
+  cv::calcHist(&hsv, 1, channels, mask, histogram, 3, sizes, ranges);
   const double total = cv::sum(histogram)[0];
   if (total > 0.0) histogram /= total;
   return histogram;

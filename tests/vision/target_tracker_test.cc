@@ -146,6 +146,36 @@ cv::Mat PaintedFrame(const std::vector<std::pair<cv::Rect, cv::Scalar>>& people)
   return bgr;
 }
 
+// docs/detector.md: One person, followed. The histogram counts brightness
+// too: a black coat and a white one have no saturation, so their hue and
+// saturation alone are alike (on a real campus clip a woman in a white coat
+// lost the detector to a man in black as they crossed).
+TEST(TargetColour, TellsADarkCoatFromALightOneOfTheSameHue) {
+  cv::Mat image(100, 200, CV_8UC3);
+  cv::RNG rng(5);
+  const auto coat = [&](int x0, const cv::Scalar& bgr) {
+    cv::Mat roi = image(cv::Rect(x0, 10, 40, 80));
+    rng.fill(roi, cv::RNG::NORMAL, bgr, cv::Scalar(3, 3, 3));
+    Blob b;
+    b.box = cv::Rect(x0, 10, 40, 80);
+    b.contour = {{x0, 10}, {x0 + 39, 10}, {x0 + 39, 89}, {x0, 89}};
+    b.area_px = 40.0 * 80.0;
+    b.centroid_px = cv::Point2d(x0 + 19.5, 49.5);
+    return b;
+  };
+  // One hue and saturation, three times the brightness (hue and saturation
+  // alone put them 0.47 apart, inside the gate).
+  const Blob dark = coat(10, cv::Scalar(60, 66, 72)), light = coat(80, cv::Scalar(180, 198, 216));
+  const Blob dark_again = coat(150, cv::Scalar(60, 66, 72));
+  const cv::Mat hd = BlobColourHistogram(image, dark), hl = BlobColourHistogram(image, light);
+  const cv::Mat hd2 = BlobColourHistogram(image, dark_again);
+  EXPECT_NEAR(cv::sum(hd)[0], 1.0, 1e-6);
+  const double apart = cv::compareHist(hd, hl, cv::HISTCMP_BHATTACHARYYA);
+  const double same = cv::compareHist(hd, hd2, cv::HISTCMP_BHATTACHARYYA);
+  EXPECT_GT(apart, TargetOptions{}.target_max_colour_distance) << "the gate lets the other coat in";
+  EXPECT_LT(same, 0.2);
+}
+
 TEST(TargetNumbers, ANewPersonGetsANewNumberAndTheSamePersonFoundAgainKeepsIt) {
   TargetOptions o;
   o.target_max_missed_frames = 3;
