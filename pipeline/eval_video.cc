@@ -15,7 +15,7 @@ std::optional<std::array<Vec2, kNumTrackedPoints>> ReprojectedTrackedPoints(cons
                                                                             const ExtremityJoints& joints) {
   const PoseEstimate& e = frame.estimate;
   if (!e.started || !(e.scale_px_per_m > 0.0) || frame.pose.position_m.empty()) return std::nullopt;
-  const std::optional<Vec2> anchor = PelvisAnchorPx(frame.detection);
+  const std::optional<Vec2> anchor = EstimateAnchorPx(frame.detection, e);
   if (!anchor) return std::nullopt;
   const Eigen::Matrix<double, 3, kNumTrackedPoints> p = ExtremityPositions(frame.pose, joints);
   const Vec3 pelvis = frame.pose.position_m[0];
@@ -29,7 +29,7 @@ std::optional<std::array<Vec2, kNumTrackedPoints>> ReprojectedTrackedPoints(cons
 std::optional<Vec2> ReprojectedMidHipPx(const TrackedFrame& frame, const HipJoints& hips) {
   const PoseEstimate& e = frame.estimate;
   if (!e.started || !(e.scale_px_per_m > 0.0) || frame.pose.position_m.empty()) return std::nullopt;
-  const std::optional<Vec2> anchor = PelvisAnchorPx(frame.detection);
+  const std::optional<Vec2> anchor = EstimateAnchorPx(frame.detection, e);
   if (!anchor) return std::nullopt;
   Vec2 px;
   if (!EstimateProjection(e, *anchor).Project(MidHipPosition(frame.pose, hips), frame.pose.position_m[0], &px))

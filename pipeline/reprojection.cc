@@ -22,8 +22,10 @@ EstimateProjection::EstimateProjection(const ViewAngles& view, double scale_px_p
                                        double ray_camera_focal_px,
                                        const std::optional<Vec2>& ray_camera_principal_point_px)
     : view_(view), scale_px_per_m_(scale_px_per_m), anchor_px_(anchor_px) {
-  if (ray_camera_focal_px > 0.0 && ray_camera_principal_point_px)
+  if (ray_camera_focal_px > 0.0 && ray_camera_principal_point_px) {
     camera_.emplace(ray_camera_focal_px, *ray_camera_principal_point_px, anchor_px, view.phi_deg);
+    principal_point_px_ = *ray_camera_principal_point_px;
+  }
 }
 
 bool EstimateProjection::Project(const Vec3& q, const Vec3& pelvis, Vec2* px) const {
@@ -32,10 +34,13 @@ bool EstimateProjection::Project(const Vec3& q, const Vec3& pelvis, Vec2* px) co
     *px = anchor_px_ + rel;
     return true;
   }
-  // The anchor is on the virtual camera's axis, at the principal point.
-  Vec2 virtual_anchor;
-  if (!camera_->ToVirtual(anchor_px_, &virtual_anchor)) return false;
-  return camera_->FromVirtual(virtual_anchor + rel, px);
+  // The anchor is on the virtual camera's axis, at its principal point.
+  return camera_->FromVirtual(principal_point_px_ + rel, px);
+}
+
+std::optional<Vec2> EstimateAnchorPx(const vision::Detection& detection, const PoseEstimate& estimate) {
+  if (estimate.pelvis_px) return estimate.pelvis_px;
+  return PelvisAnchorPx(detection);
 }
 
 ReprojectedBones ReprojectPose(const SkeletonPose& pose, const EstimateProjection& projection) {
@@ -71,7 +76,7 @@ void DrawReprojectedBones(const ReprojectedBones& bones, cv::Mat* image) {
 bool DrawEstimate(const vision::Detection& detection, const PoseEstimate& estimate, const SkeletonPose& pose,
                   cv::Mat* image) {
   if (!estimate.started || !(estimate.scale_px_per_m > 0.0)) return false;
-  const std::optional<Vec2> anchor = PelvisAnchorPx(detection);
+  const std::optional<Vec2> anchor = EstimateAnchorPx(detection, estimate);
   if (!anchor) return false;
   DrawReprojectedBones(ReprojectPose(pose, EstimateProjection(estimate, *anchor)), image);
   return true;

@@ -21,6 +21,10 @@ namespace hgpt::pipeline {
 // the chosen silhouette's centroid when the detector found a person, else
 // nothing (the estimate is not drawn: there is nothing to anchor it to).
 std::optional<Vec2> PelvisAnchorPx(const vision::Detection& detection);
+// Where an estimate is drawn: where its fit put the pelvis
+// (PoseEstimate::pelvis_px), else PelvisAnchorPx (docs/design.md: The
+// fitted pelvis).
+std::optional<Vec2> EstimateAnchorPx(const vision::Detection& detection, const PoseEstimate& estimate);
 
 // The image point of a pose point for an estimate drawn at an anchor: weak
 // perspective at the estimate's view and scale about the anchor and, when
@@ -43,6 +47,7 @@ class EstimateProjection {
   double scale_px_per_m_;
   Vec2 anchor_px_;
   std::optional<RayCamera> camera_;
+  Vec2 principal_point_px_ = Vec2::Zero();  // the virtual camera's, where the anchor goes
 };
 
 // Every bone of `pose` (start, tip) in pixels about `pelvis_px`; a bone with

@@ -163,12 +163,16 @@ TrackedFrame OverlayStage::Process(TrackedFrame f) {
     scaled_detection = ScaleDetectionForDrawing(f.detection, full, size);
     scaled_estimate = f.estimate;
     const double k = static_cast<double>(size.height) / full.height;
+    // Pixel centres are integers, as ScaleDetectionForDrawing maps them.
+    const auto drawn_px = [&](const std::optional<Vec2>& p) -> std::optional<Vec2> {
+      if (!p) return std::nullopt;
+      return Vec2((p->x() + 0.5) * size.width / full.width - 0.5, (p->y() + 0.5) * k - 0.5);
+    };
     scaled_estimate.scale_px_per_m *= k;
+    scaled_estimate.pelvis_px = drawn_px(f.estimate.pelvis_px);
     // The camera along the ray is the resized image's pinhole camera.
     scaled_estimate.ray_camera_focal_px *= k;
-    if (const std::optional<Vec2>& c = f.estimate.ray_camera_principal_point_px)
-      scaled_estimate.ray_camera_principal_point_px = Vec2((c->x() + 0.5) * size.width / full.width - 0.5,
-                                                           (c->y() + 0.5) * k - 0.5);
+    scaled_estimate.ray_camera_principal_point_px = drawn_px(f.estimate.ray_camera_principal_point_px);
   } else {
     left = f.detection.image.clone();
   }

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 
 namespace hgpt {
@@ -59,6 +60,9 @@ LikelihoodTerm Evaluate(const Extremities2D& predicted_rel_px, const FrameObserv
     // m = sum w r / W, and sum w |r - m|^2 = sum w |r|^2 - W |m|^2.
     if (kFreePelvis && total_weight > 0.0)
       sum = std::max(0.0, sum - weighted_sum.squaredNorm() / total_weight);
+    const std::optional<Vec2> fitted_pelvis =
+        !kFreePelvis ? std::optional<Vec2>(pelvis_px)
+                     : (total_weight > 0.0 ? std::optional<Vec2>(weighted_sum / total_weight) : std::nullopt);
     // Rescaling every weight by n / W rescales the (translation-minimised)
     // sum by the same factor.
     if (options.confidence_relative && total_weight > 0.0) {
@@ -66,6 +70,7 @@ LikelihoodTerm Evaluate(const Extremities2D& predicted_rel_px, const FrameObserv
       total_weight = n;
     }
     if (sum < best.sum_sq_px) {
+      best.pelvis_px = fitted_pelvis;
       best.sum_sq_px = sum;
       best.sum_weight = total_weight;
       best.num_points = n;

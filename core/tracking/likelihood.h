@@ -2,6 +2,7 @@
 // The observation model (paper eq. 23) over the extremities observed in a
 // frame, invariant to left/right label swaps of hands and of feet.
 
+#include <cmath>
 #include <optional>
 #include <string>
 
@@ -38,6 +39,11 @@ struct LikelihoodTerm {
   int num_points = 0;           // extremities that entered the sum
   bool hands_swapped = false;   // the best assignment swapped the hands
   bool feet_swapped = false;    // ... and the feet
+  // Where the best fit puts the model's pelvis, in the observations'
+  // pixels: the anchor itself (EvaluateLikelihood), or the translation that
+  // best aligns the points (EvaluateLikelihoodFreePelvis; unset with no point
+  // in the sum).
+  std::optional<Vec2> pelvis_px;
 };
 
 // log p(I | Phi) of eq. 23: `predicted_rel_px` holds the five predicted

@@ -155,6 +155,7 @@ class ParticleTracker : public Tracker {
     for (int i = 0; i < n; ++i) view_[i] = options_.initial_view;
     log_w_.resize(n);
     w_.assign(n, 1.0 / n);
+    fitted_pelvis_px_.assign(n, std::nullopt);
   }
 
   TrackerKind kind() const override { return kind_; }
@@ -261,6 +262,7 @@ class ParticleTracker : public Tracker {
     est.view_modes = ClusterViewModes(view_, w_, options_.view_modes);
     est.view = est.view_modes.front().view;
     est.scale_px_per_m = std::exp(mean_log_s);
+    est.pelvis_px = FittedPelvis();
     if (Rectifying()) {
       est.ray_camera_focal_px = options_.focal_px;
       est.ray_camera_principal_point_px = options_.principal_point_px;
@@ -321,6 +323,20 @@ class ParticleTracker : public Tracker {
     const int k = static_cast<int>(std::min<double>(kMaxModelFramesPerStep, std::floor(model_frames_owed_ + 0.5)));
     model_frames_owed_ = std::clamp(model_frames_owed_ - k, -0.5, 0.5);
     return k;
+  }
+
+  // The particles' weighted mean of their fitted pelvises (docs/design.md:
+  // The fitted pelvis); unset when no particle fitted one.
+  std::optional<Vec2> FittedPelvis() const {
+    Vec2 sum = Vec2::Zero();
+    double weight = 0.0;
+    for (size_t i = 0; i < w_.size(); ++i) {
+      if (!fitted_pelvis_px_[i]) continue;
+      sum += w_[i] * *fitted_pelvis_px_[i];
+      weight += w_[i];
+    }
+    if (!(weight > 0.0)) return std::nullopt;
+    return sum / weight;
   }
 
   bool Rectifying() const {
@@ -505,12 +521,20 @@ class ParticleTracker : public Tracker {
     return frame_ray_ ? SeenBy(obs, frame_ray_->CameraAt(view_[i].phi_deg)) : obs;
   }
 
-  double Weigh(int i, const FrameObservation& obs, bool pelvis_known) const {
+  // Also keeps where the particle's fit puts the pelvis in the image
+  // (fitted_pelvis_px_[i]; each particle writes its own slot).
+  double Weigh(int i, const FrameObservation& obs, bool pelvis_known) {
     const Extremities2D pred = std::exp(log_scale_[i]) * PredictShape(i);
     const FrameObservation seen = SeenByParticle(i, obs);
     const LikelihoodTerm t = pelvis_known
                                  ? EvaluateLikelihood(pred, seen, seen.points_px[kPelvisIndex], options_.likelihood)
                                  : EvaluateLikelihoodFreePelvis(pred, seen, options_.likelihood);
+    fitted_pelvis_px_[i].reset();
+    if (t.pelvis_px && t.num_points > 0) {
+      Vec2 px = *t.pelvis_px;
+      if (!frame_ray_ || frame_ray_->CameraAt(view_[i].phi_deg).FromVirtual(*t.pelvis_px, &px))
+        fitted_pelvis_px_[i] = px;
+    }
     const double image_scale = std::exp(log_scale_[i]) * ImageScalePerScale();
     return ShapeTemper() * t.log_likelihood +
            (UseMotionCue() ? motion_cue_.LogFactor(view_[i], image_scale, motion_[i]) : 0.0) +
@@ -590,6 +614,7 @@ class ParticleTracker : public Tracker {
   int previous_motion_ = 0;
   std::optional<Vec2> last_pelvis_px_;  // the newest observed pelvis
   std::optional<FrameRay> frame_ray_;   // this frame's ray (rectify_to_ray), set before the particle loops
+  std::vector<std::optional<Vec2>> fitted_pelvis_px_;  // per particle, this frame (Weigh)
 
   std::vector<ViewAngles> view_;
   std::vector<int> view_index_;

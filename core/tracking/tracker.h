@@ -126,6 +126,11 @@ struct PoseEstimate {
   ViewAngles view;              // relative view estimate: the mean of the heaviest view mode
   std::vector<ViewMode> view_modes;  // the view posterior's main modes, heaviest first (docs/design.md 4.1)
   double scale_px_per_m = 0.0;  // S estimate
+  // Where the fit of eq. 23 puts the pelvis in the image: the particles'
+  // weighted mean of the observed pelvis (anchored) or of the translation
+  // that best aligns their points (free pelvis; docs/design.md: The fitted
+  // pelvis). Unset when no point was seen. A reprojection is drawn there.
+  std::optional<Vec2> pelvis_px;
   // Set when S and the view belong to the virtual camera along the ray to
   // the pelvis (TrackerOptions::rectify_to_ray): the camera's focal length
   // and principal point, through which a reprojection must go

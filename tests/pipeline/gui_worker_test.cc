@@ -107,6 +107,11 @@ TEST(Reprojection, PelvisAnchorRule) {
   d.observation.visible[kPelvisIndex] = true;
   d.observation.points_px[kPelvisIndex] = Vec2(41.0, 61.0);
   EXPECT_EQ(*PelvisAnchorPx(d), Vec2(41.0, 61.0));
+  // An estimate is drawn where its fit put the pelvis, when it says.
+  PoseEstimate e;
+  EXPECT_EQ(*EstimateAnchorPx(d, e), Vec2(41.0, 61.0));
+  e.pelvis_px = Vec2(45.0, 70.0);
+  EXPECT_EQ(*EstimateAnchorPx(d, e), Vec2(45.0, 70.0));
 }
 
 TEST(GuiWorker, ErrorOnTheWorkerIsRethrownByStop) {

@@ -117,6 +117,34 @@ TEST(Likelihood, FreePelvisIgnoresATranslationAndEqualsTheBestOffset) {
   EXPECT_LE(best, free + 1e-12);
 }
 
+// docs/design.md: The fitted pelvis. The free pelvis's translation is where
+// the fit puts the model's pelvis: for an exact shape shifted by t, t; with a
+// pelvis 12 px off among five exact points, 12 / 6 px (the weighted mean of
+// the six residuals); the anchored form puts it at the anchor.
+TEST(Likelihood, TheFitSaysWhereItPutsThePelvis) {
+  const Vec2 pelvis(200, 100);
+  FrameObservation obs = MakeObservation(Pose(), pelvis);
+  obs.visible[kPelvisIndex] = false;
+  LikelihoodTerm t = EvaluateLikelihoodFreePelvis(Pose(), obs, {});
+  ASSERT_TRUE(t.pelvis_px.has_value());
+  EXPECT_LT((*t.pelvis_px - pelvis).norm(), 1e-9);
+  obs.visible[kPelvisIndex] = true;
+  obs.points_px[kPelvisIndex] += Vec2(0, 12);
+  t = EvaluateLikelihoodFreePelvis(Pose(), obs, {});
+  EXPECT_LT((*t.pelvis_px - (pelvis + Vec2(0, 2))).norm(), 1e-9);
+  // With confidences the mean is weighted: a pelvis of confidence 0.5 among
+  // points of 1 moves it by 12 * 0.5 / 5.5.
+  LikelihoodOptions relative;
+  relative.confidence_relative = true;
+  obs.confidence[kPelvisIndex] = 0.5;
+  t = EvaluateLikelihoodFreePelvis(Pose(), obs, relative);
+  EXPECT_LT((*t.pelvis_px - (pelvis + Vec2(0, 12 * 0.5 / 5.5))).norm(), 1e-9);
+  const Vec2 anchor(190, 95);
+  EXPECT_EQ(*EvaluateLikelihood(Pose(), obs, anchor, {}).pelvis_px, anchor);
+  for (int j = 0; j < kNumTrackedPoints; ++j) obs.visible[j] = false;
+  EXPECT_FALSE(EvaluateLikelihoodFreePelvis(Pose(), obs, {}).pelvis_px.has_value());
+}
+
 TEST(Likelihood, FreePelvisCountsAnObservedPelvisAsOneMoreShapePoint) {
   const Vec2 pelvis(200, 100);
   FrameObservation obs = MakeObservation(Pose(), pelvis);

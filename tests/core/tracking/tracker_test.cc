@@ -528,6 +528,33 @@ TEST_F(TrackerTest, AWalkerFarOffTheAxisIsComparedAlongItsRay) {
   EXPECT_LT(mean_error[1], 0.5 * mean_error[0]);
 }
 
+TEST_F(TrackerTest, AFreePelvisIsReportedWhereTheFitPutsIt) {
+  // docs/design.md: The fitted pelvis. A detector's pelvis 30 px off the
+  // body (a hollow shirt, a bag) is one more shape point under a free
+  // translation: the estimate's pelvis is where the other points put it,
+  // far nearer the truth than the detection.
+  const SyntheticClip clip = Clip(90.0, 0, 30);
+  SyntheticClip biased = clip;
+  const Vec2 bias(24.0, -18.0);
+  for (FrameObservation& f : biased.observations.frames) f.points_px[kPelvisIndex] += bias;
+  TrackerOptions o;
+  o.num_particles = 200;
+  o.initial_view = {90.0, 0.0};
+  o.pelvis_anchor = false;
+  const TrackingRun run = RunTracker(*models_, biased, TrackerKind::kHierarchical, o);
+  double error = 0.0;
+  for (int i = 10; i < 30; ++i) {
+    ASSERT_TRUE(run.estimates[i].pelvis_px.has_value()) << i;
+    error += (*run.estimates[i].pelvis_px - clip.observations.frames[i].points_px[kPelvisIndex]).norm() / 20.0;
+  }
+  std::printf("a pelvis detected %.0f px off: the estimate's pelvis is %.1f px from the truth\n", bias.norm(), error);
+  EXPECT_LT(error, 0.3 * bias.norm());
+  // Anchored (eq. 23 as the paper writes it), the pelvis is the observed one.
+  o.pelvis_anchor = true;
+  const TrackingRun anchored = RunTracker(*models_, biased, TrackerKind::kHierarchical, o);
+  EXPECT_LT((*anchored.estimates[20].pelvis_px - biased.observations.frames[20].points_px[kPelvisIndex]).norm(), 1e-9);
+}
+
 TEST_F(TrackerTest, MotionCueTellsLeftWalkingFromRightWalkingSideViews) {
   // From theta = 90 the walker crosses to the image left, from 270 to the
   // right; with the cue both are found, and its log factor at the end favours
