@@ -139,6 +139,11 @@ nlohmann::json TrackJsonFrame(const HierarchicalModelSet& models, const TrackOut
                      {"spread_deg", m.spread_deg}});
   o["view_modes"] = modes;
   o["scale_px_per_m"] = e.scale_px_per_m;
+  // docs/formats.md: Track output JSON, "pelvis_px" and "ray_camera".
+  o["pelvis_px"] = e.pelvis_px ? json::array({e.pelvis_px->x(), e.pelvis_px->y()}) : json();
+  if (e.ray_camera_focal_px > 0.0 && e.ray_camera_principal_point_px)
+    o["ray_camera"] = {{"focal_px", e.ray_camera_focal_px},
+                       {"principal_point_px", {e.ray_camera_principal_point_px->x(), e.ray_camera_principal_point_px->y()}}};
   o["ess"] = e.ess;
   // The motion of the estimate and the posterior of each (docs/formats.md:
   // Track output JSON Lines).

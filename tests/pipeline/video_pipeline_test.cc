@@ -313,6 +313,17 @@ TEST(VideoPipeline, EveryFrameOnceInOrderAndEqualToTheSingleThreadedRun) {
         EXPECT_EQ(row[column(p + "weight")], "");
       }
     }
+    // Where the fit put the pelvis and, with a focal length, the camera
+    // along the ray (docs/formats.md: Track output JSON).
+    if (jf["started"].get<bool>() && jf["observed_points"].get<int>() > 0) {
+      ASSERT_TRUE(jf["pelvis_px"].is_array()) << "frame " << f;
+      EXPECT_EQ(jf["pelvis_px"].size(), 2u);
+    }
+    if (jf["started"].get<bool>() && json["focal_px"].get<double>() > 0.0) {
+      ASSERT_TRUE(jf.contains("ray_camera")) << "frame " << f;
+      EXPECT_EQ(jf["ray_camera"]["focal_px"].get<double>(), json["focal_px"].get<double>());
+      EXPECT_EQ(jf["ray_camera"]["principal_point_px"].size(), 2u);
+    }
     if (!modes.empty()) {
       EXPECT_NEAR(modes[0]["theta_deg"].get<double>(), jf["view"]["theta_deg"].get<double>(), 1e-9);
       double total = 0.0;
