@@ -48,6 +48,7 @@ struct EvalVideoArgs {
   bool restart_on_new_target = true;
   std::string background;       // a clean plate, as for `track`
   std::vector<double> target;   // X Y, as for `track`
+  std::vector<double> principal_point;  // CX CY, as for `track`
   std::string settings;
   bool quiet = false;
   CLI::App* cmd = nullptr;
@@ -65,7 +66,9 @@ int RunEvalVideo(const EvalVideoArgs& a) {
   if (a.target.size() == 2) SetTargetPoint(&given, a.target[0], a.target[1]);
   // The run `track VIDEO` makes: with no --view, the automatic start and the
   // motion cue (docs/design.md: Finding the view without a prior).
-  const AppSettings settings = ResolveSettings(TrackCommandDefaults(true), a.settings, given);
+  AppSettings resolved = ResolveSettings(TrackCommandDefaults(true), a.settings, given);
+  ApplyPrincipalPoint(a.principal_point, &resolved.tracker);
+  const AppSettings& settings = resolved;
   std::unique_ptr<vision::FrameSource> source = vision::OpenFrameSource(a.video);
   CheckMarksAgainstSource(marks, source->Info(), a.video);
   const HierarchicalModelSet models = LoadModelSet(a.model);
@@ -148,6 +151,7 @@ void RegisterEvalVideoCommand(CLI::App& eval, CommandRunner* run) {
                 "--restart-on-new-target=false keeps one track")
       ->capture_default_str();
   AddTargetAndBackgroundOptions(cmd, &a->target, &a->background);
+  AddPrincipalPointOption(cmd, &a->principal_point);
   cmd->add_option("--pck-fraction", a->pck_fraction, "a point is correct within this fraction of the body height")
       ->check(CLI::Range(1e-6, 1.0))
       ->capture_default_str();

@@ -60,6 +60,7 @@ struct TrackArgs {
   std::string tracker = "hierarchical";
   std::vector<double> view{0.0, 0.0};
   std::vector<double> target;  // X Y: the first target is the blob nearest that image point
+  std::vector<double> principal_point;  // CX CY; empty: the image centre
   bool stats = false;
   bool quiet = false;
   double bvh_unit_m = 0.01;
@@ -110,7 +111,9 @@ int RunTrack(const TrackArgs& a) {
   if (a.target.size() == 2) SetTargetPoint(&given, a.target[0], a.target[1]);
   // No view typed in: track starts from the grid search and weighs views by
   // the image motion (docs/design.md: Finding the view without a prior); --view or a settings file change it.
-  const AppSettings settings = ResolveSettings(TrackCommandDefaults(detected), a.settings, given);
+  AppSettings resolved = ResolveSettings(TrackCommandDefaults(detected), a.settings, given);
+  ApplyPrincipalPoint(a.principal_point, &resolved.tracker);
+  const AppSettings& settings = resolved;
 
   HierarchicalModelSet loaded = LoadModelSet(a.model);
   // The BVH, the JSON joints and the overlay show the user's body.
@@ -167,6 +170,7 @@ int RunTrack(const TrackArgs& a) {
   file_options.focal_px = EffectiveFocalPx(settings.tracker, source->Info().frame_size.width);
   file_options.image_width = source->Info().frame_size.width;
   file_options.image_height = source->Info().frame_size.height;
+  file_options.principal_point_px = settings.tracker.principal_point_px;
   TrackFileSink files(TrackFilePaths::WithPrefix(a.output), models, fps, name, file_options);
   std::vector<FrameSink*> sinks{&files};
   std::unique_ptr<PointsFileSink> saved_points;
@@ -264,6 +268,7 @@ void RegisterTrackCommand(CLI::App& app, CommandRunner* run) {
   cmd->add_option("--save-points", args->save_points,
                   "write every frame's detections to FILE (.json or .csv, hgptrack-points schema) for --points");
   AddTargetAndBackgroundOptions(cmd, &args->target, &args->background);
+  AddPrincipalPointOption(cmd, &args->principal_point);
   cmd->add_option("--model", args->model, "model set file from `hgptrack train`")->required()->check(CLI::ExistingFile);
   cmd->add_option("--skeleton", args->skeleton,
                   "your subject's ASF or BVH: the output's bone lengths become theirs (the model's joint angles and axes)")

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <map>
 
+#include "core/common/error.h"
+
 namespace hgpt::app {
 namespace {
 
@@ -63,6 +65,21 @@ CLI::Option* SettingsFlags::OptionOf(const std::string& path) const {
   for (const Bound& b : bound_)
     if (b.field->Path() == path) return b.option;
   return nullptr;
+}
+
+void AddPrincipalPointOption(CLI::App* cmd, std::vector<double>* principal_point) {
+  cmd->add_option("--principal-point", *principal_point,
+                  "CX CY in pixels: the camera's principal point, for a cropped or calibrated video (default: the "
+                  "image centre; docs/design.md: The camera along the ray)")
+      ->expected(2)
+      ->check(CLI::Range(-1e6, 1e6));
+}
+
+void ApplyPrincipalPoint(const std::vector<double>& principal_point, TrackerOptions* tracker) {
+  if (principal_point.size() != 2) return;
+  const Vec2 c(principal_point[0], principal_point[1]);
+  if (!c.allFinite()) throw OptionsError("--principal-point must be two finite numbers");
+  tracker->principal_point_px = c;
 }
 
 void AddTargetAndBackgroundOptions(CLI::App* cmd, std::vector<double>* target, std::string* background,

@@ -47,6 +47,12 @@ class SettingsFlags {
 // share (docs/formats.md: Track output BVH, Overlay video (MP4)).
 void AddOutputFormatOptions(CLI::App* cmd, double* bvh_unit_m, std::string* video_codec);
 
+// --principal-point CX CY: the camera's principal point in frame pixels
+// (default: the image centre; docs/design.md: The camera along the ray).
+void AddPrincipalPointOption(CLI::App* cmd, std::vector<double>* principal_point);
+// Sets it on the tracker when it was given (two values).
+void ApplyPrincipalPoint(const std::vector<double>& principal_point, TrackerOptions* tracker);
+
 // --target X Y and --background IMAGE, the detector's input options that
 // track, eval video and gui share (docs/detector.md: One person, followed;
 // Background); `target_note` is appended to --target's help.

@@ -45,6 +45,8 @@ bool TrackFileOptions::Check(std::string* error) const {
     return FailField(error, "focal_px", ">= 0", focal_px);
   if (!(image_translation_gain >= 0.0 && image_translation_gain <= 1.0))
     return FailField(error, "image_translation_gain", "in [0, 1]", image_translation_gain);
+  if (principal_point_px && !principal_point_px->allFinite())
+    return FailField(error, "principal_point_px", "finite", principal_point_px->x());
   return true;
 }
 
@@ -65,7 +67,8 @@ VecX TrackBvhMotion::Next(const TrackOutputFrame& f) {
   const double s = pelvis_seen ? ImageScalePxPerM(e, b.points_px[kPelvisIndex]) : e.scale_px_per_m;
   Vec2 seen_m = Vec2::Zero();
   if (pelvis_seen && centred) {
-    const double cx = ImageCentrePx(options_.image_width, options_.image_height).x();
+    const double cx = options_.principal_point_px ? options_.principal_point_px->x()
+                                                  : ImageCentrePx(options_.image_width, options_.image_height).x();
     seen_m = Vec2((b.points_px[kPelvisIndex].x() - cx) / s, options_.focal_px / s);
   }
   if (have_previous_ && previous_.estimate.started) {

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,8 @@ struct TrackFileOptions {
   // places the pelvis in the camera's frame from its pixel position.
   int image_width = 0;
   int image_height = 0;
+  // The camera's principal point, pixels (unset: the image centre).
+  std::optional<Vec2> principal_point_px;
   // Weight in [0, 1] per frame of the position measured in the image (with
   // focal_px and the image size: sideways (u - cx) / S and along the axis
   // focal / S; without: the sideways image motion du / S) against the

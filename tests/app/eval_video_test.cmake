@@ -73,6 +73,20 @@ if(e_view_frames LESS 1)
   message(FATAL_ERROR "the estimate has no view error although the marks give a view range")
 endif()
 
+# --principal-point reaches the tracker: the JSON's camera along the ray has it.
+run_ok(principal_point track "${WORK_DIR}/clip.mp4" --model "${WORK_DIR}/t.hgpm" --view 90 0 --particles 50
+       --principal-point 150.5 110 --no-overlay -q -o "${WORK_DIR}/pp")
+file(READ "${WORK_DIR}/pp.json" pp)
+string(JSON pp_n LENGTH "${pp}" frames)
+math(EXPR pp_last "${pp_n} - 1")
+string(JSON pp_x GET "${pp}" frames ${pp_last} ray_camera principal_point_px 0)
+string(JSON pp_y GET "${pp}" frames ${pp_last} ray_camera principal_point_px 1)
+if(NOT pp_x EQUAL 150.5 OR NOT pp_y EQUAL 110)
+  message(FATAL_ERROR "track --principal-point 150.5 110: the JSON's ray camera has (${pp_x}, ${pp_y})")
+endif()
+expect_failure(principal_point_nan "principal-point"
+               track "${WORK_DIR}/clip.mp4" --model "${WORK_DIR}/t.hgpm" --principal-point nan 3 -o "${WORK_DIR}/pp2")
+
 # Bad input: one line naming the file, exit 1.
 file(WRITE "${WORK_DIR}/bad.marks.json" "{\"format\": \"hgptrack-marks\", \"version\": 1, \"image_size\": [320, 240],\n\"frames\": {\"07\": {}}}\n")
 expect_failure(bad_marks "^hgptrack: error: [^\n]*bad\\.marks\\.json:2: frames: key \"07\" is not a frame number"
