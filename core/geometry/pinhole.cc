@@ -128,11 +128,16 @@ Vec3 PinholeCamera::RayDirection(const Vec2& px) const {
 
 Vec3 LevelCameraUp(const Vec3& ray, double phi_deg) {
   const Vec3 r = ray.normalized();
-  // up . (-r) = cos p r_y + sin p r_z = sin phi.
+  // up . (-r) = cos p r_y + sin p r_z = sin phi. With (r_y, r_z) = h (cos d,
+  // sin d) and c = sin phi / h = cos g, the pitch is p = d - g (g in
+  // [0, pi]), written out without the angles (the tracker calls this for
+  // every particle and frame).
   const double a = r.y(), b = r.z();
-  const double c = std::clamp(std::sin(phi_deg * M_PI / 180.0) / std::hypot(a, b), -1.0, 1.0);
-  const double pitch = std::atan2(b, a) - std::acos(c);
-  return Vec3(0.0, -std::cos(pitch), -std::sin(pitch));
+  const double h = std::hypot(a, b);
+  const double c = std::clamp(std::sin(phi_deg * M_PI / 180.0) / h, -1.0, 1.0);
+  const double sg = std::sqrt(1.0 - c * c);
+  const double cos_p = (a * c + b * sg) / h, sin_p = (b * c - a * sg) / h;
+  return Vec3(0.0, -cos_p, -sin_p);
 }
 
 RayCamera::RayCamera(double focal_px, const Vec2& principal_point_px, const Vec2& anchor_px, double phi_deg)

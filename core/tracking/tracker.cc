@@ -516,24 +516,28 @@ class ParticleTracker : public Tracker {
   }
 
   // The frame as particle i compares it: in the virtual camera along the
-  // frame's ray at the particle's elevation, else as observed.
-  FrameObservation SeenByParticle(int i, const FrameObservation& obs) const {
-    return frame_ray_ ? SeenBy(obs, frame_ray_->CameraAt(view_[i].phi_deg)) : obs;
+  // frame's ray at the particle's elevation (also returned in *camera), else
+  // as observed.
+  FrameObservation SeenByParticle(int i, const FrameObservation& obs, std::optional<RayCamera>* camera = nullptr) const {
+    if (!frame_ray_) return obs;
+    const RayCamera c = frame_ray_->CameraAt(view_[i].phi_deg);
+    if (camera != nullptr) *camera = c;
+    return SeenBy(obs, c);
   }
 
   // Also keeps where the particle's fit puts the pelvis in the image
   // (fitted_pelvis_px_[i]; each particle writes its own slot).
   double Weigh(int i, const FrameObservation& obs, bool pelvis_known) {
     const Extremities2D pred = std::exp(log_scale_[i]) * PredictShape(i);
-    const FrameObservation seen = SeenByParticle(i, obs);
+    std::optional<RayCamera> camera;
+    const FrameObservation seen = SeenByParticle(i, obs, &camera);
     const LikelihoodTerm t = pelvis_known
                                  ? EvaluateLikelihood(pred, seen, seen.points_px[kPelvisIndex], options_.likelihood)
                                  : EvaluateLikelihoodFreePelvis(pred, seen, options_.likelihood);
     fitted_pelvis_px_[i].reset();
     if (t.pelvis_px && t.num_points > 0) {
       Vec2 px = *t.pelvis_px;
-      if (!frame_ray_ || frame_ray_->CameraAt(view_[i].phi_deg).FromVirtual(*t.pelvis_px, &px))
-        fitted_pelvis_px_[i] = px;
+      if (!camera || camera->FromVirtual(*t.pelvis_px, &px)) fitted_pelvis_px_[i] = px;
     }
     const double image_scale = std::exp(log_scale_[i]) * ImageScalePerScale();
     return ShapeTemper() * t.log_likelihood +
