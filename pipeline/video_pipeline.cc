@@ -94,14 +94,28 @@ cv::Size OverlayPanelSize(const cv::Size& frame, int max_height_px) {
   return {std::max(1, static_cast<int>(std::lround(frame.width * s))), max_height_px};
 }
 
+namespace {
+
+// The resize from `from` to `to` pixels, per axis. Pixel centres are
+// integers (docs/design.md 6), so the centre u of the resized image's pixel
+// is at (u + 0.5) / s - 0.5 in the source.
+struct DrawingScale {
+  double sx, sy;
+  DrawingScale(const cv::Size& from, const cv::Size& to, const char* who) {
+    if (from.width <= 0 || from.height <= 0 || to.width <= 0 || to.height <= 0)
+      throw std::invalid_argument(std::string(who) + ": the sizes must be positive");
+    sx = static_cast<double>(to.width) / from.width;
+    sy = static_cast<double>(to.height) / from.height;
+  }
+  cv::Point2d operator()(double x, double y) const { return cv::Point2d((x + 0.5) * sx - 0.5, (y + 0.5) * sy - 0.5); }
+  Vec2 operator()(const Vec2& p) const { return Vec2((p.x() + 0.5) * sx - 0.5, (p.y() + 0.5) * sy - 0.5); }
+};
+
+}  // namespace
+
 vision::Detection ScaleDetectionForDrawing(const vision::Detection& d, const cv::Size& from, const cv::Size& to) {
-  if (from.width <= 0 || from.height <= 0 || to.width <= 0 || to.height <= 0)
-    throw std::invalid_argument("ScaleDetectionForDrawing: the sizes must be positive");
-  const double sx = static_cast<double>(to.width) / from.width;
-  const double sy = static_cast<double>(to.height) / from.height;
-  // Pixel centres are integers (docs/design.md 6), so the centre
-  // u of the resized image's pixel is at (u + 0.5) / s - 0.5 in the source.
-  const auto map = [&](double x, double y) { return cv::Point2d((x + 0.5) * sx - 0.5, (y + 0.5) * sy - 0.5); };
+  const DrawingScale map(from, to, "ScaleDetectionForDrawing");
+  const double sx = map.sx, sy = map.sy;
   vision::Detection out;
   out.observation = d.observation;
   for (int j = 0; j < kNumTrackedPoints; ++j) {
@@ -136,6 +150,19 @@ vision::Detection ScaleDetectionForDrawing(const vision::Detection& d, const cv:
   return out;
 }
 
+PoseEstimate ScaleEstimateForDrawing(const PoseEstimate& estimate, const cv::Size& from, const cv::Size& to) {
+  const DrawingScale map(from, to, "ScaleEstimateForDrawing");
+  PoseEstimate out = estimate;
+  // The reprojection scales with the height (the panel keeps the aspect).
+  out.scale_px_per_m *= map.sy;
+  if (estimate.pelvis_px) out.pelvis_px = map(*estimate.pelvis_px);
+  // The camera along the ray is the resized image's pinhole camera.
+  out.ray_camera_focal_px *= map.sy;
+  if (estimate.ray_camera_principal_point_px)
+    out.ray_camera_principal_point_px = map(*estimate.ray_camera_principal_point_px);
+  return out;
+}
+
 OverlayStage::OverlayStage(const HierarchicalModelSet& models, bool enabled, StageTiming* timing, int max_height_px)
     : models_(models), enabled_(enabled), timing_(timing), max_height_px_(max_height_px),
       topology_(TopologyFromSkeleton(models.skeleton)) {
@@ -161,18 +188,7 @@ TrackedFrame OverlayStage::Process(TrackedFrame f) {
   if (scaled) {
     cv::resize(f.detection.image, left, size, 0, 0, cv::INTER_AREA);
     scaled_detection = ScaleDetectionForDrawing(f.detection, full, size);
-    scaled_estimate = f.estimate;
-    const double k = static_cast<double>(size.height) / full.height;
-    // Pixel centres are integers, as ScaleDetectionForDrawing maps them.
-    const auto drawn_px = [&](const std::optional<Vec2>& p) -> std::optional<Vec2> {
-      if (!p) return std::nullopt;
-      return Vec2((p->x() + 0.5) * size.width / full.width - 0.5, (p->y() + 0.5) * k - 0.5);
-    };
-    scaled_estimate.scale_px_per_m *= k;
-    scaled_estimate.pelvis_px = drawn_px(f.estimate.pelvis_px);
-    // The camera along the ray is the resized image's pinhole camera.
-    scaled_estimate.ray_camera_focal_px *= k;
-    scaled_estimate.ray_camera_principal_point_px = drawn_px(f.estimate.ray_camera_principal_point_px);
+    scaled_estimate = ScaleEstimateForDrawing(f.estimate, full, size);
   } else {
     left = f.detection.image.clone();
   }

@@ -77,6 +77,9 @@ cv::Size OverlayPanelSize(const cv::Size& frame, int max_height_px);
 // the images and masks left empty. Throws std::invalid_argument for an empty size.
 vision::Detection ScaleDetectionForDrawing(const vision::Detection& detection, const cv::Size& from,
                                            const cv::Size& to);
+// The same for an estimate: S, its fitted pelvis and its camera along the
+// ray (focal length and principal point) in the resized image's pixels.
+PoseEstimate ScaleEstimateForDrawing(const PoseEstimate& estimate, const cv::Size& from, const cv::Size& to);
 
 // The overlay stage: the frame with its detections and the reprojected
 // estimate, beside a 3-D view of the estimate from a fixed oblique camera.

@@ -159,20 +159,16 @@ RayCamera::RayCamera(double focal_px, const Vec2& principal_point_px, const Vec2
   virtual_from_camera_.row(2) = forward.transpose();
 }
 
-bool RayCamera::ToVirtual(const Vec2& px, Vec2* out) const {
-  const Vec3 d = virtual_from_camera_ * Vec3((px.x() - principal_point_px_.x()) / focal_px_,
-                                             (px.y() - principal_point_px_.y()) / focal_px_, 1.0);
+bool RayCamera::Map(const Mat3& rotation, const Vec2& px, Vec2* out) const {
+  const Vec3 d = rotation * Vec3((px.x() - principal_point_px_.x()) / focal_px_,
+                                 (px.y() - principal_point_px_.y()) / focal_px_, 1.0);
   if (!(d.z() > 1e-9)) return false;
   *out = principal_point_px_ + focal_px_ * d.head<2>() / d.z();
   return true;
 }
 
-bool RayCamera::FromVirtual(const Vec2& px, Vec2* out) const {
-  const Vec3 d = virtual_from_camera_.transpose() * Vec3((px.x() - principal_point_px_.x()) / focal_px_,
-                                                         (px.y() - principal_point_px_.y()) / focal_px_, 1.0);
-  if (!(d.z() > 1e-9)) return false;
-  *out = principal_point_px_ + focal_px_ * d.head<2>() / d.z();
-  return true;
-}
+bool RayCamera::ToVirtual(const Vec2& px, Vec2* out) const { return Map(virtual_from_camera_, px, out); }
+
+bool RayCamera::FromVirtual(const Vec2& px, Vec2* out) const { return Map(virtual_from_camera_.transpose(), px, out); }
 
 }  // namespace hgpt

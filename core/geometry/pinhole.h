@@ -104,15 +104,15 @@ class RayCamera {
   // |((u - cx) / f, (v - cy) / f, 1)| of the anchor: the distance along its
   // ray per unit of depth.
   double ray_length() const { return ray_length_; }
-  // Rows: the virtual camera's right, down and forward axes in the real
-  // camera's frame.
-  const Mat3& virtual_from_camera() const { return virtual_from_camera_; }
 
  private:
+  // The pixel of the ray rotation * K^-1 (px, 1); false behind the camera.
+  bool Map(const Mat3& rotation, const Vec2& px, Vec2* out) const;
+
   double focal_px_;
   Vec2 principal_point_px_;
   double ray_length_;
-  Mat3 virtual_from_camera_;
+  Mat3 virtual_from_camera_;  // rows: the virtual camera's right, down and forward axes in the real camera's frame
 };
 
 }  // namespace hgpt

@@ -355,8 +355,7 @@ class ParticleTracker : public Tracker {
   // optical axis, or without a focal length, a principal point or a pelvis.
   double RayLengthAtUnitDepth() const {
     if (!(options_.focal_px > 0.0) || !options_.principal_point_px || !last_pelvis_px_) return 1.0;
-    const Vec2 off = (*last_pelvis_px_ - *options_.principal_point_px) / options_.focal_px;
-    return std::sqrt(1.0 + off.squaredNorm());
+    return FrameRay{options_.focal_px, *options_.principal_point_px, *last_pelvis_px_}.RayLength();
   }
 
   // The posterior over the tracker's motions as one over all the set's
