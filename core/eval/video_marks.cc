@@ -162,8 +162,9 @@ VideoScore ScoreAgainstMarks(const VideoMarks& marks, const std::vector<StagePoi
       pair(m.hands, kLeftHandIndex, kRightHandIndex, "hand", &s.hands);
       pair(m.foot_tips, kLeftFootIndex, kRightFootIndex, "foot_tip", &s.foot_tips);
       single(m.pelvis, kPelvisIndex, "pelvis", &s.pelvis, stage.pelvis_shift_height * fs.height_px);
-      if (marks.view && p != nullptr && p->has_view) {
-        fs.view_error_deg = ViewRangeDistanceDeg(p->view, *marks.view);
+      const std::optional<ViewRange>& true_view = m.view ? m.view : marks.view;
+      if (true_view && p != nullptr && p->has_view) {
+        fs.view_error_deg = ViewRangeDistanceDeg(p->view, *true_view);
         ++s.view_frames;
         view_sum += *fs.view_error_deg;
         s.max_view_error_deg = std::max(s.max_view_error_deg, *fs.view_error_deg);

@@ -20,15 +20,6 @@ namespace hgpt {
 // One marked frame. A point that is not marked (null, or the key left out)
 // is empty. Hands and foot tips are unordered pairs: the order in the file
 // says nothing about left and right.
-struct FrameMarks {
-  uint64_t frame = 0;  // frame number, from 0, as OpenCV decodes the video
-  std::optional<Vec2> head_top;
-  std::optional<Vec2> pelvis;
-  std::array<std::optional<Vec2>, 2> hands;
-  std::array<std::optional<Vec2>, 2> foot_tips;
-  int64_t line = -1;  // 1-based line of the frame's key in the marks file (-1: unknown)
-};
-
 // A true view or range of views. theta: [lo, hi] in [0, 360], lo > hi
 // wraps through 0 (e.g. [350, 10]); phi: [lo, hi] in [-90, 90], lo <= hi.
 struct ViewRange {
@@ -36,6 +27,18 @@ struct ViewRange {
   double theta_hi_deg = 0.0;
   double phi_lo_deg = 0.0;
   double phi_hi_deg = 0.0;
+};
+
+struct FrameMarks {
+  uint64_t frame = 0;  // frame number, from 0, as OpenCV decodes the video
+  std::optional<Vec2> head_top;
+  std::optional<Vec2> pelvis;
+  std::array<std::optional<Vec2>, 2> hands;
+  std::array<std::optional<Vec2>, 2> foot_tips;
+  // This frame's true view or range; it overrides the clip's (VideoMarks::view)
+  // for a person whose view changes, as one crossing a wide picture does.
+  std::optional<ViewRange> view;
+  int64_t line = -1;  // 1-based line of the frame's key in the marks file (-1: unknown)
 };
 
 struct VideoMarks {

@@ -111,7 +111,7 @@ class MarksParser {
     VideoMarks marks;
     marks.path = path_;
     ParseImageSize(doc, top, &marks);
-    if (doc.contains("view")) marks.view = ParseView(doc["view"], top);
+    if (doc.contains("view")) marks.view = ParseView(doc["view"], top, "view");
 
     if (!doc.contains("frames") || !doc["frames"].is_object())
       throw InputError(path_, LineOfKey(top, "frames"), "missing \"frames\" object (frame number -> marks)");
@@ -128,7 +128,7 @@ class MarksParser {
       const std::string where = "frames[\"" + key + "\"]";
       if (!value.is_object()) throw InputError(path_, line, where + ": expected an object of marks");
       const std::vector<KeyPos> fields = ObjectKeys(text_, ValueOffset(frame_keys, key));
-      CheckKeys(fields, {"head_top", "pelvis", "hands", "foot_tips"}, where, line);
+      CheckKeys(fields, {"head_top", "pelvis", "hands", "foot_tips", "view"}, where, line);
       auto field_line = [&](const char* f) {
         const int64_t l = LineOfKey(fields, f);
         return l >= 0 ? l : line;
@@ -140,6 +140,7 @@ class MarksParser {
       if (value.contains("hands")) m.hands = ParsePair(value["hands"], marks, where + ".hands", field_line("hands"));
       if (value.contains("foot_tips"))
         m.foot_tips = ParsePair(value["foot_tips"], marks, where + ".foot_tips", field_line("foot_tips"));
+      if (value.contains("view")) m.view = ParseView(value["view"], fields, where + ".view");
       marks.frames.push_back(m);
     }
     std::sort(marks.frames.begin(), marks.frames.end(),
@@ -234,15 +235,18 @@ class MarksParser {
     marks->image_height = size[1];
   }
 
-  ViewRange ParseView(const json& v, const std::vector<KeyPos>& top) const {
-    const int64_t line = LineOfKey(top, "view");
-    if (!v.is_object()) throw InputError(path_, line, "view: expected {\"theta_deg\": [lo, hi], \"phi_deg\": [lo, hi]}");
-    const std::vector<KeyPos> keys = ObjectKeys(text_, ValueOffset(top, "view"));
-    CheckKeys(keys, {"theta_deg", "phi_deg"}, "view", line);
+  // The "view" key of `parent` (the top level or a frame), named `where` in
+  // errors ("view", "frames[\"12\"].view").
+  ViewRange ParseView(const json& v, const std::vector<KeyPos>& parent, const std::string& label) const {
+    const int64_t line = LineOfKey(parent, "view");
+    if (!v.is_object())
+      throw InputError(path_, line, label + ": expected {\"theta_deg\": [lo, hi], \"phi_deg\": [lo, hi]}");
+    const std::vector<KeyPos> keys = ObjectKeys(text_, ValueOffset(parent, "view"));
+    CheckKeys(keys, {"theta_deg", "phi_deg"}, label, line);
     double range[2][2];
     const char* names[2] = {"theta_deg", "phi_deg"};
     for (int a = 0; a < 2; ++a) {
-      const std::string where = std::string("view.") + names[a];
+      const std::string where = label + "." + names[a];
       const int64_t l = LineOfKey(keys, names[a]) >= 0 ? LineOfKey(keys, names[a]) : line;
       if (!v.contains(names[a])) throw InputError(path_, l, where + ": missing ([lo, hi] in degrees)");
       const json& r = v[names[a]];
@@ -252,12 +256,12 @@ class MarksParser {
     for (int i = 0; i < 2; ++i) {
       if (range[0][i] < 0.0 || range[0][i] > 360.0)
         throw InputError(path_, LineOfKey(keys, "theta_deg"),
-                         "view.theta_deg: each end must be in [0, 360] (lo > hi wraps through 0)");
+                         label + ".theta_deg: each end must be in [0, 360] (lo > hi wraps through 0)");
       if (range[1][i] < -90.0 || range[1][i] > 90.0)
-        throw InputError(path_, LineOfKey(keys, "phi_deg"), "view.phi_deg: each end must be in [-90, 90]");
+        throw InputError(path_, LineOfKey(keys, "phi_deg"), label + ".phi_deg: each end must be in [-90, 90]");
     }
     if (range[1][0] > range[1][1])
-      throw InputError(path_, LineOfKey(keys, "phi_deg"), "view.phi_deg: lo must not exceed hi");
+      throw InputError(path_, LineOfKey(keys, "phi_deg"), label + ".phi_deg: lo must not exceed hi");
     return {range[0][0], range[0][1], range[1][0], range[1][1]};
   }
 
@@ -293,6 +297,11 @@ std::string PointJson(const std::optional<Vec2>& p) {
   return "[" + json(p->x()).dump() + ", " + json(p->y()).dump() + "]";
 }
 
+std::string ViewJson(const ViewRange& v) {
+  return "{\"theta_deg\": [" + json(v.theta_lo_deg).dump() + ", " + json(v.theta_hi_deg).dump() +
+         "], \"phi_deg\": [" + json(v.phi_lo_deg).dump() + ", " + json(v.phi_hi_deg).dump() + "]}";
+}
+
 }  // namespace
 
 VideoMarks ParseMarksJson(const std::string& text, const std::string& path) {
@@ -312,11 +321,7 @@ VideoMarks ReadMarks(const std::string& path) {
 std::string FormatMarksJson(const VideoMarks& marks) {
   std::string out = "{\"format\": \"hgptrack-marks\", \"version\": 1, \"image_size\": [" +
                     std::to_string(marks.image_width) + ", " + std::to_string(marks.image_height) + "],\n";
-  if (marks.view) {
-    const ViewRange& v = *marks.view;
-    out += " \"view\": {\"theta_deg\": [" + json(v.theta_lo_deg).dump() + ", " + json(v.theta_hi_deg).dump() +
-           "], \"phi_deg\": [" + json(v.phi_lo_deg).dump() + ", " + json(v.phi_hi_deg).dump() + "]},\n";
-  }
+  if (marks.view) out += " \"view\": " + ViewJson(*marks.view) + ",\n";
   std::vector<FrameMarks> frames = marks.frames;
   std::sort(frames.begin(), frames.end(), [](const FrameMarks& a, const FrameMarks& b) { return a.frame < b.frame; });
   out += " \"frames\": {";
@@ -325,7 +330,7 @@ std::string FormatMarksJson(const VideoMarks& marks) {
     out += (i == 0 ? "\n  \"" : ",\n  \"") + std::to_string(m.frame) + "\": {\"head_top\": " + PointJson(m.head_top) +
            ", \"pelvis\": " + PointJson(m.pelvis) + ", \"hands\": [" + PointJson(m.hands[0]) + ", " +
            PointJson(m.hands[1]) + "], \"foot_tips\": [" + PointJson(m.foot_tips[0]) + ", " +
-           PointJson(m.foot_tips[1]) + "]}";
+           PointJson(m.foot_tips[1]) + "]" + (m.view ? ", \"view\": " + ViewJson(*m.view) : std::string()) + "}";
   }
   out += frames.empty() ? "}}\n" : "\n }}\n";
   return out;

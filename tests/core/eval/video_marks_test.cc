@@ -140,6 +140,26 @@ TEST(VideoMarksScore, WorkedExample) {
   EXPECT_FALSE(e.frames[1].view_error_deg.has_value());  // frame 5 was not tracked
 }
 
+TEST(VideoMarksScore, AFramesOwnViewOverridesTheClips) {
+  // Frame 9's estimate is at (120, 0): 20 degrees outside the clip's range,
+  // inside a frame range of its own [110, 130] x [-5, 5], and 10 degrees
+  // from the single view (120, 10) along a meridian.
+  VideoMarks marks = Marks();
+  marks.frames[2].view = ViewRange{110.0, 130.0, -5.0, 5.0};
+  StageScore e = ScoreAgainstMarks(marks, {Estimate()}).stages[0];
+  EXPECT_DOUBLE_EQ(*e.frames[0].view_error_deg, 0.0);  // frame 0 keeps the clip's range
+  EXPECT_NEAR(*e.frames[2].view_error_deg, 0.0, 1e-12);
+  marks.frames[2].view = ViewRange{120.0, 120.0, 10.0, 10.0};
+  e = ScoreAgainstMarks(marks, {Estimate()}).stages[0];
+  EXPECT_NEAR(*e.frames[2].view_error_deg, 10.0, 1e-9);
+  // Without a clip range, only the frames with their own view are scored.
+  marks.view.reset();
+  e = ScoreAgainstMarks(marks, {Estimate()}).stages[0];
+  EXPECT_EQ(e.view_frames, 1);
+  EXPECT_FALSE(e.frames[0].view_error_deg.has_value());
+  EXPECT_NEAR(e.mean_view_error_deg, 10.0, 1e-9);
+}
+
 TEST(VideoMarksScore, PckThresholdIsAParameter) {
   // At 0.2 h the detector's pelvis (30 px, h 200) counts; at 0.02 h only the hand 1 px off.
   EXPECT_EQ(ScoreAgainstMarks(Marks(), {Detector()}, 0.2).stages[0].all.correct, 6);

@@ -29,6 +29,7 @@ VideoMarks Sample() {
   FrameMarks b;
   b.frame = 7;
   b.head_top = Vec2(-0.5, 479.5);
+  b.view = ViewRange{80.5, 100.0, 12.0, 18.25};
   m.frames = {a, b};
   return m;
 }
@@ -56,6 +57,11 @@ TEST(MarksIo, RoundTripIsExact) {
   EXPECT_EQ(a.foot_tips[1]->x(), 0.1 + 0.2);  // 17 significant digits survive
   EXPECT_FALSE(out.frames[0].pelvis.has_value());
   EXPECT_FALSE(out.frames[0].foot_tips[0].has_value());
+  // A frame's own view survives; a frame without one has none (the clip's applies).
+  ASSERT_TRUE(out.frames[0].view.has_value());
+  EXPECT_EQ(out.frames[0].view->theta_lo_deg, 80.5);
+  EXPECT_EQ(out.frames[0].view->phi_hi_deg, 18.25);
+  EXPECT_FALSE(a.view.has_value());
   EXPECT_GT(a.line, out.frames[0].line);  // each frame knows its line
 }
 
@@ -133,6 +139,12 @@ TEST(MarksIo, BadInputNamesFileAndPlace) {
       {"view missing", head + "\"view\": {\"theta_deg\": [0, 40]}, \"frames\": {}}", "view.phi_deg: missing"},
       {"view key", head + "\"view\": {\"theta\": [0, 40]}, \"frames\": {}}", "view: unknown key \"theta\""},
       {"notes", head + "\"notes\": 3, \"frames\": {}}", "bad.json:2: notes: expected a string"},
+      {"frame view theta", head + "\"frames\": {\"7\": {\"head_top\": [1, 2],\n\"view\": {\"theta_deg\": [0, 361], \"phi_deg\": [0, 0]}}}}",
+       "bad.json:3: frames[\"7\"].view.theta_deg: each end must be in [0, 360]"},
+      {"frame view shape", head + "\"frames\": {\"7\": {\n\"view\": [90, 10]}}}",
+       "bad.json:3: frames[\"7\"].view: expected {\"theta_deg\""},
+      {"frame view key", head + "\"frames\": {\"7\": {\"view\": {\"theta_deg\": [0, 1], \"phi\": [0, 0]}}}}",
+       "frames[\"7\"].view: unknown key \"phi\""},
   };
   for (const BadCase& c : cases) {
     try {
