@@ -3,11 +3,14 @@
 // body height, mean error in pixels and in body heights, pelvis error and
 // view error, for the detector's points and for the reprojected estimate
 // (pipeline/eval_video.h; docs/formats.md: Marks JSON, Video evaluation JSON).
+#include <algorithm>
 #include <atomic>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "app/commands.h"
@@ -49,15 +52,32 @@ struct EvalVideoArgs {
   std::string background;       // a clean plate, as for `track`
   std::vector<double> target;   // X Y, as for `track`
   std::vector<double> principal_point;  // CX CY, as for `track`
+  std::vector<int64_t> frame_range;     // FIRST LAST, as for `track`; marks outside it are left out
   std::string settings;
   bool quiet = false;
   CLI::App* cmd = nullptr;
   std::shared_ptr<SettingsFlags> flags;
 };
 
+// --frame-range scores the marked frames in the range; the others are left
+// out, and said so. None left is an error naming the marks file.
+void LeaveOutMarksOutsideRange(const std::vector<int64_t>& range, VideoMarks* marks) {
+  const auto outside = [&](const FrameMarks& m) {
+    return m.frame < static_cast<uint64_t>(range[0]) || m.frame > static_cast<uint64_t>(range[1]);
+  };
+  const size_t before = marks->frames.size();
+  marks->frames.erase(std::remove_if(marks->frames.begin(), marks->frames.end(), outside), marks->frames.end());
+  const std::string span = std::to_string(range[0]) + " to " + std::to_string(range[1]);
+  if (marks->frames.empty())
+    throw InputError(marks->path, "none of its " + std::to_string(before) + " marked frames is in --frame-range " + span);
+  if (marks->frames.size() < before)
+    Info(marks->path + ": " + std::to_string(before - marks->frames.size()) + " of its " + std::to_string(before) +
+         " marked frames are outside --frame-range " + span + " and are not scored");
+}
+
 int RunEvalVideo(const EvalVideoArgs& a) {
   // The marks first: a bad marks file fails before the models load.
-  const VideoMarks marks = vision::ReadMarks(a.marks);
+  VideoMarks marks = vision::ReadMarks(a.marks);
   // The settings `track VIDEO` resolves: detector-input defaults < settings
   // file < explicit options (pipeline/settings_io.h).
   ExplicitSettings given = a.flags->Explicit();
@@ -71,6 +91,8 @@ int RunEvalVideo(const EvalVideoArgs& a) {
   const AppSettings& settings = resolved;
   std::unique_ptr<vision::FrameSource> source = vision::OpenFrameSource(a.video);
   CheckMarksAgainstSource(marks, source->Info(), a.video);
+  if (a.frame_range.size() == 2) LeaveOutMarksOutsideRange(a.frame_range, &marks);
+  ApplyFrameRange(a.frame_range, &source);
   const HierarchicalModelSet models = LoadModelSet(a.model);
 
   EvalVideoOptions options;
@@ -120,6 +142,8 @@ int RunEvalVideo(const EvalVideoArgs& a) {
     info.num_particles = options.track.tracker.num_particles;
     if (view_given) info.view_prior = ViewAngles{a.view[0], a.view[1]};
     info.frames_tracked = r.run.frames_written;
+    if (a.frame_range.size() == 2)
+      info.frame_range = std::make_pair(static_cast<uint64_t>(a.frame_range[0]), static_cast<uint64_t>(a.frame_range[1]));
     WriteTextFile(a.output, EvalVideoJson(r.score, info, marks.view).dump(1) + "\n");
     std::printf("  json: %s\n", a.output.c_str());
   }
@@ -152,6 +176,7 @@ void RegisterEvalVideoCommand(CLI::App& eval, CommandRunner* run) {
       ->capture_default_str();
   AddTargetAndBackgroundOptions(cmd, &a->target, &a->background);
   AddPrincipalPointOption(cmd, &a->principal_point);
+  AddFrameRangeOption(cmd, &a->frame_range);
   cmd->add_option("--pck-fraction", a->pck_fraction, "a point is correct within this fraction of the body height")
       ->check(CLI::Range(1e-6, 1.0))
       ->capture_default_str();

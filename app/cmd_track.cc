@@ -61,6 +61,7 @@ struct TrackArgs {
   std::vector<double> view{0.0, 0.0};
   std::vector<double> target;  // X Y: the first target is the blob nearest that image point
   std::vector<double> principal_point;  // CX CY; empty: the image centre
+  std::vector<int64_t> frame_range;     // FIRST LAST; empty: every frame
   bool stats = false;
   bool quiet = false;
   double bvh_unit_m = 0.01;
@@ -122,7 +123,13 @@ int RunTrack(const TrackArgs& a) {
   const std::string input = a.video.empty() ? a.points : a.video;
   std::unique_ptr<vision::FrameSource> source;
   std::unique_ptr<vision::Detector> detector;
-  if (!a.video.empty()) source = vision::OpenFrameSource(a.video);
+  // A frame range wraps the source at once, so that a range past the end
+  // fails before any work; a clip's background plate still comes from the
+  // whole clip, the same scene (docs/formats.md: Frame ranges).
+  if (!a.video.empty()) {
+    source = vision::OpenFrameSource(a.video);
+    ApplyFrameRange(a.frame_range, &source);
+  }
   if (!a.points.empty()) {
     // Other tools' files hold neither a rate nor (OpenPose) an image size:
     // the video's, else the models' rate and --points-image-size.
@@ -140,7 +147,10 @@ int RunTrack(const TrackArgs& a) {
     ObservationSequence seq =
         vision::ReadPointsAs(a.points, vision::ParsePointsFormat(a.points_format), foreign);
     if (seq.frames.empty()) throw InputError(a.points, "no frames to track");
-    if (!source) source = std::make_unique<vision::PointsFrameSource>(seq, a.points);
+    if (!source) {
+      source = std::make_unique<vision::PointsFrameSource>(seq, a.points);
+      ApplyFrameRange(a.frame_range, &source);
+    }
     detector = std::make_unique<vision::PointsDetector>(std::move(seq), a.points);
   } else {
     auto silhouette = std::make_unique<vision::SilhouetteDetector>(settings.detector);
@@ -269,6 +279,7 @@ void RegisterTrackCommand(CLI::App& app, CommandRunner* run) {
                   "write every frame's detections to FILE (.json or .csv, hgptrack-points schema) for --points");
   AddTargetAndBackgroundOptions(cmd, &args->target, &args->background);
   AddPrincipalPointOption(cmd, &args->principal_point);
+  AddFrameRangeOption(cmd, &args->frame_range);
   cmd->add_option("--model", args->model, "model set file from `hgptrack train`")->required()->check(CLI::ExistingFile);
   cmd->add_option("--skeleton", args->skeleton,
                   "your subject's ASF or BVH: the output's bone lengths become theirs (the model's joint angles and axes)")

@@ -82,6 +82,23 @@ void ApplyPrincipalPoint(const std::vector<double>& principal_point, TrackerOpti
   tracker->principal_point_px = c;
 }
 
+void AddFrameRangeOption(CLI::App* cmd, std::vector<int64_t>* range) {
+  cmd->add_option("--frame-range", *range,
+                  "FIRST LAST: track only these frames (inclusive, numbered from 0 as the video's); the outputs "
+                  "and marks keep the video's frame numbers (docs/formats.md: Frame ranges)")
+      ->expected(2)
+      ->check(CLI::Range(int64_t{0}, int64_t{1} << 40));
+}
+
+void ApplyFrameRange(const std::vector<int64_t>& range, std::unique_ptr<vision::FrameSource>* source) {
+  if (range.size() != 2) return;
+  if (range[0] > range[1])
+    throw OptionsError("--frame-range: FIRST " + std::to_string(range[0]) + " is after LAST " +
+                       std::to_string(range[1]));
+  *source = std::make_unique<vision::FrameRangeSource>(std::move(*source), static_cast<uint64_t>(range[0]),
+                                                       static_cast<uint64_t>(range[1]));
+}
+
 void AddTargetAndBackgroundOptions(CLI::App* cmd, std::vector<double>* target, std::string* background,
                                    const std::string& target_note) {
   cmd->add_option("--background", *background,

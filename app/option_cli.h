@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <deque>
 #include <memory>
 #include <string>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "pipeline/settings_io.h"
+#include "vision/video_source.h"
 
 namespace hgpt::app {
 
@@ -52,6 +54,14 @@ void AddOutputFormatOptions(CLI::App* cmd, double* bvh_unit_m, std::string* vide
 void AddPrincipalPointOption(CLI::App* cmd, std::vector<double>* principal_point);
 // Sets it on the tracker when it was given (two values).
 void ApplyPrincipalPoint(const std::vector<double>& principal_point, TrackerOptions* tracker);
+
+// --frame-range FIRST LAST, for track and eval video: only those frames
+// (inclusive, numbered from 0 as the video's) are tracked, written and
+// scored (docs/formats.md: Frame ranges).
+void AddFrameRangeOption(CLI::App* cmd, std::vector<int64_t>* range);
+// Wraps *source in a vision::FrameRangeSource when the range was given (two
+// values); OptionsError when FIRST > LAST.
+void ApplyFrameRange(const std::vector<int64_t>& range, std::unique_ptr<vision::FrameSource>* source);
 
 // --target X Y and --background IMAGE, the detector's input options that
 // track, eval video and gui share (docs/detector.md: One person, followed;

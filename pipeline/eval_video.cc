@@ -1,6 +1,7 @@
 // `eval video`: the frame path scored against hand marks (pipeline/eval_video.h).
 #include "pipeline/eval_video.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -78,9 +79,13 @@ bool EvalVideoOptions::Check(std::string* error) const {
 
 namespace {
 
-std::string FrameError(const FrameMarks& m, int64_t frames, const std::string& video) {
-  return "frame " + std::to_string(m.frame) + " is past the end of " + video + " (" + std::to_string(frames) +
-         " frames, numbered from 0)";
+std::string FrameError(const FrameMarks& m, uint64_t first, int64_t frames, const std::string& video) {
+  if (first == 0)
+    return "frame " + std::to_string(m.frame) + " is past the end of " + video + " (" + std::to_string(frames) +
+           " frames, numbered from 0)";
+  const uint64_t end = first + static_cast<uint64_t>(std::max<int64_t>(frames, 0));
+  return "frame " + std::to_string(m.frame) + " is outside the frames of " + video + " that are tracked (" +
+         std::to_string(first) + " to " + std::to_string(end == first ? first : end - 1) + ")";
 }
 
 }  // namespace
@@ -93,8 +98,8 @@ void CheckMarksAgainstSource(const VideoMarks& marks, const vision::FrameSourceI
                                      std::to_string(size.width) + "x" + std::to_string(size.height) + ")");
   if (info.frame_count > 0)
     for (const FrameMarks& m : marks.frames)
-      if (m.frame >= static_cast<uint64_t>(info.frame_count))
-        throw InputError(marks.path, m.line, FrameError(m, info.frame_count, video));
+      if (m.frame < info.first_frame || m.frame - info.first_frame >= static_cast<uint64_t>(info.frame_count))
+        throw InputError(marks.path, m.line, FrameError(m, info.first_frame, info.frame_count, video));
 }
 
 EvalVideoResult EvaluateVideo(vision::FrameSource& source, vision::Detector* detector,
@@ -110,9 +115,10 @@ EvalVideoResult EvaluateVideo(vision::FrameSource& source, vision::Detector* det
   VideoTrackOptions track = options.track;
   track.keep_frames = false;  // the stage-points sink keeps what the scoring needs
   RunVideoTrackingInto(source, detector, models, track, all, &result.run, stop, progress);
+  const uint64_t first = source.Info().first_frame;
   for (const FrameMarks& m : marks.frames)
-    if (m.frame >= static_cast<uint64_t>(result.run.frames_written))
-      throw InputError(marks.path, m.line, FrameError(m, result.run.frames_written, source.Description()));
+    if (m.frame < first || m.frame - first >= static_cast<uint64_t>(result.run.frames_written))
+      throw InputError(marks.path, m.line, FrameError(m, first, result.run.frames_written, source.Description()));
   result.score = ScoreAgainstMarks(marks, {points.detector(), points.estimate()}, options.pck_fraction);
   return result;
 }
@@ -144,6 +150,7 @@ nlohmann::json EvalVideoJson(const VideoScore& score, const EvalVideoInfo& info,
   doc["view_prior"] = info.view_prior ? json{{"theta_deg", info.view_prior->theta_deg}, {"phi_deg", info.view_prior->phi_deg}}
                                       : json();
   doc["frames_tracked"] = info.frames_tracked;
+  doc["frame_range"] = info.frame_range ? json{info.frame_range->first, info.frame_range->second} : json();
   doc["marked_frames"] = score.marked_frames;
   doc["pck_fraction"] = score.pck_fraction;
   doc["median_height_px"] = score.median_height_px;

@@ -12,6 +12,7 @@
 #include <atomic>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/common/progress.h"
@@ -69,15 +70,16 @@ struct EvalVideoResult {
 };
 
 // Checks the marks against the source before tracking: the image size must
-// be the video's, and a marked frame must be within the stated frame count
-// (when the source states one). InputError naming the marks file and the
+// be the video's, and a marked frame must be within the frames it states
+// (from info.first_frame, frame_count of them; when it states a count). InputError naming the marks file and the
 // frame's line otherwise.
 void CheckMarksAgainstSource(const VideoMarks& marks, const vision::FrameSourceInfo& info,
                              const std::string& video);
 
 // Tracks `source` (a silhouette detector on options.track.detector when
 // `detector` is null) into `sinks` plus the stage-points sink, then scores.
-// A marked frame past the frames read is an InputError naming the marks
+// A marked frame past the frames read (counted from the source's
+// first_frame) is an InputError naming the marks
 // file and its line (also after a stop, so a partial run is not scored as a
 // whole). Stage errors are rethrown as by RunVideoTrackingInto.
 EvalVideoResult EvaluateVideo(vision::FrameSource& source, vision::Detector* detector,
@@ -95,6 +97,7 @@ struct EvalVideoInfo {
   int num_particles = 0;
   std::optional<ViewAngles> view_prior;  // --view, when given
   int64_t frames_tracked = 0;
+  std::optional<std::pair<uint64_t, uint64_t>> frame_range;  // --frame-range FIRST LAST, when given
 };
 
 // The document of docs/formats.md: Video evaluation JSON.

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <system_error>
+#include <utility>
 
 #include "core/common/error.h"
 #include "core/common/input_limits.h"
@@ -374,6 +375,57 @@ void CheckFrameSize(double width, double height, const std::string& source, cons
     throw InputError(source, where + " is " + size + "; " + LimitText("each side of a frame", kMaxFrameSidePx, "px"));
   if (width * height > static_cast<double>(kMaxFramePixels))
     throw InputError(source, where + " is " + size + "; " + LimitText("a frame", kMaxFramePixels, "px in all"));
+}
+
+FrameRangeSource::FrameRangeSource(std::unique_ptr<FrameSource> inner, uint64_t first, uint64_t last)
+    : inner_(std::move(inner)), first_(first), last_(last) {
+  if (!inner_) throw std::invalid_argument("FrameRangeSource: null source");
+  if (first > last)
+    throw std::invalid_argument("FrameRangeSource: first frame " + std::to_string(first) + " after last " +
+                                std::to_string(last));
+  const int64_t count = inner_->Info().frame_count;
+  if (count >= 0 && first >= static_cast<uint64_t>(count))
+    throw InputError(inner_->Description(), "the frame range starts at frame " + std::to_string(first) +
+                                                " but the stream has " + std::to_string(count) +
+                                                " frames (numbered from 0)");
+}
+
+FrameStatus FrameRangeSource::Read(VideoFrame* frame) {
+  if (ended_) {
+    SetEnd(frame);
+    return FrameStatus::kEndOfStream;
+  }
+  while (true) {
+    const FrameStatus status = inner_->Read(frame);
+    if (status == FrameStatus::kEndOfStream) {
+      ended_ = inner_ended_ = true;
+      return FrameStatus::kEndOfStream;
+    }
+    if (frame->frame_index < first_) continue;
+    if (frame->frame_index > last_) {
+      ended_ = true;
+      SetEnd(frame);
+      return FrameStatus::kEndOfStream;
+    }
+    if (frame->frame_index == last_) ended_ = true;
+    return Count(status);
+  }
+}
+
+FrameSourceInfo FrameRangeSource::Info() const {
+  FrameSourceInfo info = inner_->Info();
+  info.first_frame = first_;
+  if (info.frame_count >= 0)
+    info.frame_count = std::max<int64_t>(
+        0, std::min<int64_t>(static_cast<int64_t>(last_) + 1, info.frame_count) - static_cast<int64_t>(first_));
+  return info;
+}
+
+int64_t FrameRangeSource::FramesShortOfCount() const {
+  if (!inner_ended_) return 0;
+  const int64_t count = inner_->Info().frame_count;
+  const int64_t past_range = count >= 0 ? std::max<int64_t>(0, count - static_cast<int64_t>(last_) - 1) : 0;
+  return std::max<int64_t>(0, inner_->FramesShortOfCount() - past_range);
 }
 
 std::unique_ptr<FrameSource> OpenFrameSource(const std::string& spec) {

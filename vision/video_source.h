@@ -41,6 +41,7 @@ struct FrameSourceInfo {
   double fps = 0.0;          // nominal frame rate; 0 when unknown
   cv::Size frame_size;       // width x height; 0 x 0 when unknown
   int64_t frame_count = -1;  // frames in the stream; -1 when unknown (cameras)
+  uint64_t first_frame = 0;  // frame_index of its first frame (a FrameRangeSource's first)
 };
 
 // A stream of frames. Read() and Next() are for one thread at a time.
@@ -199,6 +200,42 @@ class ImageFolderSource : public FrameSource {
   std::vector<std::string> files_;
   FrameSourceInfo info_;
   size_t next_ = 0;
+};
+
+// The frames `first` to `last` (inclusive) of another source, numbered as
+// that source numbers them (docs/formats.md: Frame ranges): a segment of a
+// long clip tracked, written and scored with the clip's own frame numbers.
+// The frames before `first` are read and dropped, not sought (seeking lands
+// on key frames, and the timestamps' gap check needs every frame), so a late
+// start costs the decoding of the frames before it.
+class FrameRangeSource : public FrameSource {
+ public:
+  // Throws std::invalid_argument for a null source or first > last, and
+  // InputError naming the source when it states a frame count and `first`
+  // is past its last frame.
+  FrameRangeSource(std::unique_ptr<FrameSource> inner, uint64_t first, uint64_t last);
+
+  // The inner source's frames with frame_index in [first, last]; after
+  // `last`, kEndOfStream without reading further.
+  FrameStatus Read(VideoFrame* frame) override;
+  // The inner source's rate and size; frame_count: the frames of the range
+  // that the stream holds (-1 when the inner count is unknown); first_frame:
+  // `first`.
+  FrameSourceInfo Info() const override;
+  std::string Description() const override { return inner_->Description(); }
+  // The inner source's shortfall less the frames past `last` that it stated
+  // (0 while the range has not run out early).
+  int64_t FramesShortOfCount() const override;
+
+  uint64_t first() const { return first_; }
+  uint64_t last() const { return last_; }
+
+ private:
+  std::unique_ptr<FrameSource> inner_;
+  uint64_t first_;
+  uint64_t last_;
+  bool ended_ = false;
+  bool inner_ended_ = false;  // the inner stream ran out before `last`
 };
 
 // Throws InputError naming `source` and `where` ("frame 12", "the stream's

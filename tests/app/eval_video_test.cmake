@@ -87,6 +87,47 @@ endif()
 expect_failure(principal_point_nan "principal-point"
                track "${WORK_DIR}/clip.mp4" --model "${WORK_DIR}/t.hgpm" --principal-point nan 3 -o "${WORK_DIR}/pp2")
 
+# --frame-range: a segment keeps the video's frame numbers in every output,
+# and eval video scores only the marked frames inside it (marks at 30, 35,
+# ..., 55; the range 32-52 holds 35, 40, 45 and 50). The CSV: a comment line
+# (the version), the header and a row per frame.
+run_ok(range_track track "${WORK_DIR}/clip.mp4" --model "${WORK_DIR}/t.hgpm" --view 90 0 --particles 50
+       --frame-range 40 49 --no-overlay -q -o "${WORK_DIR}/range")
+file(READ "${WORK_DIR}/range.json" rj)
+string(JSON r_n LENGTH "${rj}" frames)
+string(JSON r_first GET "${rj}" frames 0 frame)
+string(JSON r_last GET "${rj}" frames 9 frame)
+file(STRINGS "${WORK_DIR}/range.bvh" r_bvh_frames REGEX "^Frames:")
+file(STRINGS "${WORK_DIR}/range.csv" r_csv)
+list(LENGTH r_csv r_csv_n)
+if(NOT r_n EQUAL 10 OR NOT r_first EQUAL 40 OR NOT r_last EQUAL 49 OR NOT r_bvh_frames MATCHES "^Frames:[ \t]+10[ \t]*$"
+   OR NOT r_csv_n EQUAL 12)
+  message(FATAL_ERROR "track --frame-range 40 49: ${r_n} JSON frames (${r_first} to ${r_last}), BVH '${r_bvh_frames}', "
+                      "${r_csv_n} CSV lines")
+endif()
+execute_process(COMMAND "${HGPTRACK}" eval video "${WORK_DIR}/clip.mp4" --marks "${WORK_DIR}/clip.marks.json"
+                        --model "${WORK_DIR}/t.hgpm" --view 90 0 --particles 50 --frame-range 32 52
+                        -o "${WORK_DIR}/range_eval.json"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+file(READ "${WORK_DIR}/range_eval.json" re)
+string(JSON re_frames GET "${re}" frames_tracked)
+string(JSON re_marked GET "${re}" marked_frames)
+string(JSON re_lo GET "${re}" frame_range 0)
+string(JSON re_hi GET "${re}" frame_range 1)
+string(JSON re_f0 GET "${re}" stages 1 frames 0 frame)
+if(NOT rc EQUAL 0 OR NOT re_frames EQUAL 21 OR NOT re_marked EQUAL 4 OR NOT re_lo EQUAL 32 OR NOT re_hi EQUAL 52
+   OR NOT re_f0 EQUAL 35 OR NOT err MATCHES "2 of its 6 marked frames are outside --frame-range 32 to 52")
+  message(FATAL_ERROR "eval video --frame-range 32 52: exit ${rc}, ${re_frames} frames tracked, ${re_marked} marked "
+                      "(range ${re_lo} to ${re_hi}, first scored ${re_f0})\nstderr: ${err}")
+endif()
+expect_failure(range_past_end "clip\\.mp4: the frame range starts at frame 70 but the stream has 60 frames"
+               track "${WORK_DIR}/clip.mp4" --model "${WORK_DIR}/t.hgpm" --frame-range 70 80 -q -o "${WORK_DIR}/r2")
+expect_failure(range_order "--frame-range: FIRST 9 is after LAST 3"
+               track "${WORK_DIR}/clip.mp4" --model "${WORK_DIR}/t.hgpm" --frame-range 9 3 -q -o "${WORK_DIR}/r3")
+expect_failure(range_no_marks "clip\\.marks\\.json: none of its 6 marked frames is in --frame-range 0 to 20"
+               eval video "${WORK_DIR}/clip.mp4" --marks "${WORK_DIR}/clip.marks.json" --model "${WORK_DIR}/t.hgpm"
+               --frame-range 0 20 -q)
+
 # Bad input: one line naming the file, exit 1.
 file(WRITE "${WORK_DIR}/bad.marks.json" "{\"format\": \"hgptrack-marks\", \"version\": 1, \"image_size\": [320, 240],\n\"frames\": {\"07\": {}}}\n")
 expect_failure(bad_marks "^hgptrack: error: [^\n]*bad\\.marks\\.json:2: frames: key \"07\" is not a frame number"

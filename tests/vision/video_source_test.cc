@@ -8,8 +8,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "core/common/error.h"
 #include "tests/test_data.h"
@@ -134,6 +136,71 @@ TEST(VideoFileSource, ABrokenLastFrameShowsAsFramesShortOfCount) {
   while (source.Next()) ++n;
   EXPECT_EQ(n, 19u);
   EXPECT_EQ(source.FramesShortOfCount(), 1);
+}
+
+// The reference for a range is the same file read whole: the frames inside
+// it must come out identical, with the stream's own numbers and times.
+TEST(FrameRangeSource, GivesTheRangeWithTheStreamsOwnNumbersTimesAndImages) {
+  const auto dir = testing::TempDir("range");
+  const std::string path = WriteBrokenMjpeg(dir, 10);
+  std::vector<VideoFrame> whole;
+  VideoFileSource all(path);
+  while (auto f = all.Next()) whole.push_back(std::move(*f));
+  ASSERT_EQ(whole.size(), 20u);
+
+  FrameRangeSource range(std::make_unique<VideoFileSource>(path), 8, 12);
+  EXPECT_EQ(range.Info().frame_count, 5);
+  EXPECT_EQ(range.Info().first_frame, 8u);
+  EXPECT_EQ(range.Info().frame_size, cv::Size(64, 48));
+  EXPECT_EQ(range.Description(), path);
+  std::vector<VideoFrame> got;
+  while (auto f = range.Next()) got.push_back(std::move(*f));
+  ASSERT_EQ(got.size(), 5u);
+  for (size_t k = 0; k < got.size(); ++k) {
+    const VideoFrame& ref = whole[8 + k];
+    EXPECT_EQ(got[k].frame_index, ref.frame_index);
+    EXPECT_EQ(got[k].time_ns, ref.time_ns);
+    EXPECT_EQ(got[k].status, ref.status);
+    ASSERT_EQ(got[k].image.empty(), ref.image.empty());
+    if (!ref.image.empty()) EXPECT_EQ(cv::norm(got[k].image, ref.image, cv::NORM_INF), 0.0) << k;
+  }
+  EXPECT_EQ(range.NumFramesRead(), 4u);  // frame 10 failed to decode, and is passed on as such
+  EXPECT_EQ(range.NumDecodeFailures(), 1u);
+  VideoFrame frame;
+  EXPECT_EQ(range.Read(&frame), FrameStatus::kEndOfStream);
+  EXPECT_EQ(range.FramesShortOfCount(), 0);
+}
+
+TEST(FrameRangeSource, ARangePastTheEndIsClampedAndAStartPastItIsAnError) {
+  const auto dir = testing::TempDir("range_end");
+  const std::string path = WriteBrokenMjpeg(dir, 5);
+  FrameRangeSource tail(std::make_unique<VideoFileSource>(path), 15, 100);
+  EXPECT_EQ(tail.Info().frame_count, 5);
+  std::vector<uint64_t> indices;
+  while (auto f = tail.Next()) indices.push_back(f->frame_index);
+  EXPECT_EQ(indices, (std::vector<uint64_t>{15, 16, 17, 18, 19}));
+  EXPECT_EQ(tail.FramesShortOfCount(), 0);
+
+  ExpectInputError([&] { FrameRangeSource r(std::make_unique<VideoFileSource>(path), 20, 30); }, path,
+                   "starts at frame 20 but the stream has 20 frames");
+  EXPECT_THROW(FrameRangeSource(std::make_unique<VideoFileSource>(path), 6, 5), std::invalid_argument);
+  EXPECT_THROW(FrameRangeSource(nullptr, 0, 5), std::invalid_argument);
+}
+
+TEST(FrameRangeSource, AFileThatEndsEarlyInsideTheRangeShowsItsShortfall) {
+  const auto dir = testing::TempDir("range_short");
+  const std::string path = WriteBrokenMjpeg(dir, 19);  // the last frame is lost: the file looks one short
+  FrameRangeSource inside(std::make_unique<VideoFileSource>(path), 10, 30);
+  uint64_t n = 0;
+  while (inside.Next()) ++n;
+  EXPECT_EQ(n, 9u);  // 10 to 18
+  EXPECT_EQ(inside.FramesShortOfCount(), 1);
+  // A range that ends before the damage never reaches it.
+  FrameRangeSource before(std::make_unique<VideoFileSource>(path), 2, 6);
+  n = 0;
+  while (before.Next()) ++n;
+  EXPECT_EQ(n, 5u);
+  EXPECT_EQ(before.FramesShortOfCount(), 0);
 }
 
 TEST(ImageFolderSource, OrdersFramesByName) {
