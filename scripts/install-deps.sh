@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs every Debian package HGPTrack needs. Idempotent: packages already
 # present are skipped and nothing is printed for them.
+# Usage: scripts/install-deps.sh [--test-data]
+#   --test-data  also the packages that only tests read: opencv-doc, for the
+#                street clip vtest.avi (assets/marks/README.md).
 set -euo pipefail
 
 PACKAGES=(
@@ -13,6 +16,12 @@ PACKAGES=(
   clang libclang-rt-14-dev
   xvfb xauth
 )
+if [[ "${1:-}" == "--test-data" ]]; then
+  PACKAGES+=(opencv-doc)
+elif [[ -n "${1:-}" ]]; then
+  echo "install-deps: unknown option $1 (usage: scripts/install-deps.sh [--test-data])" >&2
+  exit 2
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -5,5 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 preset="${1:-release}"
 shift || true
+# The packages the build needs, and those that only tests read.
+./scripts/install-deps.sh --test-data
 ./scripts/build.sh "$preset"
 ctest --preset "$preset" "$@"

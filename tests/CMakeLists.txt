@@ -68,9 +68,24 @@ add_test(NAME app/eval_video_real
          COMMAND ${CMAKE_COMMAND} -DHGPTRACK=$<TARGET_FILE:hgptrack>
                  -DVIDEO=${HGPT_DATA_DIR}/video/intel_one_by_one_person_detection.mp4
                  -DMARKS=${PROJECT_SOURCE_DIR}/assets/marks/intel_one_by_one_person_detection.marks.json
-                 -DMODEL=${CMAKE_CURRENT_BINARY_DIR}/app_eval_video/t.hgpm
+                 -DMODEL=${CMAKE_CURRENT_BINARY_DIR}/app_eval_video/t.hgpm "-DARGS=--view 180 15"
+                 -DMIN_MARKED=12 -DMIN_POINTS=60 "-DWHERE=../shared/data, the development set"
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/app_eval_video_real -P ${CMAKE_CURRENT_SOURCE_DIR}/app/eval_video_real_test.cmake)
 set_tests_properties(app/eval_video_real PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED eval_video_model
+                     SKIP_REGULAR_EXPRESSION "SKIPPED: needs")
+# The street clip of Debian's opencv-doc (scripts/install-deps.sh
+# --test-data, which scripts/test.sh runs), a segment of it by --frame-range,
+# with no view given; its marks give each frame's true view
+# (assets/marks/README.md).
+add_test(NAME app/eval_video_vtest
+         COMMAND ${CMAKE_COMMAND} -DHGPTRACK=$<TARGET_FILE:hgptrack>
+                 -DVIDEO=/usr/share/doc/opencv-doc/examples/data/vtest.avi
+                 -DMARKS=${PROJECT_SOURCE_DIR}/assets/marks/vtest_crossing.marks.json
+                 -DMODEL=${CMAKE_CURRENT_BINARY_DIR}/app_eval_video/t.hgpm
+                 "-DARGS=--frame-range 138 220 --target 554 230"
+                 -DMIN_MARKED=12 -DMIN_POINTS=50 "-DWHERE=Debian's opencv-doc: scripts/install-deps.sh --test-data"
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/app_eval_video_vtest -P ${CMAKE_CURRENT_SOURCE_DIR}/app/eval_video_real_test.cmake)
+set_tests_properties(app/eval_video_vtest PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED eval_video_model
                      SKIP_REGULAR_EXPRESSION "SKIPPED: needs")
 
 # The CMU files shipped in assets/ against assets/mocap/cmu/SHA256SUMS.
