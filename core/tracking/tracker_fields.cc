@@ -122,6 +122,10 @@ OptionTable<TrackerOptions> BuildTrackerFields() {
   add(MakeOptionField<O>(vp, "motion_min_speed", "motion-min-speed",
                          "image motion slower than this share of the training speed gives no cue",
                          [](auto& o) -> auto& { return o.motion_cue.min_speed; }, {0.0, 0.95}));
+  add(MakeOptionField<O>(vp, "motion_slope_noise", "motion-slope-noise",
+                         "add each image rate's own standard error over the window to its sigma (a small or far "
+                         "person, a low frame rate: a weaker cue)",
+                         [](auto& o) -> auto& { return o.motion_cue.slope_noise; }, {0, 1}));
   add(MakeOptionField<O>(vp, "mode_radius_deg", "view-mode-radius",
                          "radius of a view mode (the view posterior's clusters), degrees",
                          [](auto& o) -> auto& { return o.view_modes.radius_deg; }, {1.0, 90.0}));

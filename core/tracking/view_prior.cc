@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/common/check_option.h"
 #include "core/common/parallel_for.h"
@@ -174,6 +175,30 @@ double LeastSquaresSlope(const std::vector<Vec2>& samples) {
   return sxx > 0.0 ? sxy / sxx : 0.0;
 }
 
+SlopeFit FitSlope(const std::vector<Vec2>& samples) {
+  SlopeFit fit;
+  fit.slope = LeastSquaresSlope(samples);
+  const size_t n = samples.size();
+  double mx = 0.0, my = 0.0;
+  for (const Vec2& s : samples) {
+    mx += s.x();
+    my += s.y();
+  }
+  if (n > 0) {
+    mx /= n;
+    my /= n;
+  }
+  double sxx = 0.0, rss = 0.0;
+  for (const Vec2& s : samples) sxx += (s.x() - mx) * (s.x() - mx);
+  for (const Vec2& s : samples) {
+    const double r = s.y() - my - fit.slope * (s.x() - mx);
+    rss += r * r;
+  }
+  fit.std_error = n >= 3 && sxx > 0.0 ? std::sqrt(rss / static_cast<double>(n - 2) / sxx)
+                                      : std::numeric_limits<double>::infinity();
+  return fit;
+}
+
 namespace {
 
 // docs/design.md: The vertical rate. The image length of a short vertical
@@ -238,6 +263,7 @@ void MotionCue::Reset() {
   pelvis_v_.clear();
   log_s_.clear();
   u_rate_ = v_rate_ = log_s_rate_ = 0.0;
+  u_se_ = v_se_ = log_s_se_ = 0.0;
   scale_px_per_m_ = 0.0;
   off_axis_.reset();
   active_ = false;
@@ -281,9 +307,13 @@ void MotionCue::Update() {
   const size_t need = 4;
   active_ = false;
   if (pelvis_.size() < need || log_s_.size() < need || !(min_speed_m_ > 0.0)) return;
-  u_rate_ = LeastSquaresSlope(pelvis_);
-  v_rate_ = LeastSquaresSlope(pelvis_v_);
-  log_s_rate_ = LeastSquaresSlope(log_s_);
+  const SlopeFit u = FitSlope(pelvis_), v = FitSlope(pelvis_v_), log_s = FitSlope(log_s_);
+  u_rate_ = u.slope;
+  v_rate_ = v.slope;
+  log_s_rate_ = log_s.slope;
+  u_se_ = u.std_error;
+  v_se_ = v.std_error;
+  log_s_se_ = log_s.std_error;
   // Observed speed against the slowest motion's training speed at the
   // current scale: a person slower than that is standing or turning.
   if (!(scale_px_per_m_ > 0.0)) return;
@@ -311,8 +341,16 @@ double MotionCue::LogFactor(const ViewAngles& view, double scale_px_per_m, int m
   const double pred[3] = {rates.lateral / min_speed_m_, rates.torso / min_speed_m_, rates.vertical / min_speed_m_};
   const double seen[3] = {u_rate_ / (scale_px_per_m * min_speed_m_), log_s_rate_ * distance / min_speed_m_,
                           v_rate_ / (scale_px_per_m * min_speed_m_)};
-  const auto weight = [](double sigma) { return sigma > 0.0 ? 1.0 / (sigma * sigma) : 0.0; };
-  const double w[3] = {weight(options_.lateral_sigma), weight(options_.depth_sigma), weight(options_.vertical_sigma)};
+  // docs/design.md: The rates' own noise. Each rate's standard error, in the
+  // units of `seen`, adds to its sigma; a rate left out (sigma 0) stays out.
+  const double se[3] = {u_se_ / (scale_px_per_m * min_speed_m_), log_s_se_ * distance / min_speed_m_,
+                        v_se_ / (scale_px_per_m * min_speed_m_)};
+  const double sigma[3] = {options_.lateral_sigma, options_.depth_sigma, options_.vertical_sigma};
+  double w[3];
+  for (int i = 0; i < 3; ++i) {
+    const double noise = options_.slope_noise ? se[i] * se[i] : 0.0;
+    w[i] = sigma[i] > 0.0 ? 1.0 / (sigma[i] * sigma[i] + noise) : 0.0;
+  }
   // The person's own speed: the best ratio to the motion's training speed, within bounds.
   double num = 0.0, den = 0.0;
   for (int i = 0; i < 3; ++i) {

@@ -95,6 +95,11 @@ struct MotionCueOptions {
   // Frames whose observed image motion is slower than this share of the
   // training speed give no cue (standing, turning on the spot), in [0, 1).
   double min_speed = 0.3;
+  // Add each observed rate's own uncertainty, the standard error of its
+  // least-squares slope over the window, to that rate's sigma (docs/design.md:
+  // The rates' own noise). A small, far or jittery person, or a low frame
+  // rate, then gives a weak cue instead of a confident wrong one.
+  bool slope_noise = true;
   bool Check(std::string* error) const;
 };
 
@@ -177,10 +182,14 @@ class MotionCue {
   // True when both windows hold enough samples and the image motion is at
   // least min_speed of the slowest motion's training speed.
   bool Active() const { return active_; }
-  // Observed rates over the windows: pelvis u and v in px per s, ln S per s.
+  // Observed rates over the windows: pelvis u and v in px per s, ln S per s,
+  // and their standard errors (FitSlope).
   double LateralRatePx() const { return u_rate_; }
   double VerticalRatePx() const { return v_rate_; }
   double LogScaleRate() const { return log_s_rate_; }
+  double LateralRateErrorPx() const { return u_se_; }
+  double VerticalRateErrorPx() const { return v_se_; }
+  double LogScaleRateError() const { return log_s_se_; }
   // log factor of a particle of motion `motion` (index into the velocities)
   // at `view` and scale S (0 when not Active() or that motion has no speed).
   // Throws std::out_of_range for another motion index.
@@ -204,6 +213,9 @@ class MotionCue {
   double u_rate_ = 0.0;
   double v_rate_ = 0.0;
   double log_s_rate_ = 0.0;
+  double u_se_ = 0.0;
+  double v_se_ = 0.0;
+  double log_s_se_ = 0.0;
   bool active_ = false;
 };
 
@@ -213,5 +225,15 @@ Vec3 MeanTrainingStep(const HierarchicalModelSet& models);
 // Least-squares slope of y over x of the samples (x, y); 0 with fewer than two
 // distinct x.
 double LeastSquaresSlope(const std::vector<Vec2>& samples);
+
+// The slope with its standard error: sqrt(sum of squared residuals / (n - 2)
+// / sum (x - mean x)^2), the textbook estimate for a straight line with
+// independent noise. The error is infinite with fewer than three samples or
+// fewer than two distinct x (nothing to estimate it from).
+struct SlopeFit {
+  double slope = 0.0;
+  double std_error = 0.0;
+};
+SlopeFit FitSlope(const std::vector<Vec2>& samples);
 
 }  // namespace hgpt

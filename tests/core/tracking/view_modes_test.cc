@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <functional>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -114,6 +115,85 @@ TEST(ViewPrior, LeastSquaresSlopeOfALine) {
   EXPECT_NEAR(LeastSquaresSlope({{0.0, 3.0}, {1.0, 5.0}, {2.0, 7.0}, {4.0, 11.0}}), 2.0, 1e-12);
   EXPECT_EQ(LeastSquaresSlope({{1.0, 3.0}}), 0.0);
   EXPECT_EQ(LeastSquaresSlope({{1.0, 3.0}, {1.0, 4.0}}), 0.0);
+}
+
+TEST(ViewPrior, FitSlopeGivesTheTextbookStandardError) {
+  // By hand: mean x 1.5, mean y 4, Sxx 5, Sxy 11, slope 2.2; residuals 0.3,
+  // 0.1, -1.1, 0.7, RSS 1.8; SE = sqrt(1.8 / 2 / 5).
+  const SlopeFit fit = FitSlope({{0.0, 1.0}, {1.0, 3.0}, {2.0, 4.0}, {3.0, 8.0}});
+  EXPECT_NEAR(fit.slope, 2.2, 1e-12);
+  EXPECT_NEAR(fit.std_error, std::sqrt(0.18), 1e-12);
+  EXPECT_NEAR(FitSlope({{0.0, 3.0}, {1.0, 5.0}, {2.0, 7.0}}).std_error, 0.0, 1e-12);  // on the line
+  EXPECT_TRUE(std::isinf(FitSlope({{0.0, 3.0}, {1.0, 5.0}}).std_error));           // nothing left over
+  EXPECT_TRUE(std::isinf(FitSlope({{1.0, 3.0}, {1.0, 4.0}, {1.0, 5.0}}).std_error));  // one x
+  // Monte Carlo: lines with Gaussian noise of std sigma on y; the mean of
+  // SE^2 is sigma^2 / Sxx (s^2 is unbiased), and the spread of the fitted
+  // slopes is sigma / sqrt(Sxx).
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 2.0);
+  const std::vector<double> xs = {0.0, 0.1, 0.2, 0.3, 0.4};  // Sxx = 0.1
+  double mean_se2 = 0.0, mean_b = 0.0, mean_b2 = 0.0;
+  const int trials = 20000;
+  for (int k = 0; k < trials; ++k) {
+    std::vector<Vec2> samples;
+    for (double x : xs) samples.emplace_back(x, 5.0 - 3.0 * x + noise(rng));
+    const SlopeFit f = FitSlope(samples);
+    mean_se2 += f.std_error * f.std_error / trials;
+    mean_b += f.slope / trials;
+    mean_b2 += f.slope * f.slope / trials;
+  }
+  EXPECT_NEAR(mean_se2, 4.0 / 0.1, 0.03 * 40.0);
+  EXPECT_NEAR(std::sqrt(mean_b2 - mean_b * mean_b), std::sqrt(40.0), 0.03 * std::sqrt(40.0));
+  EXPECT_NEAR(mean_b, -3.0, 0.2);
+}
+
+// docs/design.md: The rates' own noise. The left walker of the next test,
+// its pelvis (and head, so the torso keeps its length) jittered by +-6 px
+// every other frame: the lateral rate's standard error joins its sigma.
+TEST(ViewPrior, MotionCueWeighsEachRateByItsOwnNoise) {
+  MotionCueOptions o;
+  o.enabled = true;
+  o.window_s = 10.0 / 30.0;
+  MotionCueOptions off = o;
+  off.slope_noise = false;
+  MotionCue cue(o, Vec3(0.0, 0.0, 0.045 * 30.0), 1000.0), plain(off, Vec3(0.0, 0.0, 0.045 * 30.0), 1000.0);
+  for (int t = 0; t < 10; ++t) {
+    FrameObservation obs;
+    const double u = 400.0 - 9.0 * t + (t % 2 == 0 ? 6.0 : -6.0);
+    obs.visible[kPelvisIndex] = obs.visible[kHeadIndex] = true;
+    obs.points_px[kPelvisIndex] = Vec2(u, 240.0);
+    obs.points_px[kHeadIndex] = Vec2(u, 120.0);
+    obs.time_ns = static_cast<int64_t>(t * 1e9 / 30.0);
+    for (MotionCue* c : {&cue, &plain}) {
+      c->AddObservation(obs);
+      c->AddScale(200.0);
+    }
+  }
+  ASSERT_TRUE(cue.Active());
+  EXPECT_GT(cue.LateralRateErrorPx(), 10.0);  // px per s: the jitter is large for a third of a second
+  EXPECT_NEAR(cue.VerticalRateErrorPx(), 0.0, 1e-9);
+  EXPECT_NEAR(cue.LogScaleRateError(), 0.0, 1e-9);
+  // theta = 270 predicts lateral +1 (units of 1.35 m/s at 200 px/m), no
+  // depth or vertical rate; the speed ratio clamps at 1 / 1.6.
+  const double unit = 200.0 * 1.35;
+  const double seen = cue.LateralRatePx() / unit, se = cue.LateralRateErrorPx() / unit;
+  const double r = seen - 1.0 / 1.6;
+  EXPECT_NEAR(cue.LogFactor({270.0, 0.0}, 200.0), -0.5 * r * r / (0.35 * 0.35 + se * se), 1e-9);
+  EXPECT_NEAR(plain.LogFactor({270.0, 0.0}, 200.0), -0.5 * r * r / (0.35 * 0.35), 1e-9);
+  // On a clean walk the standard errors are 0 and the option changes nothing.
+  MotionCue clean(o, Vec3(0.0, 0.0, 0.045 * 30.0), 1000.0), clean_plain(off, Vec3(0.0, 0.0, 0.045 * 30.0), 1000.0);
+  for (int t = 0; t < 10; ++t) {
+    FrameObservation obs;
+    obs.visible[kPelvisIndex] = obs.visible[kHeadIndex] = true;
+    obs.points_px[kPelvisIndex] = Vec2(400.0 - 9.0 * t, 240.0);
+    obs.points_px[kHeadIndex] = Vec2(400.0 - 9.0 * t, 120.0);
+    obs.time_ns = static_cast<int64_t>(t * 1e9 / 30.0);
+    for (MotionCue* c : {&clean, &clean_plain}) {
+      c->AddObservation(obs);
+      c->AddScale(200.0);
+    }
+  }
+  EXPECT_NEAR(clean.LogFactor({270.0, 0.0}, 200.0), clean_plain.LogFactor({270.0, 0.0}, 200.0), 1e-9);
 }
 
 TEST(ViewPrior, MotionCueTellsALeftWalkerFromARightWalker) {
