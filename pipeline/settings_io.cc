@@ -152,6 +152,9 @@ AppSettings DetectorInputDefaults() {
   AppSettings s;
   s.tracker.pelvis_anchor = false;
   s.tracker.likelihood.sigma_px = 12.0;
+  // docs/design.md: Sigma in body heights: the detector's errors grow with
+  // the body (intel clip 0.057 of the height on average, vtest 0.098).
+  s.tracker.sigma_height_fraction = 0.05;
   return s;
 }
 

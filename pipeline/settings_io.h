@@ -45,8 +45,9 @@ const OptionTable<AppSettings>& SettingsFields();
 
 // Defaults for tracking the detector's output (track VIDEO, demo, gui): the
 // silhouette pelvis is a heuristic, so it is one more point under a free
-// translation (pelvis_anchor false), and sigma of eq. 23 is 12 px, against
-// the detector's measured 5-9 px mean error on rendered walks.
+// translation (pelvis_anchor false), and sigma of eq. 23 is 0.05 of the
+// body's observed image height (12 px until a height is seen; docs/design.md:
+// Sigma in body heights), the detector's measured error growing with the body.
 AppSettings DetectorInputDefaults();
 
 // The defaults of a command that tracks a clip with no view typed in (`track`,

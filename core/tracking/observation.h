@@ -2,8 +2,10 @@
 // Per-frame 2-D observations of the five extremities and the pelvis: what the
 // detector produces and what `hgptrack track --points` reads.
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "core/common/eigen_types.h"
@@ -45,6 +47,17 @@ struct FrameObservation {
     return n;
   }
 };
+
+// The body's height in the image: the distance from the head top to the
+// farther of the visible foot tips; empty unless the head top and a foot
+// tip are seen.
+inline std::optional<double> ObservedBodyHeightPx(const FrameObservation& obs) {
+  if (!obs.visible[kHeadIndex]) return std::nullopt;
+  std::optional<double> height;
+  for (int j : {kLeftFootIndex, kRightFootIndex})
+    if (obs.visible[j]) height = std::max(height.value_or(0.0), (obs.points_px[j] - obs.points_px[kHeadIndex]).norm());
+  return height;
+}
 
 struct ObservationSequence {
   double fps = 30.0;       // frame rate of the observations

@@ -51,6 +51,10 @@ bool TrackerOptions::Check(std::string* error) const {
     return fail("motion_switch_probability must be in [0, 1] (got " + std::to_string(motion_switch_probability) + ")");
   std::string sub;
   if (!likelihood.Check(&sub)) return fail("likelihood." + sub);
+  if (!(sigma_height_fraction >= 0.0 && sigma_height_fraction <= 0.5))
+    return fail("sigma_height_fraction must be in [0, 0.5] (got " + std::to_string(sigma_height_fraction) + ")");
+  if (!(sigma_floor_px > 0.0) || !std::isfinite(sigma_floor_px))
+    return fail("sigma_floor_px must be > 0 (got " + std::to_string(sigma_floor_px) + ")");
   if (!auto_view.Check(&sub)) return fail("auto_view." + sub);
   if (!motion_cue.Check(&sub)) return fail("motion_cue." + sub);
   if (!view_modes.Check(&sub)) return fail("view_modes." + sub);
@@ -170,6 +174,7 @@ class ParticleTracker : public Tracker {
     last_pelvis_px_.reset();
     frame_ray_.reset();
     motion_cue_.Reset();
+    body_height_px_ = 0.0;
   }
 
   ParticleSnapshot Snapshot() const override {
@@ -198,6 +203,15 @@ class ParticleTracker : public Tracker {
     // docs/design.md: The camera along the ray. Each particle compares the
     // points in the virtual camera along this frame's ray at its elevation.
     frame_ray_ = Rectifying() ? RayOfFrame(obs, options_.focal_px, *options_.principal_point_px) : std::nullopt;
+    // docs/design.md: Sigma in body heights. One sigma for every particle of
+    // the frame, from the observation alone (not from the particles' S,
+    // which would feed back into the weights that estimate it).
+    frame_likelihood_ = options_.likelihood;
+    if (options_.sigma_height_fraction > 0.0) {
+      if (const std::optional<double> h = ObservedBodyHeightPx(obs)) body_height_px_ = *h;
+      if (body_height_px_ > 0.0)
+        frame_likelihood_.sigma_px = std::max(options_.sigma_floor_px, options_.sigma_height_fraction * body_height_px_);
+    }
     // The root step of the training frame nearest to the previous estimate
     // (paper 5.2): shared by every particle.
     RootMotion step_motion;
@@ -211,7 +225,7 @@ class ParticleTracker : public Tracker {
     // motion cue sees every frame the filter runs on. The search runs on
     // motion 0's models (the view does not depend on the motion).
     if (!initialized_ && AutoStart())
-      search_ = SearchGridViews(*motions_.front(), obs, pelvis_known, options_.likelihood, options_.auto_view,
+      search_ = SearchGridViews(*motions_.front(), obs, pelvis_known, frame_likelihood_, options_.auto_view,
                                 options_.max_threads, frame_ray_);
     if (UseMotionCue()) motion_cue_.AddObservation(obs);
     const int model_frames = initialized_ ? ModelFramesSinceLast(obs.time_ns) : 0;
@@ -531,8 +545,8 @@ class ParticleTracker : public Tracker {
     std::optional<RayCamera> camera;
     const FrameObservation seen = SeenByParticle(i, obs, &camera);
     const LikelihoodTerm t = pelvis_known
-                                 ? EvaluateLikelihood(pred, seen, seen.points_px[kPelvisIndex], options_.likelihood)
-                                 : EvaluateLikelihoodFreePelvis(pred, seen, options_.likelihood);
+                                 ? EvaluateLikelihood(pred, seen, seen.points_px[kPelvisIndex], frame_likelihood_)
+                                 : EvaluateLikelihoodFreePelvis(pred, seen, frame_likelihood_);
     fitted_pelvis_px_[i].reset();
     if (t.pelvis_px && t.num_points > 0) {
       Vec2 px = *t.pelvis_px;
@@ -630,6 +644,8 @@ class ParticleTracker : public Tracker {
   std::vector<int> indices_;
   ViewSearchResult search_;  // the automatic start's grid search (first frame)
   MotionCue motion_cue_;
+  LikelihoodOptions frame_likelihood_;  // options_.likelihood with this frame's sigma
+  double body_height_px_ = 0.0;         // the last observed body height (sigma_height_fraction)
 };
 
 }  // namespace

@@ -50,6 +50,17 @@ struct TrackerOptions {
   double scale_noise = 0.02;
   // Eq. 23 settings.
   LikelihoodOptions likelihood;
+  // Eq. 23's sigma in body heights (docs/design.md: Sigma in body heights):
+  // > 0, each frame's sigma is this fraction of the body's image height in
+  // that frame (the head top to the farther foot tip; the last such height
+  // while one of them is missing), and at least sigma_floor_px; until a
+  // frame shows both, likelihood.sigma_px. 0: likelihood.sigma_px always.
+  // In [0, 0.5]. The same person filmed at half the resolution then gets the
+  // same estimate, which a sigma in pixels cannot give.
+  double sigma_height_fraction = 0.0;
+  // The smallest sigma that sigma_height_fraction gives, pixels, > 0: the
+  // detector's errors do not shrink below a pixel or two.
+  double sigma_floor_px = 2.0;
   // true: observations are taken relative to the observed pelvis (paper
   // eq. 23). false: the pelvis is one more point under a free translation
   // (for detectors whose pelvis is a rough heuristic).

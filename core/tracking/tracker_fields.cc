@@ -22,6 +22,12 @@ OptionTable<TrackerOptions> BuildTrackerFields() {
                          [](auto& o) -> auto& { return o.scale_noise; }, {0.0, 0.2}));
   add(MakeOptionField<O>(tr, "sigma_px", "sigma", "likelihood sigma of eq. 23, pixels",
                          [](auto& o) -> auto& { return o.likelihood.sigma_px; }, {0.5, 40.0}));
+  add(MakeOptionField<O>(tr, "sigma_height_fraction", "sigma-height",
+                         "eq. 23's sigma as this fraction of the body's image height each frame (0: --sigma in pixels)",
+                         [](auto& o) -> auto& { return o.sigma_height_fraction; }, {0.0, 0.5}));
+  add(MakeOptionField<O>(tr, "sigma_floor_px", "sigma-floor",
+                         "the smallest sigma --sigma-height gives, pixels",
+                         [](auto& o) -> auto& { return o.sigma_floor_px; }, {0.1, 40.0}));
   add(MakeOptionField<O>(tr, "confidence_power", "confidence-power",
                          "eq. 23 weighs a point's squared residual by its confidence to this power (0: all alike)",
                          [](auto& o) -> auto& { return o.likelihood.confidence_power; }, {0.0, 4.0}));

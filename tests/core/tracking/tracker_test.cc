@@ -555,6 +555,65 @@ TEST_F(TrackerTest, AFreePelvisIsReportedWhereTheFitPutsIt) {
   EXPECT_LT((*anchored.estimates[20].pelvis_px - biased.observations.frames[20].points_px[kPelvisIndex]).norm(), 1e-9);
 }
 
+TEST_F(TrackerTest, ASigmaInBodyHeightsGivesTheSameEstimateAtAThirdOfTheResolution) {
+  // docs/design.md: Sigma in body heights. The same camera at a third of the
+  // resolution: every point, the focal length and the principal point times
+  // 1/3. The automatic start, the motion cue and the camera along the ray
+  // are all on. With eq. 23's sigma a fraction of the observed height the
+  // run is the same run: the view to rounding, S a third. With a sigma in
+  // pixels the small picture is tracked differently.
+  const SyntheticClip clip = StaticCameraClip(*motion_, 60.0, 30);
+  const double k = 1.0 / 3.0;
+  SyntheticClip small = clip;
+  for (FrameObservation& f : small.observations.frames)
+    for (Vec2& p : f.points_px) p *= k;
+  TrackerOptions o = AutoViewOptionsForTest();
+  o.principal_point_px = clip.camera.PrincipalPoint();
+  o.sigma_height_fraction = 0.03;
+  o.sigma_floor_px = 0.5;  // below every frame's sigma at both sizes
+  TrackerOptions os = o;
+  os.focal_px *= k;
+  os.principal_point_px = *o.principal_point_px * k;
+  os.default_scale_px_per_m *= k;
+  const TrackingRun big = RunTracker(FineRing(), clip, TrackerKind::kHierarchical, o);
+  const TrackingRun third = RunTracker(FineRing(), small, TrackerKind::kHierarchical, os);
+  ASSERT_EQ(big.estimates.size(), third.estimates.size());
+  double worst_view = 0.0, worst_scale = 0.0;
+  for (size_t i = 0; i < big.estimates.size(); ++i) {
+    worst_view = std::max(worst_view, ViewDistanceDeg(big.estimates[i].view, third.estimates[i].view));
+    worst_scale = std::max(worst_scale,
+                           std::abs(third.estimates[i].scale_px_per_m / big.estimates[i].scale_px_per_m - k) / k);
+  }
+  EXPECT_LT(worst_view, 1e-6);
+  EXPECT_LT(worst_scale, 1e-9);
+  // The same pair with sigma 6 px at both sizes.
+  o.sigma_height_fraction = os.sigma_height_fraction = 0.0;
+  const TrackingRun big_px = RunTracker(FineRing(), clip, TrackerKind::kHierarchical, o);
+  const TrackingRun third_px = RunTracker(FineRing(), small, TrackerKind::kHierarchical, os);
+  double differs = 0.0;
+  for (size_t i = 0; i < big_px.estimates.size(); ++i)
+    differs = std::max(differs, ViewDistanceDeg(big_px.estimates[i].view, third_px.estimates[i].view));
+  std::printf("a third of the resolution: views agree to %.2g deg with sigma in heights, differ by up to %.1f deg "
+              "with sigma in pixels\n", worst_view, differs);
+  EXPECT_GT(differs, 1.0);
+}
+
+TEST(ObservedBodyHeight, IsHeadToTheFartherFootTip) {
+  FrameObservation obs;
+  EXPECT_FALSE(ObservedBodyHeightPx(obs).has_value());
+  obs.visible[kHeadIndex] = true;
+  obs.points_px[kHeadIndex] = Vec2(100.0, 50.0);
+  EXPECT_FALSE(ObservedBodyHeightPx(obs).has_value());  // no foot
+  obs.visible[kLeftFootIndex] = true;
+  obs.points_px[kLeftFootIndex] = Vec2(103.0, 54.0);
+  EXPECT_DOUBLE_EQ(*ObservedBodyHeightPx(obs), 5.0);
+  obs.visible[kRightFootIndex] = true;
+  obs.points_px[kRightFootIndex] = Vec2(88.0, 85.0);  // 12, 35: 37 px
+  EXPECT_DOUBLE_EQ(*ObservedBodyHeightPx(obs), 37.0);
+  obs.visible[kHeadIndex] = false;
+  EXPECT_FALSE(ObservedBodyHeightPx(obs).has_value());
+}
+
 TEST_F(TrackerTest, MotionCueTellsLeftWalkingFromRightWalkingSideViews) {
   // From theta = 90 the walker crosses to the image left, from 270 to the
   // right; with the cue both are found, and its log factor at the end favours
@@ -595,6 +654,12 @@ TEST_F(TrackerTest, OptionsAreChecked) {
   o.num_particles = 10;
   o.likelihood.sigma_px = -1;
   EXPECT_THROW(MakeTracker(TrackerKind::kBaseline, *models_, o), OptionsError);
+  o.likelihood.sigma_px = 6.0;
+  o.sigma_height_fraction = 0.6;
+  EXPECT_THROW(MakeTracker(TrackerKind::kHierarchical, *models_, o), OptionsError);
+  o.sigma_height_fraction = 0.05;
+  o.sigma_floor_px = 0.0;
+  EXPECT_THROW(MakeTracker(TrackerKind::kHierarchical, *models_, o), OptionsError);
 }
 
 }  // namespace
