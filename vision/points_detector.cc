@@ -56,7 +56,14 @@ PointsFrameSource::PointsFrameSource(const ObservationSequence& sequence, std::s
   for (const FrameObservation& o : sequence.frames) stamps_.push_back({o.frame_index, o.time_ns});
   info_.fps = sequence.fps;
   info_.frame_size = cv::Size(sequence.image_width, sequence.image_height);
-  info_.frame_count = static_cast<int64_t>(stamps_.size());
+  // The span of its frame numbers, from its first: gaps stay gaps, so fewer
+  // frames may come (FrameRangeSource places a range within this span).
+  if (!stamps_.empty()) {
+    info_.first_frame = stamps_.front().frame_index;
+    info_.frame_count = static_cast<int64_t>(stamps_.back().frame_index - stamps_.front().frame_index + 1);
+  } else {
+    info_.frame_count = 0;
+  }
 }
 
 FrameStatus PointsFrameSource::Read(VideoFrame* frame) {

@@ -51,7 +51,9 @@ class PointsFrameSource : public FrameSource {
   explicit PointsFrameSource(const ObservationSequence& sequence, std::string source_name = "points");
 
   FrameStatus Read(VideoFrame* frame) override;
-  // The sequence's fps and image size (0 x 0 when unknown), its frame count.
+  // The sequence's fps and image size (0 x 0 when unknown); first_frame its
+  // first frame number and frame_count the span to its last (a sequence with
+  // gaps gives fewer frames than that).
   FrameSourceInfo Info() const override { return info_; }
   std::string Description() const override { return source_name_; }
 

@@ -383,11 +383,15 @@ FrameRangeSource::FrameRangeSource(std::unique_ptr<FrameSource> inner, uint64_t 
   if (first > last)
     throw std::invalid_argument("FrameRangeSource: first frame " + std::to_string(first) + " after last " +
                                 std::to_string(last));
-  const int64_t count = inner_->Info().frame_count;
-  if (count >= 0 && first >= static_cast<uint64_t>(count))
-    throw InputError(inner_->Description(), "the frame range starts at frame " + std::to_string(first) +
-                                                " but the stream has " + std::to_string(count) +
-                                                " frames (numbered from 0)");
+  const FrameSourceInfo info = inner_->Info();
+  if (info.frame_count >= 0 && first >= info.first_frame + static_cast<uint64_t>(info.frame_count)) {
+    const std::string frames =
+        info.first_frame == 0 ? std::to_string(info.frame_count) + " frames (numbered from 0)"
+                              : "frames " + std::to_string(info.first_frame) + " to " +
+                                    std::to_string(info.first_frame + static_cast<uint64_t>(info.frame_count) - 1);
+    throw InputError(inner_->Description(),
+                     "the frame range starts at frame " + std::to_string(first) + " but the stream has " + frames);
+  }
 }
 
 FrameStatus FrameRangeSource::Read(VideoFrame* frame) {
@@ -414,17 +418,20 @@ FrameStatus FrameRangeSource::Read(VideoFrame* frame) {
 
 FrameSourceInfo FrameRangeSource::Info() const {
   FrameSourceInfo info = inner_->Info();
-  info.first_frame = first_;
+  const int64_t inner_end = static_cast<int64_t>(info.first_frame) + info.frame_count;  // one past its last
+  info.first_frame = std::max(first_, info.first_frame);
   if (info.frame_count >= 0)
-    info.frame_count = std::max<int64_t>(
-        0, std::min<int64_t>(static_cast<int64_t>(last_) + 1, info.frame_count) - static_cast<int64_t>(first_));
+    info.frame_count = std::max<int64_t>(0, std::min<int64_t>(static_cast<int64_t>(last_) + 1, inner_end) -
+                                                static_cast<int64_t>(info.first_frame));
   return info;
 }
 
 int64_t FrameRangeSource::FramesShortOfCount() const {
   if (!inner_ended_) return 0;
-  const int64_t count = inner_->Info().frame_count;
-  const int64_t past_range = count >= 0 ? std::max<int64_t>(0, count - static_cast<int64_t>(last_) - 1) : 0;
+  const FrameSourceInfo info = inner_->Info();
+  const int64_t inner_end = static_cast<int64_t>(info.first_frame) + info.frame_count;
+  const int64_t past_range =
+      info.frame_count >= 0 ? std::max<int64_t>(0, inner_end - static_cast<int64_t>(last_) - 1) : 0;
   return std::max<int64_t>(0, inner_->FramesShortOfCount() - past_range);
 }
 

@@ -218,9 +218,9 @@ class FrameRangeSource : public FrameSource {
   // The inner source's frames with frame_index in [first, last]; after
   // `last`, kEndOfStream without reading further.
   FrameStatus Read(VideoFrame* frame) override;
-  // The inner source's rate and size; frame_count: the frames of the range
-  // that the stream holds (-1 when the inner count is unknown); first_frame:
-  // `first`.
+  // The inner source's rate and size; first_frame: `first`, or the inner
+  // source's first frame when that is later; frame_count: the frames of the
+  // range that the stream holds (-1 when the inner count is unknown).
   FrameSourceInfo Info() const override;
   std::string Description() const override { return inner_->Description(); }
   // The inner source's shortfall less the frames past `last` that it stated

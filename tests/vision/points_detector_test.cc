@@ -6,6 +6,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -62,13 +63,45 @@ VideoFrame Frame(uint64_t index, int64_t time_ns, cv::Mat image = {}) {
   return f;
 }
 
+// docs/formats.md: Frame ranges. A points file that starts at frame 100,
+// with gaps: a range keeps its frame numbers and is placed within its span.
+TEST(PointsFrameSource, ARangeOfAPointsFileKeepsItsFrameNumbers) {
+  const ObservationSequence seq = Sequence({100, 101, 103, 104, 105, 110});
+  const auto indices = [](FrameSource* s) {
+    std::vector<uint64_t> out;
+    while (auto f = s->Next()) out.push_back(f->frame_index);
+    return out;
+  };
+  FrameRangeSource middle(std::make_unique<PointsFrameSource>(seq, "p.json"), 102, 105);
+  EXPECT_EQ(middle.Info().first_frame, 102u);
+  EXPECT_EQ(middle.Info().frame_count, 4);
+  EXPECT_EQ(indices(&middle), (std::vector<uint64_t>{103, 104, 105}));
+  FrameRangeSource head(std::make_unique<PointsFrameSource>(seq, "p.json"), 0, 101);
+  EXPECT_EQ(head.Info().first_frame, 100u);
+  EXPECT_EQ(head.Info().frame_count, 2);
+  EXPECT_EQ(indices(&head), (std::vector<uint64_t>{100, 101}));
+  FrameRangeSource tail(std::make_unique<PointsFrameSource>(seq, "p.json"), 106, 500);
+  EXPECT_EQ(indices(&tail), (std::vector<uint64_t>{110}));
+  EXPECT_EQ(tail.FramesShortOfCount(), 0);
+  try {
+    FrameRangeSource past(std::make_unique<PointsFrameSource>(seq, "p.json"), 111, 120);
+    ADD_FAILURE() << "no error for a range past the last frame";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("p.json: the frame range starts at frame 111 but the stream has frames 100 "
+                                         "to 110"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(PointsFrameSource, OneImagelessFramePerPointsFrame) {
   const ObservationSequence seq = Sequence({0, 1, 2, 5, 6});
   PointsFrameSource source(seq, "walk.json");
   const FrameSourceInfo info = source.Info();
   EXPECT_EQ(info.fps, 25.0);
   EXPECT_EQ(info.frame_size, cv::Size(720, 576));
-  EXPECT_EQ(info.frame_count, 5);
+  EXPECT_EQ(info.first_frame, 0u);
+  EXPECT_EQ(info.frame_count, 7);  // the span 0-6; the gap 3-4 gives no frame
   EXPECT_EQ(source.Description(), "walk.json");
   VideoFrame frame;
   frame.image = cv::Mat(2, 2, CV_8UC3);
