@@ -301,6 +301,8 @@ void RegisterTrackCommand(CLI::App& app, CommandRunner* run) {
   const TrackerOptions video = DetectorInputDefaults().tracker;
   CLI::Option* sigma = args->flags->OptionOf("tracker.sigma_px");
   sigma->description(sigma->get_description() + " (VIDEO: " + FormatNumber(video.likelihood.sigma_px) + ")");
+  CLI::Option* height = args->flags->OptionOf("tracker.sigma_height_fraction");
+  height->description(height->get_description() + " (VIDEO: " + FormatNumber(video.sigma_height_fraction) + ")");
   CLI::Option* anchor = args->flags->OptionOf("tracker.pelvis_anchor");
   anchor->description(anchor->get_description() + " (VIDEO: " + (video.pelvis_anchor ? "true" : "false") + ")");
   for (const char* key : {"view_prior.automatic", "view_prior.motion_cue"}) {

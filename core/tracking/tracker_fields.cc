@@ -20,7 +20,9 @@ OptionTable<TrackerOptions> BuildTrackerFields() {
                          [](auto& o) -> auto& { return o.view_noise_deg; }, {0.0, 20.0}));
   add(MakeOptionField<O>(tr, "scale_noise", "scale-noise", "random walk of ln S per frame",
                          [](auto& o) -> auto& { return o.scale_noise; }, {0.0, 0.2}));
-  add(MakeOptionField<O>(tr, "sigma_px", "sigma", "likelihood sigma of eq. 23, pixels",
+  add(MakeOptionField<O>(tr, "sigma_px", "sigma",
+                         "likelihood sigma of eq. 23, pixels (with --sigma-height above 0: only until a frame shows "
+                         "the head and a foot)",
                          [](auto& o) -> auto& { return o.likelihood.sigma_px; }, {0.5, 40.0}));
   add(MakeOptionField<O>(tr, "sigma_height_fraction", "sigma-height",
                          "eq. 23's sigma as this fraction of the body's image height each frame (0: --sigma in pixels)",
