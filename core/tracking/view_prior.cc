@@ -158,44 +158,34 @@ Vec3 MeanTrainingStep(const HierarchicalModelSet& models) {
   return n > 0 ? Vec3(sum / n) : Vec3::Zero();
 }
 
-double LeastSquaresSlope(const std::vector<Vec2>& samples) {
-  if (samples.size() < 2) return 0.0;
+double LeastSquaresSlope(const std::vector<Vec2>& samples) { return FitSlope(samples).slope; }
+
+SlopeFit FitSlope(const std::vector<Vec2>& samples) {
+  SlopeFit fit;
+  fit.std_error = std::numeric_limits<double>::infinity();
+  const size_t n = samples.size();
+  if (n < 2) return fit;
   double mx = 0.0, my = 0.0;
   for (const Vec2& s : samples) {
     mx += s.x();
     my += s.y();
   }
-  mx /= samples.size();
-  my /= samples.size();
+  mx /= n;
+  my /= n;
   double sxy = 0.0, sxx = 0.0;
   for (const Vec2& s : samples) {
     sxy += (s.x() - mx) * (s.y() - my);
     sxx += (s.x() - mx) * (s.x() - mx);
   }
-  return sxx > 0.0 ? sxy / sxx : 0.0;
-}
-
-SlopeFit FitSlope(const std::vector<Vec2>& samples) {
-  SlopeFit fit;
-  fit.slope = LeastSquaresSlope(samples);
-  const size_t n = samples.size();
-  double mx = 0.0, my = 0.0;
-  for (const Vec2& s : samples) {
-    mx += s.x();
-    my += s.y();
-  }
-  if (n > 0) {
-    mx /= n;
-    my /= n;
-  }
-  double sxx = 0.0, rss = 0.0;
-  for (const Vec2& s : samples) sxx += (s.x() - mx) * (s.x() - mx);
+  if (!(sxx > 0.0)) return fit;
+  fit.slope = sxy / sxx;
+  if (n < 3) return fit;
+  double rss = 0.0;
   for (const Vec2& s : samples) {
     const double r = s.y() - my - fit.slope * (s.x() - mx);
     rss += r * r;
   }
-  fit.std_error = n >= 3 && sxx > 0.0 ? std::sqrt(rss / static_cast<double>(n - 2) / sxx)
-                                      : std::numeric_limits<double>::infinity();
+  fit.std_error = std::sqrt(rss / static_cast<double>(n - 2) / sxx);
   return fit;
 }
 
