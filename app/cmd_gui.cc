@@ -32,6 +32,7 @@ struct GuiArgs {
   std::string background;      // a clean plate of the video's scene (docs/detector.md: Background)
   std::string skeleton;        // the user's ASF or BVH: the bone lengths of the 3-D view and the overlay
   std::vector<double> click;   // screenshot mode: frame pixel U V clicked after --frames frames
+  std::vector<int64_t> frame_range;  // FIRST LAST of the video, inclusive (docs/formats.md: Frame ranges)
   std::shared_ptr<SettingsFlags> flags;
   int width = 1600;
   int height = 900;
@@ -45,6 +46,10 @@ int RunGui(const GuiArgs& a) {
   if (!a.click.empty() && a.screenshot.empty()) throw OptionsError("--click needs --screenshot");
   if (!a.background.empty() && a.video.empty())
     throw OptionsError("--background needs a VIDEO (the demo clip renders its own empty scene)");
+  if (!a.frame_range.empty() && a.video.empty()) throw OptionsError("--frame-range needs a VIDEO");
+  if (a.frame_range.size() == 2 && a.frame_range[0] > a.frame_range[1])
+    throw OptionsError("--frame-range: FIRST " + std::to_string(a.frame_range[0]) + " is after LAST " +
+                       std::to_string(a.frame_range[1]));
   HierarchicalModelSet loaded = LoadModelSet(a.model);
   if (!a.skeleton.empty()) UseBoneLengthsOf(a.skeleton, &loaded);
   const HierarchicalModelSet& models = loaded;
@@ -69,7 +74,11 @@ int RunGui(const GuiArgs& a) {
     settings.tracker.focal_px = demo.FocalPx();
     clip = MakeDemoClip(demo);
   } else {
-    clip = MakeVideoClip(a.video, a.background);
+    clip = a.frame_range.size() == 2
+               ? MakeVideoClip(a.video, a.background,
+                               GuiFrameRange{static_cast<uint64_t>(a.frame_range[0]),
+                                             static_cast<uint64_t>(a.frame_range[1])})
+               : MakeVideoClip(a.video, a.background);
   }
   ExplicitSettings given = a.flags->Explicit();
   if (!a.view.empty()) SetTypedView(&given, a.view[0], a.view[1]);
@@ -138,6 +147,7 @@ void RegisterGuiCommand(CLI::App& app, CommandRunner* run) {
   cmd->add_option("--view", a->view, "initial view THETA PHI in degrees (default: the demo's view, or 0 0)")
       ->expected(2);
   AddTargetAndBackgroundOptions(cmd, &a->target, &a->background, "; a click on the video chooses again");
+  AddFrameRangeOption(cmd, &a->frame_range);
   cmd->add_option("--skeleton", a->skeleton,
                   "your subject's ASF or BVH: the 3-D view and the overlay get their bone lengths (the model's joint "
                   "angles and axes)")

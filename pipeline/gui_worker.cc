@@ -4,7 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <stdexcept>
+#include <string>
 #include <utility>
 #include <variant>
 
@@ -18,6 +20,7 @@
 #include "vision/clip_background.h"
 #include "vision/overlay.h"
 #include "vision/silhouette_detector.h"
+#include "vision/video_source.h"
 
 namespace hgpt::pipeline {
 namespace {
@@ -62,8 +65,11 @@ class MemoryFrameSource : public vision::FrameSource {
 
 class VideoClip : public GuiClip {
  public:
-  VideoClip(std::string spec, std::string background_path)
-      : spec_(std::move(spec)), background_path_(std::move(background_path)) {
+  VideoClip(std::string spec, std::string background_path, std::optional<GuiFrameRange> range = std::nullopt)
+      : spec_(std::move(spec)), background_path_(std::move(background_path)), range_(range) {
+    // A range that starts past the clip fails now, naming the clip, not
+    // when the window is open.
+    if (range_) Open();
     if (background_path_.empty()) return;
     // The plate's errors (missing, unreadable, another size) before the
     // window opens, by the function that seeds the detector later: a probe
@@ -74,7 +80,11 @@ class VideoClip : public GuiClip {
     vision::SilhouetteDetector probe(plate_only);
     vision::SeedBackgroundForSource(&probe, spec_, background_path_, frame_size);
   }
-  std::unique_ptr<vision::FrameSource> Open() override { return vision::OpenFrameSource(spec_); }
+  std::unique_ptr<vision::FrameSource> Open() override {
+    std::unique_ptr<vision::FrameSource> source = vision::OpenFrameSource(spec_);
+    if (!range_) return source;
+    return std::make_unique<vision::FrameRangeSource>(std::move(source), range_->first, range_->last);
+  }
   // As `track` seeds its detector (docs/detector.md: Background).
   std::string SeedDetector(vision::SilhouetteDetector* detector, cv::Size frame_size) override {
     return vision::SeedBackgroundForSource(detector, spec_, background_path_, frame_size);
@@ -84,6 +94,7 @@ class VideoClip : public GuiClip {
  private:
   std::string spec_;
   std::string background_path_;
+  std::optional<GuiFrameRange> range_;
 };
 
 class DemoClip : public GuiClip {
@@ -165,6 +176,13 @@ std::string GuiClip::SeedDetector(vision::SilhouetteDetector* detector, cv::Size
 
 std::unique_ptr<GuiClip> MakeVideoClip(const std::string& spec, const std::string& background_path) {
   return std::make_unique<VideoClip>(spec, background_path);
+}
+std::unique_ptr<GuiClip> MakeVideoClip(const std::string& spec, const std::string& background_path,
+                                       const GuiFrameRange& range) {
+  if (range.first > range.last)
+    throw std::invalid_argument("MakeVideoClip: frame range " + std::to_string(range.first) + " - " +
+                                std::to_string(range.last) + " ends before it starts");
+  return std::make_unique<VideoClip>(spec, background_path, range);
 }
 std::unique_ptr<GuiClip> MakeDemoClip(const DemoClipOptions& options) { return std::make_unique<DemoClip>(options); }
 
@@ -331,6 +349,7 @@ void GuiWorker::Run() {
       const std::string background = clip_->SeedDetector(detector.get(), info.frame_size);
       {
         std::lock_guard lock(mutex_);
+        state_.first_frame = info.first_frame;
         state_.frame_count = info.frame_count;
         state_.frame_size = info.frame_size;
         state_.fps = fps;
@@ -340,9 +359,12 @@ void GuiWorker::Run() {
       frame_height = info.frame_size.height;
       new_tracker = true;
       track.reset();  // the new detector numbers its people from 0 again
-      // Skip to the frame; the detector warms up on the first frames it passes.
+      // Skip to the frame (restart_at is the clip's own frame number; the
+      // source starts at its first frame); the detector warms up on the
+      // first frames it passes.
+      const int64_t skip = std::max<int64_t>(0, restart_at - static_cast<int64_t>(info.first_frame));
       vision::VideoFrame skipped;
-      for (int64_t k = 0; k < restart_at; ++k) {
+      for (int64_t k = 0; k < skip; ++k) {
         if (source->Read(&skipped) == vision::FrameStatus::kEndOfStream) break;
         if (!detector->IsWarmedUp()) detector->Process(skipped);
       }

@@ -38,7 +38,8 @@ class GuiClip {
   // Work done once, on the worker thread, before the first frame (the demo
   // clip renders itself here); `status` receives progress lines.
   virtual void Prepare(const std::function<void(const std::string&)>& status) {}
-  // A new source at frame 0. Throws InputError when it cannot be opened.
+  // A new source at its first frame (FrameSourceInfo::first_frame: 0, or
+  // the first of a frame range). Throws InputError when it cannot be opened.
   virtual std::unique_ptr<vision::FrameSource> Open() = 0;
   // An image of the empty scene to train the background model on, or an
   // empty Mat: the detector then warms up on the clip's first frames.
@@ -62,6 +63,19 @@ class GuiClip {
 // is opened and the plate checked here: InputError naming the file when it is
 // missing, unreadable or of another size than the frames.
 std::unique_ptr<GuiClip> MakeVideoClip(const std::string& spec, const std::string& background_path = "");
+
+// Frames FIRST to LAST (inclusive, the video's own numbers) of a video.
+struct GuiFrameRange {
+  uint64_t first = 0;
+  uint64_t last = 0;
+};
+// As above, played over `range` only (vision::FrameRangeSource, docs/formats.md:
+// Frame ranges): each (re)start opens the clip at `range.first` and the seek
+// slider spans the range. The background still comes from the whole clip.
+// The range is checked here: InputError naming the clip when it starts past
+// the clip's last frame; std::invalid_argument when first > last.
+std::unique_ptr<GuiClip> MakeVideoClip(const std::string& spec, const std::string& background_path,
+                                       const GuiFrameRange& range);
 
 struct DemoClipOptions {
   std::string asf;                          // skeleton of the trial (CMU ASF)
@@ -88,7 +102,7 @@ struct GuiControls {
   uint64_t settings_generation = 0;  // bumped by the GUI to apply `settings`
   bool paused = false;               // hold at the current frame
   uint64_t step_count = 0;           // bumped by the GUI: one frame while paused
-  int64_t seek_frame = 0;            // frame to restart at ...
+  int64_t seek_frame = 0;            // frame to restart at (the clip's own number) ...
   uint64_t seek_generation = 0;      // ... when this is bumped
   bool realtime = true;              // pace frames at the clip's fps (false: as fast as possible)
   int64_t pause_after_frames = -1;   // >= 0: hold once this many frames were processed since the (re)start
@@ -133,7 +147,8 @@ struct GuiFrameResult {
 // What the worker is doing, for the status line.
 struct GuiWorkerState {
   std::string status;               // "rendering 07_01 ...", "playing", "end of stream", ...
-  int64_t frame_count = -1;         // frames in the clip, -1 unknown
+  int64_t frame_count = -1;         // frames in the clip (or its frame range), -1 unknown
+  uint64_t first_frame = 0;         // the number of its first frame (FrameSourceInfo::first_frame)
   cv::Size frame_size;              // of the clip's frames, 0 x 0 unknown
   double fps = 30.0;                // the clip's frame rate
   std::string background;           // how the detector got its background (GuiClip::SeedDetector)

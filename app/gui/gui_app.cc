@@ -141,10 +141,12 @@ bool DrawControls(const HierarchicalModelSet& models, GuiWorker* worker, const G
   ImGui::SameLine();
   bool realtime = controls.realtime;
   if (ImGui::Checkbox("real time", &realtime)) worker->EditControls([realtime](GuiControls* c) { c->realtime = realtime; });
-  const int max_frame = state.frame_count > 0 ? static_cast<int>(state.frame_count - 1) : 10000;
+  // The clip's own frame numbers (a frame range starts above 0).
+  const int min_frame = static_cast<int>(state.first_frame);
+  const int max_frame = state.frame_count > 0 ? min_frame + static_cast<int>(state.frame_count - 1) : min_frame + 10000;
   if (last != nullptr && !ImGui::IsAnyItemActive()) cs->seek_frame = static_cast<int>(last->frame_index);
   ImGui::SetNextItemWidth(-70.0f);
-  ImGui::SliderInt("##seek", &cs->seek_frame, 0, max_frame, "frame %d");
+  ImGui::SliderInt("##seek", &cs->seek_frame, min_frame, max_frame, "frame %d");
   const bool seek_released = Edited();
   ImGui::SameLine();
   if (ImGui::Button("Seek") || seek_released) {

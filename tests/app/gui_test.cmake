@@ -90,6 +90,11 @@ execute_process(COMMAND "${HGPTRACK}" gui --model "${WORK_DIR}/small.hgpm" --ske
 if(NOT rc EQUAL 1 OR NOT err MATCHES "hgptrack: error: [^\n]*settings.json:1: not an ASF file")
   message(FATAL_ERROR "gui --skeleton of a JSON file: exit ${rc}\n${out}${err}")
 endif()
+execute_process(COMMAND "${HGPTRACK}" gui --model "${WORK_DIR}/small.hgpm" --frame-range 2 5
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 1 OR NOT err MATCHES "--frame-range needs a VIDEO")
+  message(FATAL_ERROR "gui --frame-range without a VIDEO: exit ${rc}\n${out}${err}")
+endif()
 execute_process(COMMAND "${HGPTRACK}" gui --model "${WORK_DIR}/small.hgpm" --click 1 2
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 1 OR NOT err MATCHES "--click needs --screenshot")

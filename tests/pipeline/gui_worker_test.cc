@@ -517,6 +517,47 @@ TEST(GuiWorker, ANewPersonRestartsTheTrackerOnce) {
   worker.Stop();
 }
 
+// docs/formats.md: Frame ranges. A clip played over frames 3-7 starts at
+// frame 3 with the clip's own numbers, ends after 7, and a seek to frame 5
+// (the clip's number, not a count of frames into the range) restarts there.
+// A range that starts past the clip's last frame fails at once, naming it.
+TEST(GuiWorker, AFrameRangeKeepsTheClipsFrameNumbers) {
+  const TwoPeopleClip clip = WriteTwoPeopleClip(testing::TempDir("range"));
+  GuiControls controls;
+  controls.settings = DetectorInputDefaults();
+  controls.settings.tracker.num_particles = 20;
+  controls.realtime = false;
+  GuiWorker worker(TinyModels(), TrackerKind::kHierarchical,
+                   MakeVideoClip(clip.folder, clip.plate, GuiFrameRange{3, 7}), controls);
+  ResultLog log;
+  log.Attach(&worker);
+  worker.Start(log.Callback());
+  const std::vector<GuiFrameResult> played = log.WaitFor(1, 5);
+  ASSERT_FALSE(worker.Failed());
+  ASSERT_EQ(played.size(), 5u);
+  for (size_t k = 0; k < played.size(); ++k) EXPECT_EQ(played[k].frame_index, 3 + k);
+  EXPECT_EQ(worker.State().first_frame, 3u);
+  EXPECT_EQ(worker.State().frame_count, 5);
+
+  worker.EditControls([](GuiControls* c) {
+    c->seek_frame = 5;
+    ++c->seek_generation;
+  });
+  const std::vector<GuiFrameResult> sought = log.WaitFor(2, 3);
+  ASSERT_FALSE(worker.Failed());
+  ASSERT_EQ(sought.size(), 3u);
+  for (size_t k = 0; k < sought.size(); ++k) EXPECT_EQ(sought[k].frame_index, 5 + k);
+  worker.Stop();
+
+  try {
+    MakeVideoClip(clip.folder, clip.plate, GuiFrameRange{kClipFrames, kClipFrames + 4});
+    FAIL() << "no error for a range past the clip";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(clip.folder), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(MakeVideoClip(clip.folder, clip.plate, GuiFrameRange{5, 4}), std::invalid_argument);
+}
+
 // --background's errors are track's (vision::SeedBackgroundForSource), at
 // once: a missing plate and one of another size name the file.
 TEST(GuiWorker, BackgroundPlateErrorsNameTheFile) {
