@@ -214,7 +214,9 @@ int RunTrack(const TrackArgs& a) {
   if (a.stats) PrintStageStats(r);
   if (r.decode_failures > 0)
     Warn(input + ": " + std::to_string(r.decode_failures) +
-         " frames could not be decoded (tracked as frames with no point seen)");
+         " frames have no image: they could not be decoded, or the stream skips them (gaps in its timestamps, as "
+         "a variable frame rate leaves); tracked as frames with no point seen, the last image dimmed in the overlay "
+         "(docs/formats.md: Frames missing from the stream)");
   // A truncated file decodes up to where it was cut and then looks like its
   // end: the outputs are valid for the frames read, but the run failed. The
   // stated count of some containers (MKV, WebM, variable frame rate) is

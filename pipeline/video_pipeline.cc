@@ -174,9 +174,17 @@ OverlayStage::OverlayStage(const HierarchicalModelSet& models, bool enabled, Sta
 OverlayStage::~OverlayStage() = default;
 
 TrackedFrame OverlayStage::Process(TrackedFrame f) {
-  if (!enabled_ || f.detection.image.empty()) return f;
+  if (!enabled_) return f;
+  // A frame without an image (lost in decoding, or a slot that a variable
+  // frame rate left empty: vision::VideoFileSource's timestamp gaps) is
+  // still a frame of the track: it shows the last image, dimmed, with the
+  // prediction, so that the overlay keeps one frame per output frame and the
+  // clip's timing (docs/formats.md: Frames missing from the stream). Before
+  // any frame had an image there is nothing to show, and the frame is left out.
+  const bool missing = f.detection.image.empty();
+  if (missing && last_panel_.empty()) return f;
   const auto t0 = Clock::now();
-  const cv::Size full = f.detection.image.size();
+  const cv::Size full = missing ? last_frame_size_ : f.detection.image.size();
   const cv::Size size = OverlayPanelSize(full, max_height_px_);
   const bool scaled = size != full;
   // The marks of a downscaled frame are drawn in its own coordinates: the
@@ -185,16 +193,30 @@ TrackedFrame OverlayStage::Process(TrackedFrame f) {
   cv::Mat left;
   vision::Detection scaled_detection;
   PoseEstimate scaled_estimate;
-  if (scaled) {
+  if (missing) {
+    left = last_panel_ * 0.5;
+  } else if (scaled) {
     cv::resize(f.detection.image, left, size, 0, 0, cv::INTER_AREA);
-    scaled_detection = ScaleDetectionForDrawing(f.detection, full, size);
-    scaled_estimate = ScaleEstimateForDrawing(f.estimate, full, size);
   } else {
     left = f.detection.image.clone();
   }
+  if (!missing) {
+    last_frame_size_ = full;
+    last_panel_ = left.clone();
+  }
+  if (scaled) {
+    scaled_detection = ScaleDetectionForDrawing(f.detection, full, size);
+    scaled_estimate = ScaleEstimateForDrawing(f.estimate, full, size);
+  }
   const vision::Detection& drawn = scaled ? scaled_detection : f.detection;
   const PoseEstimate& drawn_estimate = scaled ? scaled_estimate : f.estimate;
-  vision::DrawDetection(left, drawn);
+  if (missing) {
+    cv::putText(left, "frame " + std::to_string(f.estimate.frame_index) + ": no image in the stream (3-D: the prediction)",
+                cv::Point(12, left.rows - 16), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 1,
+                cv::LINE_AA);
+  } else {
+    vision::DrawDetection(left, drawn);
+  }
   if (!renderer_) {
     BodyRendererOptions ro;
     ro.msaa_samples = 0;  // a preview panel: speed over smooth edges

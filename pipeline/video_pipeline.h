@@ -88,7 +88,9 @@ PoseEstimate ScaleEstimateForDrawing(const PoseEstimate& estimate, const cv::Siz
 // panel rendered at that size, so the cost of drawing, rendering and
 // encoding is bounded whatever the input's size (docs/design.md 6, the
 // throughput at HD sizes); a frame at or below the bound is drawn as it is.
-// Disabled: frames pass through untouched.
+// A frame without an image shows the last image, dimmed, with its own
+// prediction (the overlay keeps one frame per output frame). Disabled:
+// frames pass through untouched.
 class OverlayStage {
  public:
   // max_height_px >= 0 (0: every frame at its own size); throws
@@ -104,6 +106,8 @@ class OverlayStage {
   int max_height_px_;
   BodyTopology topology_;
   std::unique_ptr<BodyRenderer> renderer_;  // made on the stage's own thread (GL context)
+  cv::Size last_frame_size_;                // of the last frame with an image ...
+  cv::Mat last_panel_;                      // ... and that image at the panel's size (a missing frame shows it)
 };
 
 // The track files' stage: hands every frame to each FrameSink in order,

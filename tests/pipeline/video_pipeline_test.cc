@@ -356,6 +356,67 @@ class CountingTracker : public Tracker {
   std::unique_ptr<Tracker> inner_;
 };
 
+// A file's frames with some of them lost: frames [lost_first, lost_last]
+// come back as decode failures without an image, as VideoFileSource gives
+// the slots of a gap in the timestamps.
+class LosingSource : public vision::FrameSource {
+ public:
+  LosingSource(const std::string& path, uint64_t lost_first, uint64_t lost_last)
+      : inner_(path), lost_first_(lost_first), lost_last_(lost_last) {}
+  vision::FrameStatus Read(vision::VideoFrame* frame) override {
+    vision::FrameStatus status = inner_.Read(frame);
+    if (status == vision::FrameStatus::kOk && frame->frame_index >= lost_first_ && frame->frame_index <= lost_last_) {
+      frame->image = cv::Mat();
+      frame->status = status = vision::FrameStatus::kDecodeFailed;
+    }
+    return Count(status);
+  }
+  vision::FrameSourceInfo Info() const override { return inner_.Info(); }
+  std::string Description() const override { return inner_.Description(); }
+
+ private:
+  vision::VideoFileSource inner_;
+  uint64_t lost_first_, lost_last_;
+};
+
+// docs/formats.md: Frames missing from the stream. A frame without an image
+// still gets its overlay frame, of the others' size: the last image dimmed,
+// with the prediction. The overlay video keeps one frame per output frame
+// and the clip's timing.
+TEST(OverlayStage, AFrameWithoutAnImageKeepsItsPlaceInTheOverlay) {
+  const Scene& scene = TheScene();
+  const fs::path dir = testing::TempDir("lost");
+  VideoTrackOptions o = Options();
+  o.overlay_mp4 = (dir / "overlay.mp4").string();
+  constexpr uint64_t kLostFirst = kWarmup + 10, kLostLast = kWarmup + 12;
+  LosingSource source(scene.mp4, kLostFirst, kLostLast);
+  OverlayRecorder overlays;
+  VideoTrackResult r;
+  RunVideoTrackingInto(source, nullptr, scene.models, o, {&overlays}, &r);
+  ASSERT_EQ(r.frames.size(), static_cast<size_t>(kFrames));
+  EXPECT_EQ(r.decode_failures, static_cast<int64_t>(kLostLast - kLostFirst + 1));
+  ASSERT_EQ(overlays.images.size(), static_cast<size_t>(kFrames));
+  const cv::Size size = overlays.images.front().size();
+  for (int f = 0; f < kFrames; ++f) {
+    ASSERT_EQ(overlays.images[f].size(), size) << "frame " << f;
+    if (f < static_cast<int>(kLostFirst) || f > static_cast<int>(kLostLast)) continue;
+    // The video panel is the last image at half brightness: most pixels of
+    // its left part (the marks and the text aside) are half the frame
+    // before the gap's.
+    const cv::Rect part(0, 0, size.width / 3, size.height);
+    cv::Mat before, now, diff;
+    overlays.images[kLostFirst - 1](part).convertTo(before, CV_32F, 0.5);
+    overlays.images[f](part).convertTo(now, CV_32F);
+    cv::absdiff(before, now, diff);
+    cv::Mat close;
+    cv::inRange(diff.reshape(1), 0.0, 1.5, close);
+    EXPECT_GT(cv::countNonZero(close), 0.8 * close.total()) << "frame " << f;
+    EXPECT_GT(cv::mean(before)[0], 10.0) << "frame " << f;  // not black on both
+    EXPECT_TRUE(r.frames[f].estimate.started) << "frame " << f;
+  }
+  EXPECT_EQ(CountFrames(o.overlay_mp4), kFrames);
+}
+
 TEST(TrackStage, RestartsTheTrackerForANewPersonOnly) {
   const Scene& scene = TheScene();
   const std::vector<int> ids = {-1, 0, 0, -1, 0, 1, 1, -1, -1, 2, 2};
