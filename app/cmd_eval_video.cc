@@ -124,10 +124,8 @@ int RunEvalVideo(const EvalVideoArgs& a) {
     return 130;
   }
   if (r.run.decode_failures > 0)
-    Warn(a.video + ": " + std::to_string(r.run.decode_failures) +
-         " frames have no image (not decoded, or skipped by the stream's timestamps); they keep their numbers, so "
-         "the marks are matched by time, not by a count of the images read (docs/formats.md: Frames missing from "
-         "the stream)");
+    Warn(DescribeMissingFrames(r.run, *source) + "; the marks are matched by these frame numbers, not by a count of "
+                                                 "the images read");
   std::printf("eval video: %s, %lld frames tracked (%s tracker, %d particles, view %s, %lld restarts for a new "
               "person), marks %s\n",
               a.video.c_str(), static_cast<long long>(r.run.frames_written), TrackerKindName(options.track.kind).c_str(),

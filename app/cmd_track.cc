@@ -212,11 +212,7 @@ int RunTrack(const TrackArgs& a) {
               a.output.c_str(), vo.overlay_mp4.empty() ? "" : ",mp4", g_stop.load() ? " (interrupted)" : "");
   if (!r.overlay_codec.empty()) std::printf("overlay video: %s (%s)\n", vo.overlay_mp4.c_str(), r.overlay_codec.c_str());
   if (a.stats) PrintStageStats(r);
-  if (r.decode_failures > 0)
-    Warn(input + ": " + std::to_string(r.decode_failures) +
-         " frames have no image: they could not be decoded, or the stream skips them (gaps in its timestamps, as "
-         "a variable frame rate leaves); tracked as frames with no point seen, the last image dimmed in the overlay "
-         "(docs/formats.md: Frames missing from the stream)");
+  if (r.decode_failures > 0) Warn(DescribeMissingFrames(r, *source));
   // A truncated file decodes up to where it was cut and then looks like its
   // end: the outputs are valid for the frames read, but the run failed. The
   // stated count of some containers (MKV, WebM, variable frame rate) is

@@ -42,6 +42,8 @@ class ResultSink : public FrameSink {
     }
     result_->resampled_frames += f.estimate.resampled ? 1 : 0;
     result_->tracker_restarts += f.tracker_restarted ? 1 : 0;
+    if (f.detection.report.status == vision::DetectionStatus::kDecodeFailure && result_->first_missing_frame < 0)
+      result_->first_missing_frame = static_cast<int64_t>(f.estimate.frame_index);
     if (!keep_frames_) return;
     result_->frames.push_back(ToTrackRecord(f));
     vision::Detection light = f.detection;
@@ -265,6 +267,27 @@ TrackedFrame OverlayStage::Process(TrackedFrame f) {
   f.composed = ComposeSideBySide(left, right, so);
   Count(timing_, t0);
   return f;
+}
+
+std::string DescribeMissingFrames(const VideoTrackResult& result, const vision::FrameSource& source) {
+  if (result.decode_failures <= 0) return "";
+  std::string first;
+  if (result.first_missing_frame >= 0) {
+    first = "the first is frame " + std::to_string(result.first_missing_frame);
+    // An image folder's frame is a file: name it.
+    const vision::FrameSource* inner = &source;
+    while (const auto* range = dynamic_cast<const vision::FrameRangeSource*>(inner)) inner = &range->inner();
+    if (const auto* folder = dynamic_cast<const vision::ImageFolderSource*>(inner)) {
+      const auto k = static_cast<size_t>(result.first_missing_frame);
+      if (k < folder->Files().size()) first += ", " + folder->Files()[k] + ", not a readable image";
+    }
+    first += "; ";
+  }
+  return source.Description() + ": " + std::to_string(result.decode_failures) +
+         " frames have no image (" + first +
+         "they could not be decoded, or the stream's timestamps skip them, as a variable frame rate does); they "
+         "are tracked as frames with no point seen, keep their frame numbers, and show the last image dimmed in "
+         "the overlay (docs/formats.md: Frames missing from the stream)";
 }
 
 namespace {

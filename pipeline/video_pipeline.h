@@ -179,12 +179,18 @@ struct VideoTrackResult {
   int64_t resampled_frames = 0;                    // frames after which the filter resampled
   int64_t tracker_restarts = 0;                    // frames where the tracker started afresh for a new person
   int64_t decode_failures = 0;
+  int64_t first_missing_frame = -1;  // frame number of the first frame without an image (-1: none)
   // Frames the stream ended short of its stated count (truncated or damaged
   // file; 0 when it ended complete, was stopped, or has no count).
   int64_t frames_short_of_count = 0;
   int64_t stated_frame_count = -1;  // the source's frame count (-1: unknown)
   std::string overlay_codec;        // the overlay video's codec ("h264", "mpeg4"); empty: no overlay video
 };
+
+// The warning for a run whose source gave frames without an image: how
+// many, the first (for an image folder, its file), what they are and how
+// they were tracked; empty when there were none.
+std::string DescribeMissingFrames(const VideoTrackResult& result, const vision::FrameSource& source);
 
 // Runs the pipeline over a source until its end, an error (rethrown here
 // after every stage stopped and every sink closed) or *stop (outputs are

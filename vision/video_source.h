@@ -229,6 +229,7 @@ class FrameRangeSource : public FrameSource {
 
   uint64_t first() const { return first_; }
   uint64_t last() const { return last_; }
+  const FrameSource& inner() const { return *inner_; }
 
  private:
   std::unique_ptr<FrameSource> inner_;

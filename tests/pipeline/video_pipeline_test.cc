@@ -415,6 +415,31 @@ TEST(OverlayStage, AFrameWithoutAnImageKeepsItsPlaceInTheOverlay) {
     EXPECT_TRUE(r.frames[f].estimate.started) << "frame " << f;
   }
   EXPECT_EQ(CountFrames(o.overlay_mp4), kFrames);
+  EXPECT_EQ(r.first_missing_frame, static_cast<int64_t>(kLostFirst));
+  const std::string warning = DescribeMissingFrames(r, source);
+  EXPECT_NE(warning.find(scene.mp4 + ": 3 frames have no image (the first is frame " + std::to_string(kLostFirst) + ";"),
+            std::string::npos)
+      << warning;
+}
+
+// An image folder's missing frame is a file that is not an image: the
+// warning names it, through a frame range too.
+TEST(DescribeMissingFrames, NamesTheFileOfAnImageFolder) {
+  const fs::path dir = testing::TempDir("folder_missing");
+  const cv::Mat image(48, 64, CV_8UC3, cv::Scalar(90, 90, 90));
+  for (const char* name : {"f0.png", "f1.png", "f2.png", "f3.png"}) cv::imwrite((dir / name).string(), image);
+  std::ofstream(dir / "f2.png") << "not a PNG";
+  VideoTrackResult r;
+  r.decode_failures = 1;
+  r.first_missing_frame = 2;
+  const vision::ImageFolderSource folder(dir.string());
+  const std::string file = (dir / "f2.png").string();
+  const std::string expected = "the first is frame 2, " + file + ", not a readable image";
+  EXPECT_NE(DescribeMissingFrames(r, folder).find(expected), std::string::npos) << DescribeMissingFrames(r, folder);
+  vision::FrameRangeSource range(std::make_unique<vision::ImageFolderSource>(dir.string()), 1, 3);
+  EXPECT_NE(DescribeMissingFrames(r, range).find(file), std::string::npos) << DescribeMissingFrames(r, range);
+  r.decode_failures = 0;
+  EXPECT_EQ(DescribeMissingFrames(r, folder), "");
 }
 
 TEST(TrackStage, RestartsTheTrackerForANewPersonOnly) {
