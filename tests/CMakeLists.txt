@@ -88,6 +88,19 @@ add_test(NAME app/eval_video_vtest
 set_tests_properties(app/eval_video_vtest PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED eval_video_model
                      SKIP_REGULAR_EXPRESSION "SKIPPED: needs")
 
+# A third walker, in the same clip: seen from behind and above, in a long coat
+# (assets/marks/README.md: vtest_grass.marks.json).
+add_test(NAME app/eval_video_vtest_grass
+         COMMAND ${CMAKE_COMMAND} -DHGPTRACK=$<TARGET_FILE:hgptrack>
+                 -DVIDEO=/usr/share/doc/opencv-doc/examples/data/vtest.avi
+                 -DMARKS=${PROJECT_SOURCE_DIR}/assets/marks/vtest_grass.marks.json
+                 -DMODEL=${CMAKE_CURRENT_BINARY_DIR}/app_eval_video/t.hgpm
+                 "-DARGS=--frame-range 628 716 --target 370 470"
+                 -DMIN_MARKED=12 -DMIN_POINTS=40 "-DWHERE=Debian's opencv-doc: scripts/install-deps.sh --test-data"
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/app_eval_video_vtest_grass -P ${CMAKE_CURRENT_SOURCE_DIR}/app/eval_video_real_test.cmake)
+set_tests_properties(app/eval_video_vtest_grass PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED eval_video_model
+                     SKIP_REGULAR_EXPRESSION "SKIPPED: needs")
+
 # The CMU files shipped in assets/ against assets/mocap/cmu/SHA256SUMS.
 add_test(NAME assets/sha256
          COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/assets/mocap/cmu -P ${CMAKE_CURRENT_SOURCE_DIR}/assets_test.cmake)

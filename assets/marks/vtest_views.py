@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
-"""Recomputes the true views of vtest_crossing.marks.json from its pelvis
-marks and the PETS 2009 camera calibration (assets/marks/README.md).
+"""Recomputes the true views of the vtest marks files from their pelvis
+marks (or, where a frame has none, its foot tips on the ground) and the
+PETS 2009 camera calibration (assets/marks/README.md).
 
     python3 assets/marks/vtest_views.py assets/marks/vtest_crossing.marks.json
+    python3 assets/marks/vtest_views.py assets/marks/vtest_grass.marks.json
 
 For each marked frame with a pelvis it prints the pelvis on the ground
 (metres), the camera's distance, and the view (theta, phi) in degrees as
@@ -62,10 +64,20 @@ def slope(ts, ys):
     return sum((t - tm) * (y - ym) for t, y in zip(ts, ys)) / sum((t - tm) ** 2 for t in ts)
 
 
+def body_point(f):
+    """The pelvis on the plane 0.9 m up; without a pelvis mark (a long coat),
+    the middle of the marked foot tips on the ground, raised by 0.9 m."""
+    if f.get("pelvis"):
+        return on_plane(f["pelvis"][0], f["pelvis"][1], PELVIS_HEIGHT_MM)
+    feet = [on_plane(u, v, 0.0) for u, v in (p for p in f.get("foot_tips", []) if p)]
+    if not feet:
+        return None
+    return [sum(q[0] for q in feet) / len(feet), sum(q[1] for q in feet) / len(feet), PELVIS_HEIGHT_MM]
+
+
 def main(path):
     frames = json.load(open(path))["frames"]
-    pelvis = {int(k): on_plane(f["pelvis"][0], f["pelvis"][1], PELVIS_HEIGHT_MM)
-              for k, f in frames.items() if f.get("pelvis")}
+    pelvis = {int(k): body_point(f) for k, f in frames.items() if body_point(f)}
     keys = sorted(pelvis)
     for k in keys:
         near = [j for j in keys if abs(j - k) <= WINDOW_FRAMES]

@@ -1,4 +1,5 @@
-# CTest `app/eval_video_real` and `app/eval_video_vtest`: `hgptrack eval
+# CTests `app/eval_video_real`, `app/eval_video_vtest` and
+# `app/eval_video_vtest_grass`: `hgptrack eval
 # video` on a real clip with hand marks from assets/marks/ and the small
 # model set that `app/eval_video` trains (fixture eval_video_model). It prints
 # the table; it asserts only that the run worked, both rows exist and the
