@@ -62,44 +62,35 @@ add_test(NAME app/eval_video
          COMMAND ${CMAKE_COMMAND} -DHGPTRACK=$<TARGET_FILE:hgptrack> -DDATA_DIR=${HGPT_SCRIPT_DATA_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/app_eval_video -P ${CMAKE_CURRENT_SOURCE_DIR}/app/eval_video_test.cmake)
 set_tests_properties(app/eval_video PROPERTIES TIMEOUT 300 FIXTURES_SETUP eval_video_model)
-# eval video on the real clip with the hand marks of assets/marks/ (skipped
-# without ../shared/data).
-add_test(NAME app/eval_video_real
-         COMMAND ${CMAKE_COMMAND} -DHGPTRACK=$<TARGET_FILE:hgptrack>
-                 -DVIDEO=${HGPT_DATA_DIR}/video/intel_one_by_one_person_detection.mp4
-                 -DMARKS=${PROJECT_SOURCE_DIR}/assets/marks/intel_one_by_one_person_detection.marks.json
-                 -DMODEL=${CMAKE_CURRENT_BINARY_DIR}/app_eval_video/t.hgpm "-DARGS=--view 180 15"
-                 -DMIN_MARKED=12 -DMIN_POINTS=60 "-DWHERE=../shared/data, the development set"
-                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/app_eval_video_real -P ${CMAKE_CURRENT_SOURCE_DIR}/app/eval_video_real_test.cmake)
-set_tests_properties(app/eval_video_real PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED eval_video_model
-                     SKIP_REGULAR_EXPRESSION "SKIPPED: needs")
+# eval video on a real clip with hand marks of assets/marks/, scored with the
+# model app/eval_video trains; skipped (printing why) without the clip.
+# hgpt_add_real_clip_test(NAME VIDEO MARKS ARGS MIN_MARKED MIN_POINTS WHERE)
+function(hgpt_add_real_clip_test name video marks args min_marked min_points where)
+  string(REPLACE "/" "_" dir "${name}")
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_COMMAND} -DHGPTRACK=$<TARGET_FILE:hgptrack> -DVIDEO=${video}
+                   -DMARKS=${PROJECT_SOURCE_DIR}/assets/marks/${marks}
+                   -DMODEL=${CMAKE_CURRENT_BINARY_DIR}/app_eval_video/t.hgpm "-DARGS=${args}"
+                   -DMIN_MARKED=${min_marked} -DMIN_POINTS=${min_points} "-DWHERE=${where}"
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${dir} -P ${CMAKE_CURRENT_SOURCE_DIR}/app/eval_video_real_test.cmake)
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED eval_video_model
+                       SKIP_REGULAR_EXPRESSION "SKIPPED: needs")
+endfunction()
+set(HGPT_VTEST /usr/share/doc/opencv-doc/examples/data/vtest.avi)
+set(HGPT_VTEST_WHERE "Debian's opencv-doc: scripts/install-deps.sh --test-data")
+# The shared indoor clip (../shared/data).
+hgpt_add_real_clip_test(app/eval_video_real ${HGPT_DATA_DIR}/video/intel_one_by_one_person_detection.mp4
+                        intel_one_by_one_person_detection.marks.json "--view 180 15" 12 60
+                        "../shared/data, the development set")
 # The street clip of Debian's opencv-doc (scripts/install-deps.sh
-# --test-data, which scripts/test.sh runs), a segment of it by --frame-range,
-# with no view given; its marks give each frame's true view
-# (assets/marks/README.md).
-add_test(NAME app/eval_video_vtest
-         COMMAND ${CMAKE_COMMAND} -DHGPTRACK=$<TARGET_FILE:hgptrack>
-                 -DVIDEO=/usr/share/doc/opencv-doc/examples/data/vtest.avi
-                 -DMARKS=${PROJECT_SOURCE_DIR}/assets/marks/vtest_crossing.marks.json
-                 -DMODEL=${CMAKE_CURRENT_BINARY_DIR}/app_eval_video/t.hgpm
-                 "-DARGS=--frame-range 138 220 --target 554 230"
-                 -DMIN_MARKED=12 -DMIN_POINTS=50 "-DWHERE=Debian's opencv-doc: scripts/install-deps.sh --test-data"
-                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/app_eval_video_vtest -P ${CMAKE_CURRENT_SOURCE_DIR}/app/eval_video_real_test.cmake)
-set_tests_properties(app/eval_video_vtest PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED eval_video_model
-                     SKIP_REGULAR_EXPRESSION "SKIPPED: needs")
-
-# A third walker, in the same clip: seen from behind and above, in a long coat
-# (assets/marks/README.md: vtest_grass.marks.json).
-add_test(NAME app/eval_video_vtest_grass
-         COMMAND ${CMAKE_COMMAND} -DHGPTRACK=$<TARGET_FILE:hgptrack>
-                 -DVIDEO=/usr/share/doc/opencv-doc/examples/data/vtest.avi
-                 -DMARKS=${PROJECT_SOURCE_DIR}/assets/marks/vtest_grass.marks.json
-                 -DMODEL=${CMAKE_CURRENT_BINARY_DIR}/app_eval_video/t.hgpm
-                 "-DARGS=--frame-range 628 716 --target 370 470"
-                 -DMIN_MARKED=12 -DMIN_POINTS=40 "-DWHERE=Debian's opencv-doc: scripts/install-deps.sh --test-data"
-                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/app_eval_video_vtest_grass -P ${CMAKE_CURRENT_SOURCE_DIR}/app/eval_video_real_test.cmake)
-set_tests_properties(app/eval_video_vtest_grass PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED eval_video_model
-                     SKIP_REGULAR_EXPRESSION "SKIPPED: needs")
+# --test-data, which scripts/test.sh runs), segments of it by --frame-range,
+# with no view given; the marks give each frame's true view
+# (assets/marks/README.md): the woman who crosses, and the held-out walker
+# seen from behind and above in a long coat.
+hgpt_add_real_clip_test(app/eval_video_vtest ${HGPT_VTEST} vtest_crossing.marks.json
+                        "--frame-range 138 220 --target 554 230" 12 50 "${HGPT_VTEST_WHERE}")
+hgpt_add_real_clip_test(app/eval_video_vtest_grass ${HGPT_VTEST} vtest_grass.marks.json
+                        "--frame-range 628 716 --target 370 470" 12 40 "${HGPT_VTEST_WHERE}")
 
 # The CMU files shipped in assets/ against assets/mocap/cmu/SHA256SUMS.
 add_test(NAME assets/sha256
