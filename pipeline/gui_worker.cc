@@ -279,6 +279,7 @@ void GuiWorker::Run() {
   bool first = true, ended = false;
   uint64_t since_start = 0, starts = 0;
   uint64_t current_frame = 0;
+  cv::Mat last_image;  // the last frame's image since the (re)start, for a frame without one
   std::string detector_key;
   std::unique_ptr<vision::FrameSource> source;
   std::unique_ptr<vision::SilhouetteDetector> detector;
@@ -343,6 +344,7 @@ void GuiWorker::Run() {
     if (restart) {
       SetStatus("opening " + clip_->Description());
       source = clip_->Open();
+      last_image.release();
       const vision::FrameSourceInfo info = source->Info();
       fps = info.fps > 0.0 ? info.fps : 30.0;
       detector = std::make_unique<vision::SilhouetteDetector>(c.settings.detector);
@@ -429,6 +431,13 @@ void GuiWorker::Run() {
     if (decoded && !f.detection.image.empty()) {
       r.image = Annotate(f);
       r.frame_size = f.detection.image.size();
+      last_image = vision::ToBgr8(f.detection.image).clone();
+    } else if (!last_image.empty()) {
+      // A frame without an image shows the last one, dimmed, as track's
+      // overlay does: every result carries its own picture, since the window
+      // may only ever take the results between two images.
+      r.image = MissingFrameImage(last_image, r.frame_index);
+      r.frame_size = last_image.size();
     }
     results_.Put(std::move(r));
     if (on_result_) on_result_();

@@ -120,7 +120,9 @@ struct GuiFrameResult {
   uint64_t frames_since_start = 0;  // frames processed since the last (re)start, this one included
   uint64_t starts = 0;              // (re)starts of the clip so far, this run's included (1 = the first)
   cv::Mat image;                    // the frame with the detection and the reprojected skeleton
-  cv::Size frame_size;              // of the frame (the image shows all of it); 0 x 0 when it failed to decode
+  cv::Size frame_size;              // of the frame (the image shows all of it); for a frame without an image
+                                    // (docs/formats.md: Frames missing from the stream) the last image's, which
+                                    // `image` shows dimmed; 0 x 0 before any frame had an image
   vision::DetectionStatus detection_status = vision::DetectionStatus::kNoPerson;
   FrameObservation observation;
   // The followed blob and why (docs/detector.md: One person, followed), in

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "core/geometry/view_sphere.h"
 
@@ -80,6 +81,16 @@ bool DrawEstimate(const vision::Detection& detection, const PoseEstimate& estima
   if (!anchor) return false;
   DrawReprojectedBones(ReprojectPose(pose, EstimateProjection(estimate, *anchor)), image);
   return true;
+}
+
+cv::Mat MissingFrameImage(const cv::Mat& last, uint64_t frame_index) {
+  if (last.empty() || last.type() != CV_8UC3)
+    throw std::invalid_argument("MissingFrameImage: expected a non-empty CV_8UC3 image");
+  cv::Mat out = last * 0.5;
+  cv::putText(out, "frame " + std::to_string(frame_index) + ": no image in the stream (3-D: the prediction)",
+              cv::Point(12, out.rows - 16), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 1,
+              cv::LINE_AA);
+  return out;
 }
 
 }  // namespace hgpt::pipeline

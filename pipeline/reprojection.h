@@ -69,4 +69,10 @@ void DrawReprojectedBones(const ReprojectedBones& bones, cv::Mat* image);
 bool DrawEstimate(const vision::Detection& detection, const PoseEstimate& estimate, const SkeletonPose& pose,
                   cv::Mat* image);
 
+// What a frame without an image shows (docs/formats.md: Frames missing from
+// the stream): `last`, the last image the stream gave (CV_8UC3, not
+// modified), at half brightness, labelled with this frame's number. Throws
+// std::invalid_argument for an empty or non-CV_8UC3 `last`.
+cv::Mat MissingFrameImage(const cv::Mat& last, uint64_t frame_index);
+
 }  // namespace hgpt::pipeline

@@ -196,7 +196,7 @@ TrackedFrame OverlayStage::Process(TrackedFrame f) {
   vision::Detection scaled_detection;
   PoseEstimate scaled_estimate;
   if (missing) {
-    left = last_panel_ * 0.5;
+    left = MissingFrameImage(last_panel_, f.estimate.frame_index);
   } else if (scaled) {
     cv::resize(f.detection.image, left, size, 0, 0, cv::INTER_AREA);
   } else {
@@ -212,13 +212,7 @@ TrackedFrame OverlayStage::Process(TrackedFrame f) {
   }
   const vision::Detection& drawn = scaled ? scaled_detection : f.detection;
   const PoseEstimate& drawn_estimate = scaled ? scaled_estimate : f.estimate;
-  if (missing) {
-    cv::putText(left, "frame " + std::to_string(f.estimate.frame_index) + ": no image in the stream (3-D: the prediction)",
-                cv::Point(12, left.rows - 16), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 1,
-                cv::LINE_AA);
-  } else {
-    vision::DrawDetection(left, drawn);
-  }
+  if (!missing) vision::DrawDetection(left, drawn);
   if (!renderer_) {
     BodyRendererOptions ro;
     ro.msaa_samples = 0;  // a preview panel: speed over smooth edges

@@ -14,6 +14,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <random>
 #include <vector>
@@ -384,9 +385,11 @@ const HierarchicalModelSet& TinyModels() {
   return models;
 }
 
-// Every result of a worker, collected on its thread as they are put.
+// Every result of a worker, collected on its thread as they are put
+// (without their images unless keep_images).
 class ResultLog {
  public:
+  explicit ResultLog(bool keep_images = false) : keep_images_(keep_images) {}
   void Attach(GuiWorker* worker) {
     worker_ = worker;
   }
@@ -395,7 +398,7 @@ class ResultLog {
       std::optional<GuiFrameResult> r = worker_->results().Take();
       std::lock_guard lock(mutex_);
       if (r) {
-        r->image.release();
+        if (!keep_images_) r->image.release();
         results_.push_back(std::move(*r));
       }
       changed_.notify_all();
@@ -416,6 +419,7 @@ class ResultLog {
   }
 
  private:
+  bool keep_images_ = false;
   GuiWorker* worker_ = nullptr;
   std::mutex mutex_;
   std::condition_variable changed_;
@@ -556,6 +560,39 @@ TEST(GuiWorker, AFrameRangeKeepsTheClipsFrameNumbers) {
     EXPECT_NE(std::string(e.what()).find(clip.folder), std::string::npos) << e.what();
   }
   EXPECT_THROW(MakeVideoClip(clip.folder, clip.plate, GuiFrameRange{5, 4}), std::invalid_argument);
+}
+
+// docs/formats.md: Frames missing from the stream. A frame without an image
+// (here a file of the folder that is not an image) still brings a picture:
+// the frame before it at half brightness, of the clip's size.
+TEST(GuiWorker, AFrameWithoutAnImageShowsTheLastOneDimmed) {
+  const TwoPeopleClip clip = WriteTwoPeopleClip(testing::TempDir("missing"));
+  std::ofstream(std::filesystem::path(clip.folder) / "f004.png") << "not a PNG";
+  GuiControls controls;
+  controls.settings = DetectorInputDefaults();
+  controls.settings.tracker.num_particles = 20;
+  controls.realtime = false;
+  controls.pause_after_frames = 6;
+  GuiWorker worker(TinyModels(), TrackerKind::kHierarchical, MakeVideoClip(clip.folder, clip.plate), controls);
+  ResultLog log(/*keep_images=*/true);
+  log.Attach(&worker);
+  worker.Start(log.Callback());
+  const std::vector<GuiFrameResult> results = log.WaitFor(1, 6);
+  ASSERT_FALSE(worker.Failed());
+  ASSERT_EQ(results.size(), 6u);
+  const GuiFrameResult& missing = results[4];
+  ASSERT_EQ(missing.frame_index, 4u);
+  EXPECT_EQ(missing.detection_status, vision::DetectionStatus::kDecodeFailure);
+  ASSERT_FALSE(missing.image.empty());
+  EXPECT_EQ(missing.frame_size, cv::Size(kClipWidth, kClipHeight));
+  // Its background corner is half frame 3's (the marks and the label aside).
+  const cv::Mat frame3 = cv::imread(clip.folder + "/f003.png");
+  const cv::Rect corner(0, 0, 20, 20);
+  cv::Mat expected, got;
+  frame3(corner).convertTo(expected, CV_32F, 0.5);
+  missing.image(corner).convertTo(got, CV_32F);
+  EXPECT_LT(cv::norm(expected, got, cv::NORM_INF), 1.5);
+  worker.Stop();
 }
 
 // --background's errors are track's (vision::SeedBackgroundForSource), at
