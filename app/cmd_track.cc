@@ -5,8 +5,10 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "app/commands.h"
@@ -101,9 +103,37 @@ void NoteFpsMismatch(const std::string& input, double fps, double model_fps, boo
     Warn(rates + " fps, and --dynamics-at-frame-time is off: the dynamics play at the wrong pace");
 }
 
+// Two of track's files at one path would overwrite each other (or an
+// input): refused before any work, naming both roles.
+void CheckOutputsDistinct(const TrackArgs& a) {
+  const auto same = [](const std::string& x, const std::string& y) {
+    std::error_code ec;
+    const std::filesystem::path px = std::filesystem::weakly_canonical(x, ec);
+    const std::filesystem::path py = std::filesystem::weakly_canonical(y, ec);
+    return ec ? x == y : px == py;
+  };
+  const TrackFilePaths files = TrackFilePaths::WithPrefix(a.output);
+  std::vector<std::pair<std::string, std::string>> taken{{files.bvh, "the BVH (-o)"},
+                                                         {files.json, "the track JSON (-o)"},
+                                                         {files.csv, "the track CSV (-o)"},
+                                                         {files.jsonl, "the JSON Lines (-o)"}};
+  if (!a.no_overlay && !a.video.empty()) taken.emplace_back(a.output + ".mp4", "the overlay video (-o)");
+  if (!a.video.empty()) taken.emplace_back(a.video, "the input VIDEO");
+  if (!a.points.empty()) taken.emplace_back(a.points, "the input --points");
+  const std::vector<std::pair<std::string, std::string>> extra{{a.save_points, "--save-points"}, {a.png, "--png"}};
+  for (size_t i = 0; i < extra.size(); ++i) {
+    if (extra[i].first.empty()) continue;
+    for (const auto& [path, role] : taken)
+      if (same(extra[i].first, path))
+        throw OptionsError(extra[i].second + " " + extra[i].first + " is also " + role + "; give it another path");
+    taken.emplace_back(extra[i]);
+  }
+}
+
 int RunTrack(const TrackArgs& a) {
   if (a.video.empty() && a.points.empty())
     throw InputError("", "track needs a VIDEO (file, image folder or camera:N), --points FILE, or both");
+  CheckOutputsDistinct(a);
   // A video alone is tracked from the silhouette detector's output; given
   // points (hand-marked or another tool's) anchor eq. 23 on their pelvis.
   const bool detected = a.points.empty();

@@ -140,6 +140,16 @@ execute_process(COMMAND "${HGPTRACK}" train --asf "${cmu}/35.asf" --amc "${cmu}/
 if(NOT rc EQUAL 0 OR NOT EXISTS "${WORK_DIR}/train.json")
   message(FATAL_ERROR "train --json: exit ${rc}\n${out}${err}")
 endif()
+# track refuses two of its files at one path, before any work (the points
+# file is never read).
+expect_failure(track_outputs_collide
+               "^hgptrack: invalid option: --save-points [^\n]*/tr\\.csv is also the track CSV \\(-o\\); give it another path"
+               track --points "${WORK_DIR}/train.json" --model "${WORK_DIR}/t.hgpm" -o "${WORK_DIR}/tr"
+               --save-points "${WORK_DIR}/tr.csv")
+expect_failure(track_png_is_input
+               "^hgptrack: invalid option: --png [^\n]*/train\\.json is also the input --points"
+               track --points "${WORK_DIR}/train.json" --model "${WORK_DIR}/t.hgpm" -o "${WORK_DIR}/tr"
+               --png "${WORK_DIR}/../app_cli/train.json")
 file(READ "${WORK_DIR}/train.json" tj)
 string(JSON tformat GET "${tj}" format)
 string(JSON tviews GET "${tj}" views count)
