@@ -31,6 +31,8 @@ bool TrackerOptions::Check(std::string* error) const {
   if (!(initial_latent_noise >= 0.0))
     return fail("initial_latent_noise must be >= 0 (got " + std::to_string(initial_latent_noise) + ")");
   if (!(view_noise_deg >= 0.0)) return fail("view_noise_deg must be >= 0 (got " + std::to_string(view_noise_deg) + ")");
+  if (!(pose_mode_radius >= 0.0) || !std::isfinite(pose_mode_radius))
+    return fail("pose_mode_radius must be >= 0 (got " + std::to_string(pose_mode_radius) + ")");
   if (!(scale_noise >= 0.0)) return fail("scale_noise must be >= 0 (got " + std::to_string(scale_noise) + ")");
   if (min_points_to_start < 1 || min_points_to_start > kNumTrackedPoints)
     return fail("min_points_to_start must be in [1, 6] (got " + std::to_string(min_points_to_start) + ")");
@@ -271,6 +273,20 @@ class ParticleTracker : public Tracker {
     est.x_all = mean_x / posterior[best];
     est.y_all.resize(motion.full.DataDim());
     motion.full.MeanObservation(est.x_all, est.y_all);
+    // The view dynamics of the next frame step from the mean pose's nearest
+    // training frame, whatever pose is reported.
+    const int mean_nearest = motion.NearestTrainingFrameY(est.y_all);
+    const double mode_radius = options_.pose_mode_radius * motion.full_mean_step;
+    if (mode_radius > 0.0) {
+      // docs/design.md: The pose estimate. The reported pose is the heaviest
+      // mode of the best motion's particles, not the mean between two gait
+      // phases; the filter itself is unchanged.
+      std::vector<double> w_best(n, 0.0);
+      for (int i = 0; i < n; ++i)
+        if (motion_[i] == best) w_best[i] = w_[i];
+      est.x_all = HeaviestLatentMode(x_all_, w_best, mode_radius).mean;
+      motion.full.MeanObservation(est.x_all, est.y_all);
+    }
     // A posterior split between mirror views has its mean between them: the
     // estimate is the heaviest mode's mean (docs/design.md 4.1).
     est.view_modes = ClusterViewModes(view_, w_, options_.view_modes);
@@ -282,10 +298,10 @@ class ParticleTracker : public Tracker {
       est.ray_camera_principal_point_px = options_.principal_point_px;
     }
     if (UseMotionCue()) motion_cue_.AddScale(est.scale_px_per_m * ImageScalePerScale());
-    est.nearest_training_frame = motion.NearestTrainingFrameY(est.y_all);
+    est.nearest_training_frame = mode_radius > 0.0 ? motion.NearestTrainingFrameY(est.y_all) : mean_nearest;
     est.motion = motion_index_[best];
     est.motion_posterior = MotionPosteriorOfSet(posterior);
-    previous_nearest_ = est.nearest_training_frame;
+    previous_nearest_ = mean_nearest;
     if (obs.visible[kPelvisIndex]) last_pelvis_px_ = pelvis;
     previous_motion_ = best;
     have_previous_ = true;

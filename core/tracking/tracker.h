@@ -108,6 +108,12 @@ struct TrackerOptions {
   MotionCueOptions motion_cue;
   // How PoseEstimate::view_modes are found.
   ViewModeOptions view_modes;
+  // The pose estimate (docs/design.md: The pose estimate): > 0, the mean of
+  // the heaviest mode of the particles' full-body latent points, clustered
+  // within this many of the full-body model's mean training steps; 0, the
+  // mean of them all (paper eq. 16), which lies between the modes of a
+  // posterior split between two gait phases.
+  double pose_mode_radius = 3.0;
   // The filter starts at the first frame showing at least this many points
   // (extremities and pelvis), in [1, 6]: one point fixes neither the scale
   // nor, with a free pelvis, anything at all. Frames before it wait.
@@ -153,7 +159,7 @@ struct PoseEstimate {
   bool resampled = false;
   double log_evidence = 0.0;    // log mean likelihood of the particles
   int observed_points = 0;      // extremities seen in this frame
-  int nearest_training_frame = 0;  // by y_all (drives the next view change)
+  int nearest_training_frame = 0;  // by y_all (the root path of the track files steps from it)
   // The motion of the estimate (index into the model set's motions, see
   // HierarchicalModelSet::MotionModels): the one with the largest posterior.
   int motion = 0;

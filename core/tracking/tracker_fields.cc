@@ -18,6 +18,10 @@ OptionTable<TrackerOptions> BuildTrackerFields() {
                          [](auto& o) -> auto& { return o.initial_latent_noise; }, {0.0, 3.0}));
   add(MakeOptionField<O>(tr, "view_noise_deg", "view-noise", "view random walk per frame, degrees",
                          [](auto& o) -> auto& { return o.view_noise_deg; }, {0.0, 20.0}));
+  add(MakeOptionField<O>(tr, "pose_mode_radius", "pose-mode-radius",
+                         "the pose estimate is the mean of the particles' heaviest mode within this many mean training "
+                         "steps (0: the mean of all, paper eq. 16; docs/design.md: The pose estimate)",
+                         [](auto& o) -> auto& { return o.pose_mode_radius; }, {0.0, 20.0}));
   add(MakeOptionField<O>(tr, "scale_noise", "scale-noise", "random walk of ln S per frame",
                          [](auto& o) -> auto& { return o.scale_noise; }, {0.0, 0.2}));
   add(MakeOptionField<O>(tr, "sigma_px", "sigma",

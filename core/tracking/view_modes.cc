@@ -81,4 +81,48 @@ std::vector<ViewMode> ClusterViewModes(const std::vector<ViewAngles>& views, con
   return out;
 }
 
+LatentMode HeaviestLatentMode(const std::vector<LatentPoint>& points, const std::vector<double>& weights,
+                              double radius) {
+  if (points.size() != weights.size())
+    throw std::invalid_argument("HeaviestLatentMode: " + std::to_string(points.size()) + " points but " +
+                                std::to_string(weights.size()) + " weights");
+  if (!(radius > 0.0) || !std::isfinite(radius))
+    throw std::invalid_argument("HeaviestLatentMode: radius must be > 0 (got " + std::to_string(radius) + ")");
+  double total = 0.0;
+  for (double w : weights) {
+    if (!(w >= 0.0) || !std::isfinite(w))
+      throw std::invalid_argument("HeaviestLatentMode: a weight is negative or not finite");
+    total += w;
+  }
+  if (!(total > 0.0)) throw std::invalid_argument("HeaviestLatentMode: the weights sum to zero");
+  const int n = static_cast<int>(points.size());
+  // Heaviest first, ties in particle order: the result depends on the input only.
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return weights[a] > weights[b]; });
+  std::vector<char> assigned(n, 0);
+  const double r2 = radius * radius;
+  LatentMode best;
+  double assigned_weight = 0.0;
+  for (int seed : order) {
+    if (assigned[seed] || !(weights[seed] > 0.0)) continue;
+    // No mode left can outweigh the best one: stop.
+    if (best.weight * total >= total - assigned_weight) break;
+    LatentMode mode;
+    double w_sum = 0.0;
+    for (int i : order) {
+      if (assigned[i] || !(weights[i] > 0.0) || (points[i] - points[seed]).squaredNorm() > r2) continue;
+      assigned[i] = 1;
+      w_sum += weights[i];
+      mode.mean += weights[i] * points[i];
+      ++mode.num_particles;
+    }
+    assigned_weight += w_sum;
+    mode.mean /= w_sum;
+    mode.weight = w_sum / total;
+    if (mode.weight > best.weight) best = mode;
+  }
+  return best;
+}
+
 }  // namespace hgpt

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/eigen_types.h"
 #include "core/geometry/view_sphere.h"
 
 namespace hgpt {
@@ -38,5 +39,19 @@ struct ViewMode {
 // std::invalid_argument otherwise or when the sizes differ.
 std::vector<ViewMode> ClusterViewModes(const std::vector<ViewAngles>& views, const std::vector<double>& weights,
                                        const ViewModeOptions& options);
+
+// The pose posterior's heaviest mode in a latent space (docs/design.md: The
+// pose estimate): the same greedy clustering, by Euclidean distance `radius`
+// (> 0) between latent points. Particles with zero weight are ignored.
+struct LatentMode {
+  LatentPoint mean = LatentPoint::Zero();  // weighted mean of its particles
+  double weight = 0.0;                      // its share of the total weight, in (0, 1]
+  int num_particles = 0;
+};
+// The heaviest of the modes. Weights need not be normalised but must be >= 0
+// with a positive sum; throws std::invalid_argument otherwise, for sizes that
+// differ or a radius that is not > 0.
+LatentMode HeaviestLatentMode(const std::vector<LatentPoint>& points, const std::vector<double>& weights,
+                              double radius);
 
 }  // namespace hgpt

@@ -69,6 +69,47 @@ TEST(ViewModes, BadInputThrows) {
   EXPECT_NE(error.find("radius_deg"), std::string::npos) << error;
 }
 
+// docs/design.md: The pose estimate. Two gait phases half a cycle apart: the
+// plain weighted mean lies between them, the heaviest mode is the heavier
+// phase's own mean.
+TEST(LatentModes, TheHeaviestModeIsTheHeavierClustersMeanNotTheMeanBetween) {
+  // Cluster A (total 0.55): (0,0,0) and (1,0,0) with 0.30 and 0.25; cluster
+  // B (0.45): three points about (10,0,0), one heavier than any of A's.
+  const std::vector<LatentPoint> x{{0, 0, 0}, {10, 1, 0}, {1, 0, 0}, {10, -1, 0}, {11, 0, 0}};
+  const std::vector<double> w{0.30, 0.35, 0.25, 0.05, 0.05};
+  const LatentMode m = HeaviestLatentMode(x, w, 3.0);
+  // B seeds first (0.35 is the heaviest particle) but A outweighs it.
+  EXPECT_NEAR(m.weight, 0.55, 1e-12);
+  EXPECT_EQ(m.num_particles, 2);
+  EXPECT_NEAR(m.mean.x(), 0.25 / 0.55, 1e-12);
+  EXPECT_NEAR(m.mean.y(), 0.0, 1e-12);
+  // A radius that takes everything gives the weighted mean of all (eq. 16).
+  const LatentMode all = HeaviestLatentMode(x, w, 100.0);
+  LatentPoint mean = LatentPoint::Zero();
+  for (size_t i = 0; i < x.size(); ++i) mean += w[i] * x[i];
+  EXPECT_EQ(all.num_particles, 5);
+  EXPECT_NEAR(all.weight, 1.0, 1e-12);
+  EXPECT_NEAR((all.mean - mean).norm(), 0.0, 1e-12);
+  // Unnormalised weights, and the particles in another order, change nothing.
+  std::vector<LatentPoint> xr(x.rbegin(), x.rend());
+  std::vector<double> wr(w.rbegin(), w.rend());
+  for (double& v : wr) v *= 7.0;
+  const LatentMode again = HeaviestLatentMode(xr, wr, 3.0);
+  EXPECT_NEAR((again.mean - m.mean).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(again.weight, m.weight, 1e-12);
+}
+
+TEST(LatentModes, ZeroWeightsAreIgnoredAndBadInputThrows) {
+  // The zero-weight point lies within the radius but is not a member.
+  const LatentMode m = HeaviestLatentMode({{0, 0, 0}, {4, 0, 0}, {2, 0, 0}}, {1.0, 0.0, 1.0}, 5.0);
+  EXPECT_EQ(m.num_particles, 2);
+  EXPECT_NEAR(m.mean.x(), 1.0, 1e-12);
+  EXPECT_THROW(HeaviestLatentMode({{0, 0, 0}}, {1.0, 2.0}, 1.0), std::invalid_argument);
+  EXPECT_THROW(HeaviestLatentMode({{0, 0, 0}}, {-1.0}, 1.0), std::invalid_argument);
+  EXPECT_THROW(HeaviestLatentMode({{0, 0, 0}}, {0.0}, 1.0), std::invalid_argument);
+  EXPECT_THROW(HeaviestLatentMode({{0, 0, 0}}, {1.0}, 0.0), std::invalid_argument);
+}
+
 TEST(ViewPrior, MirrorsAreTheViewsThatLookAlike) {
   EXPECT_NEAR(FrontBackMirror({30.0, 10.0}).theta_deg, 150.0, 1e-12);
   EXPECT_NEAR(FrontBackMirror({30.0, 10.0}).phi_deg, -10.0, 1e-12);
