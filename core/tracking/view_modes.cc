@@ -82,7 +82,9 @@ std::vector<ViewMode> ClusterViewModes(const std::vector<ViewAngles>& views, con
 }
 
 LatentMode HeaviestLatentMode(const std::vector<LatentPoint>& points, const std::vector<double>& weights,
-                              double radius) {
+                              double radius, int max_modes) {
+  if (max_modes < 1)
+    throw std::invalid_argument("HeaviestLatentMode: max_modes must be >= 1 (got " + std::to_string(max_modes) + ")");
   if (points.size() != weights.size())
     throw std::invalid_argument("HeaviestLatentMode: " + std::to_string(points.size()) + " points but " +
                                 std::to_string(weights.size()) + " weights");
@@ -104,8 +106,10 @@ LatentMode HeaviestLatentMode(const std::vector<LatentPoint>& points, const std:
   const double r2 = radius * radius;
   LatentMode best;
   double assigned_weight = 0.0;
+  int modes = 0;
   for (int seed : order) {
     if (assigned[seed] || !(weights[seed] > 0.0)) continue;
+    if (modes++ == max_modes) break;
     // No mode left can outweigh the best one: stop.
     if (best.weight * total >= total - assigned_weight) break;
     LatentMode mode;

@@ -48,10 +48,13 @@ struct LatentMode {
   double weight = 0.0;                      // its share of the total weight, in (0, 1]
   int num_particles = 0;
 };
-// The heaviest of the modes. Weights need not be normalised but must be >= 0
-// with a positive sum; throws std::invalid_argument otherwise, for sizes that
-// differ or a radius that is not > 0.
+// The heaviest of the first `max_modes` (>= 1) modes, which bounds the cost
+// at max_modes passes over the particles for a posterior spread thin (the
+// search also stops once no mode left could outweigh the best). Weights need
+// not be normalised but must be >= 0 with a positive sum; throws
+// std::invalid_argument otherwise, for sizes that differ, a radius that is
+// not > 0 or max_modes < 1.
 LatentMode HeaviestLatentMode(const std::vector<LatentPoint>& points, const std::vector<double>& weights,
-                              double radius);
+                              double radius, int max_modes = 16);
 
 }  // namespace hgpt

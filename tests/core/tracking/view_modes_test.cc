@@ -108,6 +108,16 @@ TEST(LatentModes, ZeroWeightsAreIgnoredAndBadInputThrows) {
   EXPECT_THROW(HeaviestLatentMode({{0, 0, 0}}, {-1.0}, 1.0), std::invalid_argument);
   EXPECT_THROW(HeaviestLatentMode({{0, 0, 0}}, {0.0}, 1.0), std::invalid_argument);
   EXPECT_THROW(HeaviestLatentMode({{0, 0, 0}}, {1.0}, 0.0), std::invalid_argument);
+  EXPECT_THROW(HeaviestLatentMode({{0, 0, 0}}, {1.0}, 1.0, 0), std::invalid_argument);
+}
+
+TEST(LatentModes, TheSearchStopsAfterMaxModes) {
+  // The heaviest particle (0.35) seeds the first mode (0.45 in all); the
+  // heavier mode (0.55) would be the second.
+  const std::vector<LatentPoint> x{{0, 0, 0}, {10, 1, 0}, {1, 0, 0}, {10, -1, 0}, {11, 0, 0}};
+  const std::vector<double> w{0.30, 0.35, 0.25, 0.05, 0.05};
+  EXPECT_NEAR(HeaviestLatentMode(x, w, 3.0, 1).weight, 0.45, 1e-12);
+  EXPECT_NEAR(HeaviestLatentMode(x, w, 3.0, 2).weight, 0.55, 1e-12);
 }
 
 TEST(ViewPrior, MirrorsAreTheViewsThatLookAlike) {
