@@ -426,6 +426,17 @@ class ResultLog {
   std::vector<GuiFrameResult> results_;
 };
 
+// The controls of the detector tests below: the video defaults, a small
+// filter, as fast as possible, holding after `pause_after` frames (-1: never).
+GuiControls FastControls(int64_t pause_after) {
+  GuiControls controls;
+  controls.settings = DetectorInputDefaults();
+  controls.settings.tracker.num_particles = 20;
+  controls.realtime = false;
+  controls.pause_after_frames = pause_after;
+  return controls;
+}
+
 // The first target is the largest blob (the right person); Retarget at frame
 // 3 on a point beside the left person restarts the detector there, and from
 // that frame on the followed blob is the left person, chosen as the blob
@@ -433,11 +444,7 @@ class ResultLog {
 // both people and no warm-up.
 TEST(GuiWorker, RetargetFollowsTheBlobNearestThePointFromThatFrame) {
   const TwoPeopleClip clip = WriteTwoPeopleClip(testing::TempDir("clip"));
-  GuiControls controls;
-  controls.settings = DetectorInputDefaults();
-  controls.settings.tracker.num_particles = 20;
-  controls.realtime = false;
-  controls.pause_after_frames = 6;
+  const GuiControls controls = FastControls(6);
   GuiWorker worker(TinyModels(), TrackerKind::kHierarchical, MakeVideoClip(clip.folder, clip.plate), controls);
   ResultLog log;
   log.Attach(&worker);
@@ -494,12 +501,8 @@ TEST(GuiWorker, ANewPersonRestartsTheTrackerOnce) {
     cv::imwrite((dir / "frames" / name).string(), f);
   }
   cv::imwrite((dir / "plate.png").string(), background);
-  GuiControls controls;
-  controls.settings = DetectorInputDefaults();
-  controls.settings.tracker.num_particles = 20;
+  GuiControls controls = FastControls(kFrames);
   controls.settings.detector.target_max_missed_frames = 3;
-  controls.realtime = false;
-  controls.pause_after_frames = kFrames;
   GuiWorker worker(TinyModels(), TrackerKind::kHierarchical,
                    MakeVideoClip((dir / "frames").string(), (dir / "plate.png").string()), controls);
   ResultLog log;
@@ -527,12 +530,8 @@ TEST(GuiWorker, ANewPersonRestartsTheTrackerOnce) {
 // A range that starts past the clip's last frame fails at once, naming it.
 TEST(GuiWorker, AFrameRangeKeepsTheClipsFrameNumbers) {
   const TwoPeopleClip clip = WriteTwoPeopleClip(testing::TempDir("range"));
-  GuiControls controls;
-  controls.settings = DetectorInputDefaults();
-  controls.settings.tracker.num_particles = 20;
-  controls.realtime = false;
   GuiWorker worker(TinyModels(), TrackerKind::kHierarchical,
-                   MakeVideoClip(clip.folder, clip.plate, GuiFrameRange{3, 7}), controls);
+                   MakeVideoClip(clip.folder, clip.plate, GuiFrameRange{3, 7}), FastControls(-1));
   ResultLog log;
   log.Attach(&worker);
   worker.Start(log.Callback());
@@ -568,11 +567,7 @@ TEST(GuiWorker, AFrameRangeKeepsTheClipsFrameNumbers) {
 TEST(GuiWorker, AFrameWithoutAnImageShowsTheLastOneDimmed) {
   const TwoPeopleClip clip = WriteTwoPeopleClip(testing::TempDir("missing"));
   std::ofstream(std::filesystem::path(clip.folder) / "f004.png") << "not a PNG";
-  GuiControls controls;
-  controls.settings = DetectorInputDefaults();
-  controls.settings.tracker.num_particles = 20;
-  controls.realtime = false;
-  controls.pause_after_frames = 6;
+  const GuiControls controls = FastControls(6);
   GuiWorker worker(TinyModels(), TrackerKind::kHierarchical, MakeVideoClip(clip.folder, clip.plate), controls);
   ResultLog log(/*keep_images=*/true);
   log.Attach(&worker);
