@@ -29,6 +29,7 @@ int64_t SampleIndex(int k, int n, int64_t count) {
 std::vector<cv::Mat> SampleClipFrames(const std::string& spec, int num_frames) {
   if (num_frames < 1) throw std::invalid_argument("SampleClipFrames: num_frames must be >= 1");
   std::vector<cv::Mat> frames;
+  std::vector<std::string> where;  // each sample's file, or its frame number, for the size check's message
   std::error_code ec;
   if (std::filesystem::is_directory(spec, ec)) {
     const ImageFolderSource folder(spec);
@@ -40,7 +41,9 @@ std::vector<cv::Mat> SampleClipFrames(const std::string& spec, int num_frames) {
       if (i == last) continue;
       last = i;
       cv::Mat image = cv::imread(files[static_cast<size_t>(i)], cv::IMREAD_UNCHANGED);
-      if (!image.empty()) frames.push_back(ToBgr8(image));
+      if (image.empty()) continue;
+      frames.push_back(ToBgr8(image));
+      where.push_back(files[static_cast<size_t>(i)]);
     }
   } else {
     cv::VideoCapture capture;
@@ -60,15 +63,20 @@ std::vector<cv::Mat> SampleClipFrames(const std::string& spec, int num_frames) {
       // A seek lands on the frame (FFmpeg decodes on from the keyframe before
       // it): a few GOPs of decoding per sample, not the whole clip.
       if (!capture.set(cv::CAP_PROP_POS_FRAMES, static_cast<double>(i))) continue;
-      if (capture.read(image) && !image.empty()) frames.push_back(ToBgr8(image));
+      if (!capture.read(image) || image.empty()) continue;
+      frames.push_back(ToBgr8(image));
+      where.push_back("frame " + std::to_string(i));
     }
   }
   if (frames.size() < 3)
     throw InputError(spec, "only " + std::to_string(frames.size()) + " of " + std::to_string(num_frames) +
                                " frames sampled for the background could be read (at least 3 are needed)");
-  for (const cv::Mat& f : frames) {
-    if (f.size() != frames.front().size())
-      throw InputError(spec, "the sampled frames differ in size, so they have no common background");
+  const auto size_text = [](const cv::Mat& m) { return std::to_string(m.cols) + "x" + std::to_string(m.rows); };
+  for (size_t k = 1; k < frames.size(); ++k) {
+    if (frames[k].size() != frames.front().size())
+      throw InputError(spec, where[k] + " is " + size_text(frames[k]) + " but " + where.front() + " is " +
+                                 size_text(frames.front()) +
+                                 ": the sampled frames differ in size, so they have no common background");
   }
   return frames;
 }

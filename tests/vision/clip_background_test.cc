@@ -140,6 +140,24 @@ TEST(SampleClipFrames, NamesTheFileItCannotRead) {
   EXPECT_THROW(ReadBackgroundImage((dir / "missing.png").string()), InputError);
 }
 
+// An image folder whose images differ in size has no common background: the
+// error names the folder, the first image of another size and both sizes.
+TEST(SampleClipFrames, NamesTheImageOfAnotherSize) {
+  const auto dir = hgpt::testing::TempDir("sample_sizes");
+  for (const char* name : {"f0.png", "f1.png", "f2.png", "f4.png"})
+    cv::imwrite((dir / name).string(), cv::Mat(48, 64, CV_8UC3, cv::Scalar(50, 60, 70)));
+  cv::imwrite((dir / "f3.png").string(), cv::Mat(24, 32, CV_8UC3, cv::Scalar(50, 60, 70)));
+  try {
+    SampleClipFrames(dir.string(), 5);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(dir.string()), std::string::npos) << what;
+    EXPECT_NE(what.find((dir / "f3.png").string() + " is 32x24 but "), std::string::npos) << what;
+    EXPECT_NE(what.find("f0.png is 64x48"), std::string::npos) << what;
+  }
+}
+
 // Frames of a walk whose silhouette is where the figure is drawn.
 struct WalkScore {
   int warming_up = 0, found = 0, on_target = 0, scored = 0;
