@@ -431,7 +431,7 @@ void GuiWorker::Run() {
     if (decoded && !f.detection.image.empty()) {
       r.image = Annotate(f);
       r.frame_size = f.detection.image.size();
-      last_image = vision::ToBgr8(f.detection.image).clone();
+      last_image = f.detection.image;  // held, not copied: Annotate draws on a copy
     } else if (!last_image.empty()) {
       // A frame without an image shows the last one, dimmed, as track's
       // overlay does: every result carries its own picture, since the window

@@ -184,9 +184,13 @@ TrackedFrame OverlayStage::Process(TrackedFrame f) {
   // clip's timing (docs/formats.md: Frames missing from the stream). Before
   // any frame had an image there is nothing to show, and the frame is left out.
   const bool missing = f.detection.image.empty();
-  if (missing && last_panel_.empty()) return f;
+  if (missing && last_image_.empty()) return f;
+  // Held, not copied: the frame's image is never drawn on (the panel below
+  // is a copy), and a new frame brings a new buffer.
+  if (!missing) last_image_ = f.detection.image;
+  const cv::Mat& image = last_image_;  // this frame's, or for a missing frame the last one
   const auto t0 = Clock::now();
-  const cv::Size full = missing ? last_frame_size_ : f.detection.image.size();
+  const cv::Size full = image.size();
   const cv::Size size = OverlayPanelSize(full, max_height_px_);
   const bool scaled = size != full;
   // The marks of a downscaled frame are drawn in its own coordinates: the
@@ -195,21 +199,14 @@ TrackedFrame OverlayStage::Process(TrackedFrame f) {
   cv::Mat left;
   vision::Detection scaled_detection;
   PoseEstimate scaled_estimate;
-  if (missing) {
-    left = MissingFrameImage(last_panel_, f.estimate.frame_index);
-  } else if (scaled) {
-    cv::resize(f.detection.image, left, size, 0, 0, cv::INTER_AREA);
-  } else {
-    left = f.detection.image.clone();
-  }
-  if (!missing) {
-    last_frame_size_ = full;
-    last_panel_ = left.clone();
-  }
   if (scaled) {
+    cv::resize(image, left, size, 0, 0, cv::INTER_AREA);
     scaled_detection = ScaleDetectionForDrawing(f.detection, full, size);
     scaled_estimate = ScaleEstimateForDrawing(f.estimate, full, size);
+  } else {
+    left = image.clone();
   }
+  if (missing) left = MissingFrameImage(left, f.estimate.frame_index);
   const vision::Detection& drawn = scaled ? scaled_detection : f.detection;
   const PoseEstimate& drawn_estimate = scaled ? scaled_estimate : f.estimate;
   if (!missing) vision::DrawDetection(left, drawn);
@@ -268,13 +265,10 @@ std::string DescribeMissingFrames(const VideoTrackResult& result, const vision::
   std::string first;
   if (result.first_missing_frame >= 0) {
     first = "the first is frame " + std::to_string(result.first_missing_frame);
-    // An image folder's frame is a file: name it.
-    const vision::FrameSource* inner = &source;
-    while (const auto* range = dynamic_cast<const vision::FrameRangeSource*>(inner)) inner = &range->inner();
-    if (const auto* folder = dynamic_cast<const vision::ImageFolderSource*>(inner)) {
-      const auto k = static_cast<size_t>(result.first_missing_frame);
-      if (k < folder->Files().size()) first += ", " + folder->Files()[k] + ", not a readable image";
-    }
+    // A frame that is a file of its own (an image folder) and has no image
+    // is a file that is not a readable image: name it.
+    const std::string file = source.FrameFile(static_cast<uint64_t>(result.first_missing_frame));
+    if (!file.empty()) first += ", " + file + ", not a readable image";
     first += "; ";
   }
   return source.Description() + ": " + std::to_string(result.decode_failures) +

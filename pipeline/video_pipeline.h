@@ -106,8 +106,7 @@ class OverlayStage {
   int max_height_px_;
   BodyTopology topology_;
   std::unique_ptr<BodyRenderer> renderer_;  // made on the stage's own thread (GL context)
-  cv::Size last_frame_size_;                // of the last frame with an image ...
-  cv::Mat last_panel_;                      // ... and that image at the panel's size (a missing frame shows it)
+  cv::Mat last_image_;                      // the last frame's image (a frame without one shows it)
 };
 
 // The track files' stage: hands every frame to each FrameSink in order,

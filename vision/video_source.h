@@ -68,6 +68,9 @@ class FrameSource {
   // damaged file ends early without an error from the decoder; this is how
   // it shows.
   virtual int64_t FramesShortOfCount() const { return 0; }
+  // The file that holds frame `frame_index` when each frame is a file of its
+  // own (an image folder), for messages; empty otherwise.
+  virtual std::string FrameFile(uint64_t frame_index) const { return ""; }
   // Frames returned with kOk / kDecodeFailed so far.
   uint64_t NumFramesRead() const { return num_ok_; }
   uint64_t NumDecodeFailures() const { return num_decode_failures_; }
@@ -193,6 +196,9 @@ class ImageFolderSource : public FrameSource {
 
   // The image files in frame order.
   const std::vector<std::string>& Files() const { return files_; }
+  std::string FrameFile(uint64_t frame_index) const override {
+    return frame_index < files_.size() ? files_[frame_index] : std::string();
+  }
 
  private:
   std::string folder_;
@@ -229,7 +235,8 @@ class FrameRangeSource : public FrameSource {
 
   uint64_t first() const { return first_; }
   uint64_t last() const { return last_; }
-  const FrameSource& inner() const { return *inner_; }
+  // The frames keep the inner source's numbers, and so its files.
+  std::string FrameFile(uint64_t frame_index) const override { return inner_->FrameFile(frame_index); }
 
  private:
   std::unique_ptr<FrameSource> inner_;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 
 #include "core/common/check_option.h"
 
@@ -19,25 +20,43 @@ bool ViewModeOptions::Check(std::string* error) const {
   return true;
 }
 
-std::vector<ViewMode> ClusterViewModes(const std::vector<ViewAngles>& views, const std::vector<double>& weights,
-                                       const ViewModeOptions& options) {
-  if (views.size() != weights.size())
-    throw std::invalid_argument("ClusterViewModes: " + std::to_string(views.size()) + " views but " +
+namespace {
+
+// The checks both clusterings make: one weight per item (`items` of them,
+// called `what`), each >= 0 and finite, with a positive sum, which is
+// returned. Throws std::invalid_argument naming `who` otherwise.
+double CheckedWeightTotal(const char* who, size_t items, const char* what, const std::vector<double>& weights) {
+  if (items != weights.size())
+    throw std::invalid_argument(std::string(who) + ": " + std::to_string(items) + " " + what + " but " +
                                 std::to_string(weights.size()) + " weights");
   double total = 0.0;
   for (double w : weights) {
-    if (!(w >= 0.0) || !std::isfinite(w)) throw std::invalid_argument("ClusterViewModes: a weight is negative or not finite");
+    if (!(w >= 0.0) || !std::isfinite(w))
+      throw std::invalid_argument(std::string(who) + ": a weight is negative or not finite");
     total += w;
   }
-  if (!(total > 0.0)) throw std::invalid_argument("ClusterViewModes: the weights sum to zero");
+  if (!(total > 0.0)) throw std::invalid_argument(std::string(who) + ": the weights sum to zero");
+  return total;
+}
+
+// The items heaviest first; a stable sort keeps their order for equal
+// weights, so the clustering depends on nothing but its input.
+std::vector<int> HeaviestFirst(const std::vector<double>& weights) {
+  std::vector<int> order(weights.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return weights[a] > weights[b]; });
+  return order;
+}
+
+}  // namespace
+
+std::vector<ViewMode> ClusterViewModes(const std::vector<ViewAngles>& views, const std::vector<double>& weights,
+                                       const ViewModeOptions& options) {
+  const double total = CheckedWeightTotal("ClusterViewModes", views.size(), "views", weights);
   const int n = static_cast<int>(views.size());
   std::vector<Vec3> dir(n);
   for (int i = 0; i < n; ++i) dir[i] = ViewDirection(views[i]);
-  // Heaviest first; a stable sort keeps the particle order for equal weights,
-  // so the result does not depend on anything but the input.
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return weights[a] > weights[b]; });
+  const std::vector<int> order = HeaviestFirst(weights);
   const double cos_radius = std::cos(options.radius_deg * M_PI / 180.0);
   std::vector<bool> assigned(n, false);
   std::vector<ViewMode> modes;
@@ -85,23 +104,11 @@ LatentMode HeaviestLatentMode(const std::vector<LatentPoint>& points, const std:
                               double radius, int max_modes) {
   if (max_modes < 1)
     throw std::invalid_argument("HeaviestLatentMode: max_modes must be >= 1 (got " + std::to_string(max_modes) + ")");
-  if (points.size() != weights.size())
-    throw std::invalid_argument("HeaviestLatentMode: " + std::to_string(points.size()) + " points but " +
-                                std::to_string(weights.size()) + " weights");
   if (!(radius > 0.0) || !std::isfinite(radius))
     throw std::invalid_argument("HeaviestLatentMode: radius must be > 0 (got " + std::to_string(radius) + ")");
-  double total = 0.0;
-  for (double w : weights) {
-    if (!(w >= 0.0) || !std::isfinite(w))
-      throw std::invalid_argument("HeaviestLatentMode: a weight is negative or not finite");
-    total += w;
-  }
-  if (!(total > 0.0)) throw std::invalid_argument("HeaviestLatentMode: the weights sum to zero");
+  const double total = CheckedWeightTotal("HeaviestLatentMode", points.size(), "points", weights);
   const int n = static_cast<int>(points.size());
-  // Heaviest first, ties in particle order: the result depends on the input only.
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return weights[a] > weights[b]; });
+  const std::vector<int> order = HeaviestFirst(weights);
   std::vector<char> assigned(n, 0);
   const double r2 = radius * radius;
   LatentMode best;

@@ -162,7 +162,9 @@ TEST(FrameRangeSource, GivesTheRangeWithTheStreamsOwnNumbersTimesAndImages) {
     EXPECT_EQ(got[k].time_ns, ref.time_ns);
     EXPECT_EQ(got[k].status, ref.status);
     ASSERT_EQ(got[k].image.empty(), ref.image.empty());
-    if (!ref.image.empty()) EXPECT_EQ(cv::norm(got[k].image, ref.image, cv::NORM_INF), 0.0) << k;
+    if (!ref.image.empty()) {
+      EXPECT_EQ(cv::norm(got[k].image, ref.image, cv::NORM_INF), 0.0) << k;
+    }
   }
   EXPECT_EQ(range.NumFramesRead(), 4u);  // frame 10 failed to decode, and is passed on as such
   EXPECT_EQ(range.NumDecodeFailures(), 1u);
