@@ -79,7 +79,8 @@ void PrintStageStats(const VideoTrackResult& r) {
               static_cast<unsigned long long>(r.pipeline.num_dropped), static_cast<long long>(r.decode_failures));
   std::printf("detector:");
   for (const auto& [status, count] : r.detection_counts) std::printf(" %s %lld", status.c_str(), static_cast<long long>(count));
-  std::printf("\n");
+  std::printf("; background repaired at %lld frames (ghosts; docs/detector.md: Ghosts)\n",
+              static_cast<long long>(r.background_repairs));
   std::printf("filter: mean ESS %.1f, resampled %lld of %lld frames, restarted %lld times for a new person\n",
               r.mean_ess, static_cast<long long>(r.resampled_frames), static_cast<long long>(r.frames_written),
               static_cast<long long>(r.tracker_restarts));

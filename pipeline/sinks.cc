@@ -29,6 +29,7 @@ TrackOutputFrame ToTrackRecord(const TrackedFrame& f) {
   out.target = f.detection.report.target_reason;
   out.target_id = f.detection.report.target_id;
   out.tracker_restarted = f.tracker_restarted;
+  out.background_repaired = f.detection.report.background_repaired;
   out.joints_m = PelvisRelativeJoints(f.pose);
   return out;
 }

@@ -161,6 +161,7 @@ nlohmann::json TrackJsonFrame(const HierarchicalModelSet& models, const TrackOut
   if (!f.target.empty()) o["target"] = f.target;
   if (f.target_id >= 0) o["target_id"] = f.target_id;
   if (f.tracker_restarted) o["tracker_restarted"] = true;
+  if (f.background_repaired) o["background_repaired"] = true;
   o["observed_points"] = e.observed_points;
   o["step_ms"] = f.step_ms;
   o["angles_deg"] = std::vector<double>(e.y_all.data(), e.y_all.data() + e.y_all.size());

@@ -28,6 +28,7 @@ struct TrackOutputFrame {
   std::string target;
   int target_id = -1;              // the person followed (DetectorReport::target_id); -1: none
   bool tracker_restarted = false;  // the tracker started afresh here, for a new person
+  bool background_repaired = false;  // a ghost became background here (DetectorReport::background_repaired)
   // The estimate's joints in the heading frame with the pelvis at the origin
   // (one per skeleton joint): the frame's one pose reconstruction, made by the
   // track stage (pipeline/video_pipeline.h) and shared by every writer.

@@ -42,6 +42,7 @@ class ResultSink : public FrameSink {
     }
     result_->resampled_frames += f.estimate.resampled ? 1 : 0;
     result_->tracker_restarts += f.tracker_restarted ? 1 : 0;
+    result_->background_repairs += f.detection.report.background_repaired ? 1 : 0;
     if (f.detection.report.status == vision::DetectionStatus::kDecodeFailure && result_->first_missing_frame < 0)
       result_->first_missing_frame = static_cast<int64_t>(f.estimate.frame_index);
     if (!keep_frames_) return;
@@ -132,6 +133,7 @@ vision::Detection ScaleDetectionForDrawing(const vision::Detection& d, const cv:
   o.blob_area_px = r.blob_area_px * sx * sy;
   o.target_reason = r.target_reason;
   o.target_id = r.target_id;
+  o.background_repaired = r.background_repaired;
   o.centroid_px = map(r.centroid_px.x, r.centroid_px.y);
   // Box edges lie half a pixel from the centres: edge x maps to x * s.
   const int x0 = static_cast<int>(std::lround(r.blob_box.x * sx));

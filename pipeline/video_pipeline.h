@@ -177,6 +177,7 @@ struct VideoTrackResult {
   double mean_ess = 0.0;                           // effective sample size, mean over the started frames
   int64_t resampled_frames = 0;                    // frames after which the filter resampled
   int64_t tracker_restarts = 0;                    // frames where the tracker started afresh for a new person
+  int64_t background_repairs = 0;                  // frames where a ghost became background (docs/detector.md: Ghosts)
   int64_t decode_failures = 0;
   int64_t first_missing_frame = -1;  // frame number of the first frame without an image (-1: none)
   // Frames the stream ended short of its stated count (truncated or damaged

@@ -43,6 +43,13 @@ OptionTable<DetectorOptions> BuildDetectorFields() {
       [](auto& o) -> auto& { return o.clip_background_clean_threshold; }, {5.0, 100.0});
   add("compensate_exposure", "undo global brightness changes before subtraction",
       [](auto& o) -> auto& { return o.compensate_exposure; }, {0, 1});
+  add("repair_ghosts",
+      "make background a region whose outline is an edge of the background image but not of the frame (a ghost of someone gone)",
+      [](auto& o) -> auto& { return o.repair_ghosts; }, {0, 1});
+  add("ghost_check_interval", "frames between two ghost checks (>= 1)",
+      [](auto& o) -> auto& { return o.ghost_check_interval; }, {1, 60});
+  add("ghost_confirm_checks", "checks in a row that find a region a ghost before it is repaired (>= 1)",
+      [](auto& o) -> auto& { return o.ghost_confirm_checks; }, {1, 20});
   add("background_height_px",
       "the background model runs on the working image scaled down to at most this height, its mask scaled back up (0: the working size; else >= 60; cost ~ its square)",
       [](auto& o) -> auto& { return o.background_height_px; }, {0, 480, false, "working size"});

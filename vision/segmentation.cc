@@ -39,6 +39,8 @@ bool SegmentationOptions::Check(std::string* error) const {
     return Fail(error, "clip_background_frames", "in [3, 200]", clip_background_frames);
   if (!(clip_background_clean_threshold > 0.0 && clip_background_clean_threshold <= 255.0))
     return Fail(error, "clip_background_clean_threshold", "in (0, 255]", clip_background_clean_threshold);
+  if (ghost_check_interval < 1) return Fail(error, "ghost_check_interval", ">= 1", ghost_check_interval);
+  if (ghost_confirm_checks < 1) return Fail(error, "ghost_confirm_checks", ">= 1", ghost_confirm_checks);
   if (foreground_threshold < 1 || foreground_threshold > 255)
     return Fail(error, "foreground_threshold", "in [1, 255]", foreground_threshold);
   if (open_kernel_px < 0) return Fail(error, "open_kernel_px", ">= 0", open_kernel_px);
@@ -313,6 +315,13 @@ void BackgroundModel::Reset() {
   frames_learned_ = 0;
   exposure_reference_.release();
   frames_since_reference_ = 0;
+  samples_.clear();
+  recent_.clear();
+  seeded_ = false;
+  frames_since_sample_ = 0;
+  ghost_votes_.release();
+  frames_since_ghost_check_ = 0;
+  ghost_repairs_ = 0;
 }
 
 bool BackgroundModel::IsWarmedUp() const { return model_ && frames_learned_ >= options_.warmup_frames; }
@@ -355,35 +364,61 @@ bool BackgroundModel::Learn(const cv::Mat& image, double learning_rate) {
 void BackgroundModel::Seed(const cv::Mat& plate, const std::vector<cv::Mat>& samples) {
   if (plate.empty()) throw std::invalid_argument("BackgroundModel::Seed: empty plate");
   const cv::Mat plate_bgr = ToBgr8(plate);
-  Reset();
-  EnsureModel(plate_bgr);
-  cv::Mat unused;
-  // Learning rate 1 makes the plate the model's one mode; the samples then
-  // give each pixel the spread of the scene's noise and compression (a model
-  // of the plate alone has MOG2's initial variance everywhere and flickers).
-  model_->apply(ToModelSize(plate_bgr), unused, 1.0);
-  frames_learned_ = 1;
-  const double threshold = options_.clip_background_clean_threshold;
+  std::vector<cv::Mat> model_samples;
   for (const cv::Mat& sample : samples) {
     const cv::Mat bgr = ToBgr8(sample);
     if (bgr.size() != plate_bgr.size())
       throw std::invalid_argument("BackgroundModel::Seed: a sample of another size than the plate");
-    cv::Mat diff;
-    cv::absdiff(bgr, plate_bgr, diff);
-    std::vector<cv::Mat> planes;
-    cv::split(diff, planes);
-    cv::Mat largest = cv::max(cv::max(planes[0], planes[1]), planes[2]);
-    cv::Mat moving;
-    cv::compare(largest, threshold, moving, cv::CMP_GT);
-    // The rim of a person is darker or lighter by less than the threshold
-    // (blur, compression): widen the replaced region a little.
-    cv::dilate(moving, moving, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(7, 7)));
-    cv::Mat cleaned = bgr.clone();
-    plate_bgr.copyTo(cleaned, moving);
-    ++frames_learned_;
-    model_->apply(ToModelSize(cleaned), unused, 1.0 / frames_learned_);
+    // Cleaned at the size they come in, where a person's rim is sharpest.
+    model_samples.push_back(ToModelSize(CleanSample(bgr, plate_bgr)).clone());
   }
+  Reset();
+  EnsureModel(plate_bgr);
+  samples_ = std::move(model_samples);
+  seeded_ = true;
+  Train(ToModelSize(plate_bgr), false, cv::Mat());
   frames_learned_ = std::max(frames_learned_, options_.warmup_frames);
+}
+
+cv::Mat BackgroundModel::CleanSample(const cv::Mat& sample, const cv::Mat& plate) const {
+  cv::Mat diff;
+  cv::absdiff(sample, plate, diff);
+  std::vector<cv::Mat> planes;
+  cv::split(diff, planes);
+  cv::Mat largest = cv::max(cv::max(planes[0], planes[1]), planes[2]);
+  cv::Mat moving;
+  cv::compare(largest, options_.clip_background_clean_threshold, moving, cv::CMP_GT);
+  // The rim of a person is darker or lighter by less than the threshold
+  // (blur, compression): widen the replaced region a little.
+  cv::dilate(moving, moving, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(7, 7)));
+  cv::Mat cleaned = sample.clone();
+  plate.copyTo(cleaned, moving);
+  return cleaned;
+}
+
+void BackgroundModel::Train(const cv::Mat& plate, bool clean_samples, const cv::Mat& repaired) {
+  cv::Mat unused;
+  // Learning rate 1 makes the plate the model's one mode; the samples then
+  // give each pixel the spread of the scene's noise and compression (a model
+  // of the plate alone has MOG2's initial variance everywhere and flickers).
+  model_->apply(plate, unused, 1.0);
+  int learned = 1;
+  for (size_t k = 0; k < samples_.size(); ++k) {
+    ++learned;
+    cv::Mat sample = clean_samples ? CleanSample(samples_[k], plate) : samples_[k];
+    // The samples never saw the scene where the ghost was: the frames since
+    // it was first found did, with its noise.
+    if (!repaired.empty() && !recent_.empty()) {
+      if (sample.data == samples_[k].data) sample = sample.clone();
+      recent_[k % recent_.size()].copyTo(sample, repaired);
+    }
+    model_->apply(sample, unused, 1.0 / learned);
+  }
+  frames_learned_ += learned;
+  exposure_reference_.release();
+  frames_since_reference_ = 0;
+  ghost_votes_.release();
+  frames_since_ghost_check_ = 0;
 }
 
 BackgroundResult BackgroundModel::Apply(const cv::Mat& image) {
@@ -401,9 +436,143 @@ BackgroundResult BackgroundModel::Apply(const cv::Mat& image) {
   }
   const cv::Mat matched = options_.compensate_exposure ? CompensateExposure(model_bgr) : model_bgr;
   model_->apply(matched, raw, options_.learning_rate);
+  if (options_.repair_ghosts) {
+    // A model that warmed up on the first frames (a camera) keeps a frame
+    // now and then as its samples of the scene's noise for a repair (Train),
+    // with what it finds foreground or shadow replaced by its background. A
+    // seeded model keeps the clip's samples: frames of the run would teach it
+    // the parts of a person too like the background to be found, where they
+    // stood for a while.
+    constexpr int kSampleEvery = 25;
+    constexpr size_t kMaxSamples = 25;
+    if (!seeded_ && ++frames_since_sample_ >= kSampleEvery) {
+      frames_since_sample_ = 0;
+      cv::Mat background;
+      model_->getBackgroundImage(background);
+      if (background.size() == matched.size() && background.type() == CV_8UC3) {
+        cv::Mat moving = raw > 0;
+        cv::dilate(moving, moving, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(7, 7)));
+        cv::Mat sample = matched.clone();
+        background.copyTo(sample, moving);
+        if (samples_.size() >= kMaxSamples) samples_.erase(samples_.begin());
+        samples_.push_back(sample);
+      }
+    }
+    // The last frames, which show the scene where a ghost is repaired (Train).
+    const size_t keep = static_cast<size_t>(std::min(30, options_.ghost_check_interval * options_.ghost_confirm_checks));
+    while (recent_.size() > keep) recent_.erase(recent_.begin());
+    cv::Mat slot;  // the oldest frame's buffer, reused
+    if (recent_.size() == keep) {
+      slot = recent_.front();
+      recent_.erase(recent_.begin());
+    }
+    matched.copyTo(slot);
+    recent_.push_back(slot);
+    if (frames_since_ghost_check_++ % options_.ghost_check_interval == 0)
+      result.ghost_repaired = CheckGhosts(matched, raw);
+    // Until the next check, what it found a ghost is not foreground.
+    if (!ghost_votes_.empty()) raw.setTo(0, ghost_votes_ > 0);
+  }
   if (raw.size() != bgr.size()) cv::resize(raw, raw, bgr.size(), 0.0, 0.0, cv::INTER_NEAREST);
   result.raw_mask = raw;
   return result;
+}
+
+bool BackgroundModel::CheckGhosts(const cv::Mat& frame, cv::Mat& raw) {
+  cv::Mat background;
+  model_->getBackgroundImage(background);
+  if (background.size() != frame.size() || background.type() != CV_8UC3) return false;
+  // The regions: the foreground without specks, its fragments joined a little.
+  cv::Mat foreground;
+  cv::compare(raw, options_.foreground_threshold, foreground, cv::CMP_GE);
+  cv::morphologyEx(foreground, foreground, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3)));
+  cv::morphologyEx(foreground, foreground, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(foreground, labels, stats, centroids, 8, CV_32S);
+  if (ghost_votes_.size() != frame.size()) ghost_votes_ = cv::Mat::zeros(frame.size(), CV_8UC1);
+  cv::Mat ghosts = cv::Mat::zeros(frame.size(), CV_8UC1);
+  cv::Mat repair = cv::Mat::zeros(frame.size(), CV_8UC1);
+  bool any_repair = false;
+  // Regions under 1/2000 of the image are specks, not worth a repair.
+  const double min_area = std::max(20.0, 5e-4 * static_cast<double>(frame.total()));
+  const cv::Rect image(0, 0, frame.cols, frame.rows);
+  cv::Mat frame_edges, background_edges;
+  for (int i = 1; i < n; ++i) {
+    if (stats.at<int>(i, cv::CC_STAT_AREA) < min_area) continue;
+    if (frame_edges.empty()) {
+      frame_edges = EdgeStrength(frame);
+      background_edges = EdgeStrength(background);
+    }
+    // The region's box with a pixel round it, so that its outline is inside.
+    const cv::Rect box = cv::Rect(stats.at<int>(i, cv::CC_STAT_LEFT) - 1, stats.at<int>(i, cv::CC_STAT_TOP) - 1,
+                                  stats.at<int>(i, cv::CC_STAT_WIDTH) + 2, stats.at<int>(i, cv::CC_STAT_HEIGHT) + 2) &
+                         image;
+    const cv::Mat region = labels(box) == i;
+    if (!CompareOutlineEdges(region, frame_edges(box), background_edges(box)).IsGhost()) continue;
+    ghosts(box).setTo(255, region);
+    // A region already found a ghost at the last checks, one vote each.
+    const double votes = cv::mean(ghost_votes_(box), region)[0];
+    if (votes + 1.0 >= options_.ghost_confirm_checks - 0.5) {
+      repair(box).setTo(255, region);
+      any_repair = true;
+    }
+  }
+  cv::add(ghost_votes_, 1, ghost_votes_, ghosts);
+  ghost_votes_.setTo(0, ghosts == 0);
+  if (!any_repair) return false;
+  // The rim of the ghost differs from the frame by less than the threshold
+  // (blur, compression), as a person's does in Seed: repair it too.
+  cv::dilate(repair, repair, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(7, 7)));
+  frame.copyTo(background, repair);
+  raw.setTo(0, repair);
+  ++ghost_repairs_;
+  Train(background, true, repair);
+  return true;
+}
+
+cv::Mat EdgeStrength(const cv::Mat& image) {
+  if (image.empty()) throw std::invalid_argument("EdgeStrength: empty image");
+  cv::Mat grey;
+  cv::cvtColor(ToBgr8(image), grey, cv::COLOR_BGR2GRAY);
+  cv::Mat dx, dy, magnitude;
+  cv::Sobel(grey, dx, CV_32F, 1, 0, 3);
+  cv::Sobel(grey, dy, CV_32F, 0, 1, 3);
+  cv::magnitude(dx, dy, magnitude);
+  cv::dilate(magnitude, magnitude, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+  return magnitude;
+}
+
+bool OutlineEdges::IsGhost() const {
+  return boundary_px > 0 && background_only_px >= 0.4 * boundary_px && frame_px <= 0.25 * boundary_px;
+}
+
+OutlineEdges CompareOutlineEdges(const cv::Mat& region, const cv::Mat& frame_edges, const cv::Mat& background_edges) {
+  if (region.type() != CV_8UC1 || frame_edges.type() != CV_32FC1 || background_edges.type() != CV_32FC1)
+    throw std::invalid_argument("CompareOutlineEdges: a CV_8UC1 region and CV_32FC1 edge strengths");
+  if (region.size() != frame_edges.size() || region.size() != background_edges.size())
+    throw std::invalid_argument("CompareOutlineEdges: the region and the edge strengths differ in size");
+  constexpr float kEdge = 32.0f;
+  cv::Mat inside = region != 0;
+  cv::Mat eroded;
+  cv::erode(inside, eroded, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)), cv::Point(-1, -1), 1,
+            cv::BORDER_CONSTANT, cv::Scalar(0));
+  OutlineEdges out;
+  for (int y = 0; y < region.rows; ++y) {
+    const uchar* in = inside.ptr<uchar>(y);
+    const uchar* er = eroded.ptr<uchar>(y);
+    const float* f = frame_edges.ptr<float>(y);
+    const float* b = background_edges.ptr<float>(y);
+    for (int x = 0; x < region.cols; ++x) {
+      if (!in[x] || er[x]) continue;
+      ++out.boundary_px;
+      if (f[x] >= kEdge && f[x] >= 0.5f * b[x]) {
+        ++out.frame_px;
+      } else if (b[x] >= kEdge) {
+        ++out.background_only_px;
+      }
+    }
+  }
+  return out;
 }
 
 cv::Mat BackgroundModel::CompensateExposure(const cv::Mat& bgr) {

@@ -63,6 +63,19 @@ struct SegmentationOptions {
   // transfer function that maps it onto the background image (medians per
   // intensity bin over a sparse grid of pixels).
   bool compensate_exposure = true;
+  // Ghosts (docs/detector.md: Ghosts): a foreground region whose outline is
+  // an edge of the background image but not of the frame is a ghost (the
+  // background holds something that has gone: a person who stood where the
+  // sampled frames saw them). Every ghost_check_interval frames (>= 1) the
+  // regions are checked; one found a ghost at ghost_confirm_checks (>= 1)
+  // checks in a row becomes background: the model is seeded again from its
+  // background image with the frame's pixels there. Off by default: it mends
+  // the front and back renders but costs the Intel clip a man whose grey
+  // shirt the ghost of dark clothes behind him made visible (docs/detector.md:
+  // Ghosts).
+  bool repair_ghosts = false;
+  int ghost_check_interval = 5;
+  int ghost_confirm_checks = 2;
   // The background model runs on the working image scaled down (cv::INTER_AREA)
   // to at most this many rows, and its raw mask is scaled back up (nearest
   // neighbour, so the foreground/shadow labels stay exact): the subtraction,
@@ -189,10 +202,36 @@ DetectorReport SegmentForeground(const cv::Mat& raw_mask, const SegmentationOpti
 // fewer than two usable bins. Throws std::invalid_argument for other images.
 cv::Mat MatchExposure(const cv::Mat& bgr, const cv::Mat& reference_bgr);
 
+// The edge strength of an image for the ghost test (docs/detector.md:
+// Ghosts): the Sobel gradient magnitude of its grey levels (CV_32FC1; a step
+// of h levels gives about 4 h), each pixel the largest in its 3 x 3
+// neighbourhood so that an outline one pixel off still meets its edge. Any
+// depth, 1, 3 or 4 channels (ToBgr8); throws std::invalid_argument for an
+// empty image.
+cv::Mat EdgeStrength(const cv::Mat& image);
+
+// How the outline of a foreground region is seen in the frame and in the
+// background image (docs/detector.md: Ghosts).
+struct OutlineEdges {
+  int boundary_px = 0;         // pixels of the region with a neighbour outside it
+  int frame_px = 0;            // of them, on an edge of the frame (at least half the background's)
+  int background_only_px = 0;  // on an edge of the background image, with the frame under half of it
+  // A ghost: at least 40 % of the outline is an edge of the background only,
+  // and at most a quarter is an edge of the frame.
+  bool IsGhost() const;
+};
+
+// The outline of `region` (CV_8UC1, non-zero inside) against the edge
+// strengths (EdgeStrength) of the frame and of the background image, all of
+// one size. An edge is a strength of at least 32 (a step of 8 levels).
+// Throws std::invalid_argument for images of other types or sizes.
+OutlineEdges CompareOutlineEdges(const cv::Mat& region, const cv::Mat& frame_edges, const cv::Mat& background_edges);
+
 // What the background model made of one frame.
 struct BackgroundResult {
   bool restarted = false;   // the model started afresh at this frame (the first one, or a new frame size)
   bool warming_up = false;  // the frame trained the model only; raw_mask is empty
+  bool ghost_repaired = false;  // a ghost became background at this frame (docs/detector.md: Ghosts)
   cv::Mat raw_mask;         // CV_8UC1: 255 foreground, 127 shadow (detect_shadows), 0 background
 };
 
@@ -236,6 +275,9 @@ class BackgroundModel {
   // Frames that trained the model since it started.
   int FramesLearned() const { return frames_learned_; }
 
+  // Ghosts made background since the model started (docs/detector.md: Ghosts).
+  int GhostRepairs() const { return ghost_repairs_; }
+
   // Forgets the model and the warm-up count.
   void Reset();
 
@@ -245,6 +287,20 @@ class BackgroundModel {
   // The image the model sees: `bgr` scaled down to at most background_height_px rows.
   cv::Mat ToModelSize(const cv::Mat& bgr) const;
   cv::Mat CompensateExposure(const cv::Mat& bgr);
+  // `sample` with its pixels that differ from `plate` (same size, CV_8UC3)
+  // by more than clip_background_clean_threshold, widened a little, replaced
+  // by the plate's: a person or a shadow gone from it.
+  cv::Mat CleanSample(const cv::Mat& sample, const cv::Mat& plate) const;
+  // Trains the model afresh on `plate` (model size) and then samples_, each
+  // cleaned against the plate first when `clean_samples` (Seed's training),
+  // and each with the pixels of `repaired` (CV_8UC1; may be empty) from one
+  // of recent_ in turn.
+  void Train(const cv::Mat& plate, bool clean_samples, const cv::Mat& repaired);
+  // The ghost check of one frame (model size, exposure matched) and its raw
+  // mask (docs/detector.md: Ghosts): votes for the regions found ghosts and,
+  // for those confirmed, makes the frame the background there (Train) and
+  // clears them from `raw`; true when it did.
+  bool CheckGhosts(const cv::Mat& frame, cv::Mat& raw);
 
   SegmentationOptions options_;
   cv::Ptr<cv::BackgroundSubtractor> model_;
@@ -252,6 +308,13 @@ class BackgroundModel {
   int frames_learned_ = 0;
   cv::Mat exposure_reference_;  // background image the exposure is matched to
   int frames_since_reference_ = 0;
+  std::vector<cv::Mat> samples_;  // of the scene at model size: Seed's, then a frame now and then
+  bool seeded_ = false;  // by Seed(), not warmed up
+  std::vector<cv::Mat> recent_;  // the last frames at model size, exposure matched
+  int frames_since_sample_ = 0;
+  cv::Mat ghost_votes_;  // CV_8UC1 at model size: checks in a row each pixel was in a ghost
+  int frames_since_ghost_check_ = 0;
+  int ghost_repairs_ = 0;
 };
 
 }  // namespace hgpt::vision

@@ -454,7 +454,9 @@ TEST(TrackStage, RestartsTheTrackerForANewPersonOnly) {
       vision::Detection d;
       d.observation.frame_index = f;
       d.report.target_id = ids[f];
+      d.report.background_repaired = f == 3;  // reaches the track record (docs/detector.md: Ghosts)
       const TrackedFrame out = stage.Process(std::move(d));
+      EXPECT_EQ(ToTrackRecord(out).background_repaired, f == 3);
       EXPECT_EQ(out.tracker_restarted, restart && restart_at[f]) << "frame " << f << " restart " << restart;
       EXPECT_EQ(ToTrackRecord(out).tracker_restarted, out.tracker_restarted);
       EXPECT_EQ(ToTrackRecord(out).target_id, ids[f]);

@@ -8,12 +8,14 @@
 #include <opencv2/videoio.hpp>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/common/error.h"
 #include "tests/test_data.h"
 #include "tests/vision/synthetic_figure.h"
 #include "vision/clip_background.h"
+#include "vision/segmentation.h"
 
 namespace hgpt::vision {
 namespace {
@@ -252,6 +254,160 @@ TEST(ClipBackground, ACleanPlateSeedsTheModelAndMustFitTheFrames) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("320x240"), std::string::npos) << e.what();
   }
+}
+
+// Ghosts (docs/detector.md: Ghosts). A figure drawn on the scene: its outline
+// is an edge of whichever image shows it.
+cv::Mat WithFigure(const cv::Mat& scene) {
+  cv::Mat image = scene.clone();
+  StickPose pose;
+  pose.height = 150;
+  pose.hip = {160.0, 60.0 + 0.47 * 150};
+  DrawStickFigure(image, pose, cv::Scalar(40, 40, 200));
+  return image;
+}
+
+// The figure's pixels (where WithFigure differs from the scene).
+cv::Mat FigureRegion(const cv::Mat& scene) {
+  cv::Mat diff;
+  cv::absdiff(WithFigure(scene), scene, diff);
+  cv::Mat grey;
+  cv::cvtColor(diff, grey, cv::COLOR_BGR2GRAY);
+  return grey > 0;
+}
+
+TEST(OutlineEdges, AnOutlineOfTheFrameIsAnObjectOneOfTheBackgroundOnlyAGhost) {
+  const cv::Mat scene = Scene();
+  const cv::Mat figure = WithFigure(scene);
+  const cv::Mat region = FigureRegion(scene);
+  // The person is in the frame: the outline is the frame's edge.
+  const OutlineEdges person = CompareOutlineEdges(region, EdgeStrength(figure), EdgeStrength(scene));
+  EXPECT_GT(person.boundary_px, 200);
+  EXPECT_GT(person.frame_px, 0.9 * person.boundary_px);
+  EXPECT_FALSE(person.IsGhost());
+  // The person is in the background and has gone from the frame.
+  const OutlineEdges ghost = CompareOutlineEdges(region, EdgeStrength(scene), EdgeStrength(figure));
+  EXPECT_EQ(ghost.boundary_px, person.boundary_px);
+  EXPECT_LT(ghost.frame_px, 0.1 * ghost.boundary_px);
+  EXPECT_GT(ghost.background_only_px, 0.8 * ghost.boundary_px);
+  EXPECT_TRUE(ghost.IsGhost());
+  // In both (a region lit differently, say): the frame's edge, not a ghost.
+  EXPECT_FALSE(CompareOutlineEdges(region, EdgeStrength(figure), EdgeStrength(figure)).IsGhost());
+  // A region in a flat image has an outline but no edge anywhere.
+  const cv::Mat flat(scene.size(), CV_8UC3, cv::Scalar::all(128));
+  const OutlineEdges none = CompareOutlineEdges(region, EdgeStrength(flat), EdgeStrength(flat));
+  EXPECT_EQ(none.boundary_px, person.boundary_px);
+  EXPECT_EQ(none.frame_px + none.background_only_px, 0);
+  EXPECT_FALSE(none.IsGhost());
+  EXPECT_FALSE(OutlineEdges{}.IsGhost());
+
+  EXPECT_THROW(CompareOutlineEdges(region(cv::Rect(0, 0, 10, 10)), EdgeStrength(scene), EdgeStrength(scene)),
+               std::invalid_argument);
+  EXPECT_THROW(CompareOutlineEdges(scene, EdgeStrength(scene), EdgeStrength(scene)), std::invalid_argument);
+  EXPECT_THROW(EdgeStrength(cv::Mat()), std::invalid_argument);
+}
+
+// Frame f of the empty scene with camera noise.
+cv::Mat Noisy(const cv::Mat& image, int f) {
+  cv::Mat noise(image.size(), CV_16SC3);
+  cv::RNG rng(5000 + f);
+  rng.fill(noise, cv::RNG::NORMAL, 0, 3);
+  cv::Mat noisy;
+  image.convertTo(noisy, CV_16SC3);
+  noisy += noise;
+  cv::Mat out;
+  noisy.convertTo(out, CV_8UC3);
+  return out;
+}
+
+// Foreground pixels (raw mask >= 200) of a frame inside `region`, and away
+// from it: beyond its rim of 4 pixels, where the seeded model flickers (the
+// samples, cleaned, hold the plate's noiseless values there).
+std::pair<int, int> ForegroundInAndOut(const BackgroundResult& r, const cv::Mat& region) {
+  const cv::Mat fg = r.raw_mask >= 200;
+  cv::Mat near;
+  cv::dilate(region, near, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(9, 9)));
+  return {cv::countNonZero(fg & region), cv::countNonZero(fg & ~near)};
+}
+
+// The plate holds a person who stood where the sampled frames saw him and has
+// gone (the mode of a clip in which he stayed in the middle): the empty scene
+// then shows him as foreground, and when he comes back he matches the plate
+// and is lost. With the ghost repaired, the empty scene is empty from the
+// first frame and he is found when he comes back.
+TEST(Ghosts, APersonInThePlateWhoHasGoneIsRepairedAndFoundWhenHeComesBack) {
+  const cv::Mat scene = Scene();
+  const cv::Mat region = FigureRegion(scene);
+  const int figure_px = cv::countNonZero(region);
+  for (const bool repair : {true, false}) {
+    SCOPED_TRACE(repair ? "repaired" : "not repaired");
+    SegmentationOptions options;
+    options.repair_ghosts = repair;
+    options.compensate_exposure = false;
+    BackgroundModel model(options);
+    std::vector<cv::Mat> samples;
+    for (int k = 0; k < 10; ++k) samples.push_back(Noisy(scene, 100 + k));
+    model.Seed(WithFigure(scene), samples);
+    int ghost_frames = 0;
+    for (int f = 0; f < 30; ++f) {
+      const auto [in, out] = ForegroundInAndOut(model.Apply(Noisy(scene, f)), region);
+      if (in > 0.5 * figure_px) ++ghost_frames;
+      EXPECT_LT(out, 50) << f;
+    }
+    int found_frames = 0;
+    for (int f = 30; f < 60; ++f) {
+      const auto [in, out] = ForegroundInAndOut(model.Apply(Noisy(WithFigure(scene), f)), region);
+      if (in > 0.8 * figure_px) ++found_frames;
+      EXPECT_LT(out, 50) << f;
+    }
+    if (repair) {
+      EXPECT_EQ(model.GhostRepairs(), 1);
+      EXPECT_EQ(ghost_frames, 0);
+      EXPECT_EQ(found_frames, 30);
+    } else {
+      EXPECT_EQ(model.GhostRepairs(), 0);
+      EXPECT_EQ(ghost_frames, 30);
+      EXPECT_EQ(found_frames, 0);
+    }
+  }
+}
+
+// A person who stands still is in the frame, not in the plate: his outline is
+// the frame's edge, so he stays foreground and nothing is repaired. The same
+// for a model that warmed up on the empty scene (a camera).
+TEST(Ghosts, APersonStandingStillIsNeverAGhost) {
+  const cv::Mat scene = Scene();
+  const cv::Mat region = FigureRegion(scene);
+  const int figure_px = cv::countNonZero(region);
+  for (const bool seeded : {true, false}) {
+    SCOPED_TRACE(seeded ? "seeded" : "warmed up");
+    SegmentationOptions options;
+    options.repair_ghosts = true;
+    options.warmup_frames = 10;
+    BackgroundModel model(options);
+    if (seeded) model.Seed(scene, {Noisy(scene, 100), Noisy(scene, 101), Noisy(scene, 102)});
+    for (int f = 0; f < (seeded ? 0 : 10); ++f) model.Apply(Noisy(scene, f));
+    ASSERT_TRUE(model.IsWarmedUp());
+    for (int f = 10; f < 200; ++f) {
+      const auto [in, out] = ForegroundInAndOut(model.Apply(Noisy(WithFigure(scene), f)), region);
+      EXPECT_GT(in, 0.8 * figure_px) << f;
+      EXPECT_LT(out, 50) << f;
+    }
+    EXPECT_EQ(model.GhostRepairs(), 0);
+  }
+}
+
+TEST(Ghosts, TheCheckSettingsAreChecked) {
+  SegmentationOptions o;
+  std::string error;
+  EXPECT_TRUE(o.Check(&error)) << error;
+  o.ghost_check_interval = 0;
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_NE(error.find("ghost_check_interval"), std::string::npos) << error;
+  o = SegmentationOptions();
+  o.ghost_confirm_checks = 0;
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_NE(error.find("ghost_confirm_checks"), std::string::npos) << error;
 }
 
 }  // namespace
