@@ -43,6 +43,9 @@ class ResultSink : public FrameSink {
     result_->resampled_frames += f.estimate.resampled ? 1 : 0;
     result_->tracker_restarts += f.tracker_restarted ? 1 : 0;
     result_->background_repairs += f.detection.report.background_repaired ? 1 : 0;
+    if (f.detection.report.ghost_found) {
+      if (result_->ghost_frames++ == 0) result_->first_ghost_frame = static_cast<int64_t>(f.estimate.frame_index);
+    }
     if (f.detection.report.status == vision::DetectionStatus::kDecodeFailure && result_->first_missing_frame < 0)
       result_->first_missing_frame = static_cast<int64_t>(f.estimate.frame_index);
     if (!keep_frames_) return;
@@ -133,6 +136,7 @@ vision::Detection ScaleDetectionForDrawing(const vision::Detection& d, const cv:
   o.blob_area_px = r.blob_area_px * sx * sy;
   o.target_reason = r.target_reason;
   o.target_id = r.target_id;
+  o.ghost_found = r.ghost_found;
   o.background_repaired = r.background_repaired;
   o.centroid_px = map(r.centroid_px.x, r.centroid_px.y);
   // Box edges lie half a pixel from the centres: edge x maps to x * s.
@@ -260,6 +264,15 @@ TrackedFrame OverlayStage::Process(TrackedFrame f) {
   f.composed = ComposeSideBySide(left, right, so);
   Count(timing_, t0);
   return f;
+}
+
+std::string DescribeGhosts(const VideoTrackResult& result) {
+  if (result.ghost_frames == 0 || result.background_repairs > 0) return "";
+  return "the background holds a ghost, first found at frame " + std::to_string(result.first_ghost_frame) + " (" +
+         std::to_string(result.ghost_frames) +
+         " checks): something the frames sampled for it saw has gone, most likely a person who stayed in one place; "
+         "it is foreground there, and a person who comes to it can be missed. --detector-repair-ghosts makes it "
+         "background, or give a clean plate with --background IMAGE (docs/detector.md: Ghosts)";
 }
 
 std::string DescribeMissingFrames(const VideoTrackResult& result, const vision::FrameSource& source) {

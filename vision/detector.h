@@ -63,8 +63,9 @@ struct DetectorReport {
   // (docs/detector.md: A new person); -1 when no target is followed (no
   // person, or a detector that does not follow one).
   int target_id = -1;
-  // The background model made a ghost (something it held that has gone)
-  // background at this frame (docs/detector.md: Ghosts).
+  // The background model found a ghost (something it holds that has gone)
+  // at this frame, and made it background (docs/detector.md: Ghosts).
+  bool ghost_found = false;
   bool background_repaired = false;
 };
 

@@ -321,6 +321,7 @@ void BackgroundModel::Reset() {
   frames_since_sample_ = 0;
   ghost_votes_.release();
   frames_since_ghost_check_ = 0;
+  ghost_background_edges_.release();
   ghost_repairs_ = 0;
 }
 
@@ -419,6 +420,7 @@ void BackgroundModel::Train(const cv::Mat& plate, bool clean_samples, const cv::
   frames_since_reference_ = 0;
   ghost_votes_.release();
   frames_since_ghost_check_ = 0;
+  ghost_background_edges_.release();
 }
 
 BackgroundResult BackgroundModel::Apply(const cv::Mat& image) {
@@ -468,20 +470,31 @@ BackgroundResult BackgroundModel::Apply(const cv::Mat& image) {
     }
     matched.copyTo(slot);
     recent_.push_back(slot);
-    if (frames_since_ghost_check_++ % options_.ghost_check_interval == 0)
-      result.ghost_repaired = CheckGhosts(matched, raw);
-    // Until the next check, what it found a ghost is not foreground.
-    if (!ghost_votes_.empty()) raw.setTo(0, ghost_votes_ > 0);
   }
+  // The check runs with the repair off too, so that a ghost is reported, at
+  // half the rate: then it only warns.
+  const int interval = options_.ghost_check_interval * (options_.repair_ghosts ? 1 : 2);
+  if (frames_since_ghost_check_++ % interval == 0)
+    result.ghost_repaired = CheckGhosts(matched, raw, &result.ghost_found);
+  // Until the next check, what it found a ghost is not foreground.
+  if (options_.repair_ghosts && !ghost_votes_.empty()) raw.setTo(0, ghost_votes_ > 0);
   if (raw.size() != bgr.size()) cv::resize(raw, raw, bgr.size(), 0.0, 0.0, cv::INTER_NEAREST);
   result.raw_mask = raw;
   return result;
 }
 
-bool BackgroundModel::CheckGhosts(const cv::Mat& frame, cv::Mat& raw) {
-  cv::Mat background;
-  model_->getBackgroundImage(background);
-  if (background.size() != frame.size() || background.type() != CV_8UC3) return false;
+bool BackgroundModel::CheckGhosts(const cv::Mat& frame, cv::Mat& raw, bool* found) {
+  *found = false;
+  // The background image changes slowly (learning_rate): its edges are
+  // taken afresh every kRefreshChecks checks and after a repair.
+  constexpr int kRefreshChecks = 20;
+  if (ghost_background_edges_.empty() || ++checks_since_ghost_background_ >= kRefreshChecks) {
+    cv::Mat background;
+    model_->getBackgroundImage(background);
+    if (background.size() != frame.size() || background.type() != CV_8UC3) return false;
+    ghost_background_edges_ = EdgeStrength(background);
+    checks_since_ghost_background_ = 0;
+  }
   // The regions: the foreground without specks, its fragments joined a little.
   cv::Mat foreground;
   cv::compare(raw, options_.foreground_threshold, foreground, cv::CMP_GE);
@@ -496,19 +509,17 @@ bool BackgroundModel::CheckGhosts(const cv::Mat& frame, cv::Mat& raw) {
   // Regions under 1/2000 of the image are specks, not worth a repair.
   const double min_area = std::max(20.0, 5e-4 * static_cast<double>(frame.total()));
   const cv::Rect image(0, 0, frame.cols, frame.rows);
-  cv::Mat frame_edges, background_edges;
   for (int i = 1; i < n; ++i) {
     if (stats.at<int>(i, cv::CC_STAT_AREA) < min_area) continue;
-    if (frame_edges.empty()) {
-      frame_edges = EdgeStrength(frame);
-      background_edges = EdgeStrength(background);
-    }
-    // The region's box with a pixel round it, so that its outline is inside.
-    const cv::Rect box = cv::Rect(stats.at<int>(i, cv::CC_STAT_LEFT) - 1, stats.at<int>(i, cv::CC_STAT_TOP) - 1,
-                                  stats.at<int>(i, cv::CC_STAT_WIDTH) + 2, stats.at<int>(i, cv::CC_STAT_HEIGHT) + 2) &
-                         image;
+    // The region's box with a pixel round it, so that its outline is inside;
+    // the frame's edges in it from two pixels more, as over the whole frame.
+    const cv::Rect component(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
+                             stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
+    const cv::Rect box = (component + cv::Size(2, 2) - cv::Point(1, 1)) & image;
+    const cv::Rect context = (component + cv::Size(6, 6) - cv::Point(3, 3)) & image;
+    const cv::Mat frame_edges = EdgeStrength(frame(context))(box - context.tl());
     const cv::Mat region = labels(box) == i;
-    if (!CompareOutlineEdges(region, frame_edges(box), background_edges(box)).IsGhost()) continue;
+    if (!CompareOutlineEdges(region, frame_edges, ghost_background_edges_(box)).IsGhost()) continue;
     ghosts(box).setTo(255, region);
     // A region already found a ghost at the last checks, one vote each.
     const double votes = cv::mean(ghost_votes_(box), region)[0];
@@ -519,10 +530,13 @@ bool BackgroundModel::CheckGhosts(const cv::Mat& frame, cv::Mat& raw) {
   }
   cv::add(ghost_votes_, 1, ghost_votes_, ghosts);
   ghost_votes_.setTo(0, ghosts == 0);
-  if (!any_repair) return false;
+  *found = any_repair;
+  if (!any_repair || !options_.repair_ghosts) return false;
   // The rim of the ghost differs from the frame by less than the threshold
   // (blur, compression), as a person's does in Seed: repair it too.
   cv::dilate(repair, repair, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(7, 7)));
+  cv::Mat background;
+  model_->getBackgroundImage(background);
   frame.copyTo(background, repair);
   raw.setTo(0, repair);
   ++ghost_repairs_;

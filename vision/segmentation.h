@@ -231,7 +231,8 @@ OutlineEdges CompareOutlineEdges(const cv::Mat& region, const cv::Mat& frame_edg
 struct BackgroundResult {
   bool restarted = false;   // the model started afresh at this frame (the first one, or a new frame size)
   bool warming_up = false;  // the frame trained the model only; raw_mask is empty
-  bool ghost_repaired = false;  // a ghost became background at this frame (docs/detector.md: Ghosts)
+  bool ghost_found = false;     // a ghost was confirmed at this frame, repaired or not (docs/detector.md: Ghosts)
+  bool ghost_repaired = false;  // a ghost became background at this frame (repair_ghosts)
   cv::Mat raw_mask;         // CV_8UC1: 255 foreground, 127 shadow (detect_shadows), 0 background
 };
 
@@ -297,10 +298,10 @@ class BackgroundModel {
   // of recent_ in turn.
   void Train(const cv::Mat& plate, bool clean_samples, const cv::Mat& repaired);
   // The ghost check of one frame (model size, exposure matched) and its raw
-  // mask (docs/detector.md: Ghosts): votes for the regions found ghosts and,
-  // for those confirmed, makes the frame the background there (Train) and
-  // clears them from `raw`; true when it did.
-  bool CheckGhosts(const cv::Mat& frame, cv::Mat& raw);
+  // mask (docs/detector.md: Ghosts): votes for the regions found ghosts;
+  // *found says whether one was confirmed, and with repair_ghosts it is made
+  // background (Train) and cleared from `raw`; true when that was done.
+  bool CheckGhosts(const cv::Mat& frame, cv::Mat& raw, bool* found);
 
   SegmentationOptions options_;
   cv::Ptr<cv::BackgroundSubtractor> model_;
@@ -313,6 +314,8 @@ class BackgroundModel {
   std::vector<cv::Mat> recent_;  // the last frames at model size, exposure matched
   int frames_since_sample_ = 0;
   cv::Mat ghost_votes_;  // CV_8UC1 at model size: checks in a row each pixel was in a ghost
+  cv::Mat ghost_background_edges_;  // EdgeStrength of the background image, refreshed now and then
+  int checks_since_ghost_background_ = 0;
   int frames_since_ghost_check_ = 0;
   int ghost_repairs_ = 0;
 };

@@ -149,6 +149,7 @@ Detection SilhouetteDetector::Detect(const cv::Mat& image, uint64_t frame_index,
   }
   Detection d = FromMask(background.raw_mask, working, ScaleOf(bgr.size(), working.size()), bgr.size(), frame_index,
                          time_ns);
+  d.report.ghost_found = background.ghost_found;
   d.report.background_repaired = background.ghost_repaired;
   d.image = bgr;
   return d;

@@ -339,6 +339,7 @@ TEST(Ghosts, APersonInThePlateWhoHasGoneIsRepairedAndFoundWhenHeComesBack) {
   const cv::Mat scene = Scene();
   const cv::Mat region = FigureRegion(scene);
   const int figure_px = cv::countNonZero(region);
+  constexpr int kEmpty = 30;  // frames of the empty scene
   for (const bool repair : {true, false}) {
     SCOPED_TRACE(repair ? "repaired" : "not repaired");
     SegmentationOptions options;
@@ -349,24 +350,36 @@ TEST(Ghosts, APersonInThePlateWhoHasGoneIsRepairedAndFoundWhenHeComesBack) {
     for (int k = 0; k < 10; ++k) samples.push_back(Noisy(scene, 100 + k));
     model.Seed(WithFigure(scene), samples);
     int ghost_frames = 0;
-    for (int f = 0; f < 30; ++f) {
-      const auto [in, out] = ForegroundInAndOut(model.Apply(Noisy(scene, f)), region);
+    std::vector<int> found_at, repaired_at;
+    for (int f = 0; f < kEmpty; ++f) {
+      const BackgroundResult r = model.Apply(Noisy(scene, f));
+      if (r.ghost_found) found_at.push_back(f);
+      if (r.ghost_repaired) repaired_at.push_back(f);
+      const auto [in, out] = ForegroundInAndOut(r, region);
       if (in > 0.5 * figure_px) ++ghost_frames;
       EXPECT_LT(out, 50) << f;
     }
     int found_frames = 0;
-    for (int f = 30; f < 60; ++f) {
-      const auto [in, out] = ForegroundInAndOut(model.Apply(Noisy(WithFigure(scene), f)), region);
+    for (int f = kEmpty; f < kEmpty + 30; ++f) {
+      const BackgroundResult r = model.Apply(Noisy(WithFigure(scene), f));
+      EXPECT_FALSE(r.ghost_found) << f;  // he matches the ghost: nothing to find
+      const auto [in, out] = ForegroundInAndOut(r, region);
       if (in > 0.8 * figure_px) ++found_frames;
       EXPECT_LT(out, 50) << f;
     }
     if (repair) {
+      // Checks at frames 0 and 5: confirmed and repaired at 5.
       EXPECT_EQ(model.GhostRepairs(), 1);
+      EXPECT_EQ(found_at, std::vector<int>{5});
+      EXPECT_EQ(repaired_at, std::vector<int>{5});
       EXPECT_EQ(ghost_frames, 0);
       EXPECT_EQ(found_frames, 30);
     } else {
+      // Checks at half the rate only report it, at each one from the second on.
       EXPECT_EQ(model.GhostRepairs(), 0);
-      EXPECT_EQ(ghost_frames, 30);
+      EXPECT_EQ(found_at, (std::vector<int>{10, 20}));
+      EXPECT_TRUE(repaired_at.empty());
+      EXPECT_EQ(ghost_frames, kEmpty);
       EXPECT_EQ(found_frames, 0);
     }
   }
