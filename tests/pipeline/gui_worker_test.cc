@@ -524,6 +524,55 @@ TEST(GuiWorker, ANewPersonRestartsTheTrackerOnce) {
   worker.Stop();
 }
 
+// docs/detector.md: Ghosts. A person stands still for frames 0-29 and then
+// has gone (30-49): the clip's mode keeps him, and the empty scene shows his
+// ghost. With the repair off the GUI reports it from the first check that
+// confirms it on; with it on, the ghost is made background.
+TEST(GuiWorker, AGhostIsReportedOrRepaired) {
+  const std::filesystem::path dir = testing::TempDir("ghost");
+  const cv::Mat background = Background();
+  std::filesystem::create_directories(dir / "frames");
+  constexpr int kFrames = 50;
+  for (int k = 0; k < kFrames; ++k) {
+    cv::Mat f = background.clone();
+    if (k < 30) DrawPerson(&f, cv::Point2d(160.0, 120.0), cv::Size(20, 60), cv::Scalar(40, 40, 220));
+    char name[32];
+    std::snprintf(name, sizeof name, "f%03d.png", k);
+    cv::imwrite((dir / "frames" / name).string(), f);
+  }
+  for (const bool repair : {false, true}) {
+    SCOPED_TRACE(repair ? "repair on" : "repair off");
+    GuiControls controls = FastControls(kFrames);
+    controls.settings.detector.repair_ghosts = repair;
+    GuiWorker worker(TinyModels(), TrackerKind::kHierarchical, MakeVideoClip((dir / "frames").string(), ""),
+                     controls);
+    ResultLog log;
+    log.Attach(&worker);
+    worker.Start(log.Callback());
+    const std::vector<GuiFrameResult> results = log.WaitFor(1, kFrames);
+    ASSERT_FALSE(worker.Failed());
+    ASSERT_EQ(results.size(), static_cast<size_t>(kFrames));
+    for (const GuiFrameResult& r : results) {
+      if (r.frame_index < 30) {
+        EXPECT_EQ(r.ghost_checks, 0) << "frame " << r.frame_index;
+      }
+    }
+    const GuiFrameResult& end = results.back();
+    if (repair) {
+      EXPECT_GE(end.background_repairs, 1);
+      EXPECT_EQ(end.ghost_checks, end.background_repairs);
+      EXPECT_EQ(end.detection_status, vision::DetectionStatus::kNoPerson) << end.target_reason;
+    } else {
+      EXPECT_EQ(end.background_repairs, 0);
+      EXPECT_GE(end.ghost_checks, 1);
+      EXPECT_GE(end.first_ghost_frame, 30);
+      EXPECT_LT(end.first_ghost_frame, 50);
+      EXPECT_NE(end.detection_status, vision::DetectionStatus::kNoPerson);  // the ghost is a blob
+    }
+    worker.Stop();
+  }
+}
+
 // docs/formats.md: Frame ranges. A clip played over frames 3-7 starts at
 // frame 3 with the clip's own numbers, ends after 7, and a seek to frame 5
 // (the clip's number, not a count of frames into the range) restarts there.
