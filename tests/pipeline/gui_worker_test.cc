@@ -346,24 +346,34 @@ void DrawPerson(cv::Mat* image, cv::Point2d centre, cv::Size half, cv::Scalar co
   cv::ellipse(*image, cv::Point(cvRound(centre.x), cvRound(centre.y)), half, 0.0, 0.0, 360.0, colour, cv::FILLED);
 }
 
+// `frames` frames of the background as dir/frames/f000.png..., with
+// draw(k, &frame) drawing the people of frame k; returns the folder.
+template <typename Draw>
+std::string WriteFrames(const std::filesystem::path& dir, int frames, Draw draw) {
+  const cv::Mat background = Background();
+  std::filesystem::create_directories(dir / "frames");
+  for (int k = 0; k < frames; ++k) {
+    cv::Mat f = background.clone();
+    draw(k, &f);
+    char name[32];
+    std::snprintf(name, sizeof name, "f%03d.png", k);
+    cv::imwrite((dir / "frames" / name).string(), f);
+  }
+  return (dir / "frames").string();
+}
+
 struct TwoPeopleClip {
   std::string folder;
   std::string plate;
 };
 
 TwoPeopleClip WriteTwoPeopleClip(const std::filesystem::path& dir) {
-  const cv::Mat background = Background();
-  std::filesystem::create_directories(dir / "frames");
-  for (int k = 0; k < kClipFrames; ++k) {
-    cv::Mat f = background.clone();
-    DrawPerson(&f, LeftPersonAt(k), cv::Size(18, 60), cv::Scalar(40, 40, 220));
-    DrawPerson(&f, RightPersonAt(k), cv::Size(24, 62), cv::Scalar(220, 60, 40));
-    char name[32];
-    std::snprintf(name, sizeof name, "f%03d.png", k);
-    cv::imwrite((dir / "frames" / name).string(), f);
-  }
-  cv::imwrite((dir / "plate.png").string(), background);
-  return {(dir / "frames").string(), (dir / "plate.png").string()};
+  const std::string folder = WriteFrames(dir, kClipFrames, [](int k, cv::Mat* f) {
+    DrawPerson(f, LeftPersonAt(k), cv::Size(18, 60), cv::Scalar(40, 40, 220));
+    DrawPerson(f, RightPersonAt(k), cv::Size(24, 62), cv::Scalar(220, 60, 40));
+  });
+  cv::imwrite((dir / "plate.png").string(), Background());
+  return {folder, (dir / "plate.png").string()};
 }
 
 // A model set small enough to train in a fraction of a second: the tests
@@ -425,6 +435,13 @@ class ResultLog {
   std::condition_variable changed_;
   std::vector<GuiFrameResult> results_;
 };
+
+// Starts `worker` with `log` attached and waits for the first run's `frames` results.
+std::vector<GuiFrameResult> StartAndWait(GuiWorker* worker, ResultLog* log, size_t frames) {
+  log->Attach(worker);
+  worker->Start(log->Callback());
+  return log->WaitFor(1, frames);
+}
 
 // The controls of the detector tests below: the video defaults, a small
 // filter, as fast as possible, holding after `pause_after` frames (-1: never).
@@ -489,26 +506,18 @@ TEST(GuiWorker, RetargetFollowsTheBlobNearestThePointFromThatFrame) {
 // tracker restarts at frame 9, as the video pipeline's does, and only there.
 TEST(GuiWorker, ANewPersonRestartsTheTrackerOnce) {
   const std::filesystem::path dir = testing::TempDir("newcomer");
-  const cv::Mat background = Background();
-  std::filesystem::create_directories(dir / "frames");
   constexpr int kFrames = 13;
-  for (int k = 0; k < kFrames; ++k) {
-    cv::Mat f = background.clone();
-    if (k <= 3) DrawPerson(&f, LeftPersonAt(k), cv::Size(18, 60), cv::Scalar(40, 40, 220));
-    if (k >= 9) DrawPerson(&f, RightPersonAt(k), cv::Size(24, 62), cv::Scalar(220, 60, 40));
-    char name[32];
-    std::snprintf(name, sizeof name, "f%03d.png", k);
-    cv::imwrite((dir / "frames" / name).string(), f);
-  }
-  cv::imwrite((dir / "plate.png").string(), background);
+  const std::string folder = WriteFrames(dir, kFrames, [](int k, cv::Mat* f) {
+    if (k <= 3) DrawPerson(f, LeftPersonAt(k), cv::Size(18, 60), cv::Scalar(40, 40, 220));
+    if (k >= 9) DrawPerson(f, RightPersonAt(k), cv::Size(24, 62), cv::Scalar(220, 60, 40));
+  });
+  cv::imwrite((dir / "plate.png").string(), Background());
   GuiControls controls = FastControls(kFrames);
   controls.settings.detector.target_max_missed_frames = 3;
   GuiWorker worker(TinyModels(), TrackerKind::kHierarchical,
-                   MakeVideoClip((dir / "frames").string(), (dir / "plate.png").string()), controls);
+                   MakeVideoClip(folder, (dir / "plate.png").string()), controls);
   ResultLog log;
-  log.Attach(&worker);
-  worker.Start(log.Callback());
-  const std::vector<GuiFrameResult> results = log.WaitFor(1, kFrames);
+  const std::vector<GuiFrameResult> results = StartAndWait(&worker, &log, kFrames);
   ASSERT_FALSE(worker.Failed());
   ASSERT_EQ(results.size(), static_cast<size_t>(kFrames));
   for (const GuiFrameResult& r : results) {
@@ -529,27 +538,17 @@ TEST(GuiWorker, ANewPersonRestartsTheTrackerOnce) {
 // ghost. With the repair off the GUI reports it from the first check that
 // confirms it on; with it on, the ghost is made background.
 TEST(GuiWorker, AGhostIsReportedOrRepaired) {
-  const std::filesystem::path dir = testing::TempDir("ghost");
-  const cv::Mat background = Background();
-  std::filesystem::create_directories(dir / "frames");
   constexpr int kFrames = 50;
-  for (int k = 0; k < kFrames; ++k) {
-    cv::Mat f = background.clone();
-    if (k < 30) DrawPerson(&f, cv::Point2d(160.0, 120.0), cv::Size(20, 60), cv::Scalar(40, 40, 220));
-    char name[32];
-    std::snprintf(name, sizeof name, "f%03d.png", k);
-    cv::imwrite((dir / "frames" / name).string(), f);
-  }
+  const std::string folder = WriteFrames(testing::TempDir("ghost"), kFrames, [](int k, cv::Mat* f) {
+    if (k < 30) DrawPerson(f, cv::Point2d(160.0, 120.0), cv::Size(20, 60), cv::Scalar(40, 40, 220));
+  });
   for (const bool repair : {false, true}) {
     SCOPED_TRACE(repair ? "repair on" : "repair off");
     GuiControls controls = FastControls(kFrames);
     controls.settings.detector.repair_ghosts = repair;
-    GuiWorker worker(TinyModels(), TrackerKind::kHierarchical, MakeVideoClip((dir / "frames").string(), ""),
-                     controls);
+    GuiWorker worker(TinyModels(), TrackerKind::kHierarchical, MakeVideoClip(folder, ""), controls);
     ResultLog log;
-    log.Attach(&worker);
-    worker.Start(log.Callback());
-    const std::vector<GuiFrameResult> results = log.WaitFor(1, kFrames);
+    const std::vector<GuiFrameResult> results = StartAndWait(&worker, &log, kFrames);
     ASSERT_FALSE(worker.Failed());
     ASSERT_EQ(results.size(), static_cast<size_t>(kFrames));
     for (const GuiFrameResult& r : results) {

@@ -35,6 +35,19 @@ cv::Mat Scene() {
   return scene;
 }
 
+// `image` with camera noise (sigma 3 levels) drawn from `seed`.
+cv::Mat Noisy(const cv::Mat& image, int seed) {
+  cv::Mat noise(image.size(), CV_16SC3);
+  cv::RNG rng(seed);
+  rng.fill(noise, cv::RNG::NORMAL, 0, 3);
+  cv::Mat noisy;
+  image.convertTo(noisy, CV_16SC3);
+  noisy += noise;
+  cv::Mat out;
+  noisy.convertTo(out, CV_8UC3);
+  return out;
+}
+
 // Frame `f` of a walk across the scene that starts with the person in view:
 // its drawn tips in *tips; with `shadow`, a darker patch of the scene (the
 // same chroma, 0.6 of its brightness) beside the feet.
@@ -54,14 +67,7 @@ cv::Mat WalkFrame(const cv::Mat& scene, int f, bool shadow, StickTips* tips) {
     roi.convertTo(roi, -1, 0.6);
   }
   *tips = DrawStickFigure(frame, pose, cv::Scalar(40, 40, 200));
-  cv::Mat noise(frame.size(), CV_16SC3);
-  cv::RNG rng(1000 + f);
-  rng.fill(noise, cv::RNG::NORMAL, 0, 3);
-  cv::Mat noisy;
-  frame.convertTo(noisy, CV_16SC3);
-  noisy += noise;
-  noisy.convertTo(frame, CV_8UC3);
-  return frame;
+  return Noisy(frame, 1000 + f);
 }
 
 // The walk as an image folder; tips[f] are frame f's drawn tips.
@@ -307,18 +313,6 @@ TEST(OutlineEdges, AnOutlineOfTheFrameIsAnObjectOneOfTheBackgroundOnlyAGhost) {
   EXPECT_THROW(EdgeStrength(cv::Mat()), std::invalid_argument);
 }
 
-// Frame f of the empty scene with camera noise.
-cv::Mat Noisy(const cv::Mat& image, int f) {
-  cv::Mat noise(image.size(), CV_16SC3);
-  cv::RNG rng(5000 + f);
-  rng.fill(noise, cv::RNG::NORMAL, 0, 3);
-  cv::Mat noisy;
-  image.convertTo(noisy, CV_16SC3);
-  noisy += noise;
-  cv::Mat out;
-  noisy.convertTo(out, CV_8UC3);
-  return out;
-}
 
 // Foreground pixels (raw mask >= 200) of a frame inside `region`, and away
 // from it: beyond its rim of 4 pixels, where the seeded model flickers (the
@@ -347,12 +341,12 @@ TEST(Ghosts, APersonInThePlateWhoHasGoneIsRepairedAndFoundWhenHeComesBack) {
     options.compensate_exposure = false;
     BackgroundModel model(options);
     std::vector<cv::Mat> samples;
-    for (int k = 0; k < 10; ++k) samples.push_back(Noisy(scene, 100 + k));
+    for (int k = 0; k < 10; ++k) samples.push_back(Noisy(scene, 5100 + k));
     model.Seed(WithFigure(scene), samples);
     int ghost_frames = 0;
     std::vector<int> found_at, repaired_at;
     for (int f = 0; f < kEmpty; ++f) {
-      const BackgroundResult r = model.Apply(Noisy(scene, f));
+      const BackgroundResult r = model.Apply(Noisy(scene, 5000 + f));
       if (r.ghost_found) found_at.push_back(f);
       if (r.ghost_repaired) repaired_at.push_back(f);
       const auto [in, out] = ForegroundInAndOut(r, region);
@@ -361,7 +355,7 @@ TEST(Ghosts, APersonInThePlateWhoHasGoneIsRepairedAndFoundWhenHeComesBack) {
     }
     int found_frames = 0;
     for (int f = kEmpty; f < kEmpty + 30; ++f) {
-      const BackgroundResult r = model.Apply(Noisy(WithFigure(scene), f));
+      const BackgroundResult r = model.Apply(Noisy(WithFigure(scene), 5000 + f));
       EXPECT_FALSE(r.ghost_found) << f;  // he matches the ghost: nothing to find
       const auto [in, out] = ForegroundInAndOut(r, region);
       if (in > 0.8 * figure_px) ++found_frames;
@@ -398,11 +392,11 @@ TEST(Ghosts, APersonStandingStillIsNeverAGhost) {
     options.repair_ghosts = true;
     options.warmup_frames = 10;
     BackgroundModel model(options);
-    if (seeded) model.Seed(scene, {Noisy(scene, 100), Noisy(scene, 101), Noisy(scene, 102)});
-    for (int f = 0; f < (seeded ? 0 : 10); ++f) model.Apply(Noisy(scene, f));
+    if (seeded) model.Seed(scene, {Noisy(scene, 5100), Noisy(scene, 5101), Noisy(scene, 5102)});
+    for (int f = 0; f < (seeded ? 0 : 10); ++f) model.Apply(Noisy(scene, 5000 + f));
     ASSERT_TRUE(model.IsWarmedUp());
     for (int f = 10; f < 200; ++f) {
-      const auto [in, out] = ForegroundInAndOut(model.Apply(Noisy(WithFigure(scene), f)), region);
+      const auto [in, out] = ForegroundInAndOut(model.Apply(Noisy(WithFigure(scene), 5000 + f)), region);
       EXPECT_GT(in, 0.8 * figure_px) << f;
       EXPECT_LT(out, 50) << f;
     }
