@@ -119,8 +119,15 @@ int RunGui(const GuiArgs& a) {
     if (shown.have_frame) {
       std::printf("frame %llu: ", static_cast<unsigned long long>(shown.frame_index));
       if (shown.target_point_px) std::printf("target point (%.1f, %.1f), ", shown.target_point_px->x, shown.target_point_px->y);
-      std::printf("followed blob at (%.1f, %.1f): %s\n", shown.centroid_px.x, shown.centroid_px.y,
-                  shown.target_reason.c_str());
+      // A frame without a followed blob (no one, or no image: docs/formats.md:
+      // Frames missing from the stream) has no position to give.
+      if (shown.centroid_px) {
+        std::printf("followed blob at (%.1f, %.1f): %s\n", shown.centroid_px->x, shown.centroid_px->y,
+                    shown.target_reason.c_str());
+      } else {
+        std::printf("no blob followed (%s)\n",
+                    shown.target_reason.empty() ? "no image" : shown.target_reason.c_str());
+      }
     }
   }
   return 0;

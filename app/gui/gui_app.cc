@@ -518,7 +518,7 @@ GuiAppResult RunGuiApp(const HierarchicalModelSet& models, GuiWorker* worker, co
       result.frame_index = last->frame_index;
       result.target_reason = last->target_reason;
       result.target_point_px = last->target_point_px;
-      result.centroid_px = last->centroid_px;
+      if (!last->blob_box.empty()) result.centroid_px = last->centroid_px;
     }
   }
   worker->Stop();  // rethrows the worker's error

@@ -37,7 +37,7 @@ struct GuiAppResult {
   uint64_t frame_index = 0;             // the last one
   std::string target_reason;            // its detector report's reason for the target
   std::optional<cv::Point2d> target_point_px;  // the target point it ran with
-  cv::Point2d centroid_px;              // the followed blob's centroid
+  std::optional<cv::Point2d> centroid_px;  // the followed blob's centroid; none without a followed blob
   std::optional<cv::Point2d> clicked_px;  // where the last click on the video chose the target, frame pixels
 };
 
