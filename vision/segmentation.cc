@@ -18,6 +18,14 @@ namespace {
 
 bool ValidRate(double v) { return v == -1.0 || (std::isfinite(v) && v >= 0.0 && v <= 1.0); }
 
+// `mask` widened a little: the rim of a person (or of a ghost) differs from
+// the background by less than any threshold (blur, compression).
+cv::Mat WidenRim(const cv::Mat& mask) {
+  cv::Mat wide;
+  cv::dilate(mask, wide, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(7, 7)));
+  return wide;
+}
+
 }  // namespace
 
 bool SegmentationOptions::Check(std::string* error) const {
@@ -313,15 +321,15 @@ void BackgroundModel::Reset() {
   model_.reset();
   model_size_ = cv::Size();
   frames_learned_ = 0;
-  exposure_reference_.release();
-  frames_since_reference_ = 0;
+  background_image_.release();
+  background_edges_.release();
+  frames_since_background_ = 0;
   samples_.clear();
   recent_.clear();
   seeded_ = false;
   frames_since_sample_ = 0;
   ghost_votes_.release();
   frames_since_ghost_check_ = 0;
-  ghost_background_edges_.release();
   ghost_repairs_ = 0;
 }
 
@@ -389,11 +397,8 @@ cv::Mat BackgroundModel::CleanSample(const cv::Mat& sample, const cv::Mat& plate
   cv::Mat largest = cv::max(cv::max(planes[0], planes[1]), planes[2]);
   cv::Mat moving;
   cv::compare(largest, options_.clip_background_clean_threshold, moving, cv::CMP_GT);
-  // The rim of a person is darker or lighter by less than the threshold
-  // (blur, compression): widen the replaced region a little.
-  cv::dilate(moving, moving, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(7, 7)));
   cv::Mat cleaned = sample.clone();
-  plate.copyTo(cleaned, moving);
+  plate.copyTo(cleaned, WidenRim(moving));
   return cleaned;
 }
 
@@ -416,11 +421,27 @@ void BackgroundModel::Train(const cv::Mat& plate, bool clean_samples, const cv::
     model_->apply(sample, unused, 1.0 / learned);
   }
   frames_learned_ += learned;
-  exposure_reference_.release();
-  frames_since_reference_ = 0;
+  background_image_.release();
+  background_edges_.release();
+  frames_since_background_ = 0;
   ghost_votes_.release();
   frames_since_ghost_check_ = 0;
-  ghost_background_edges_.release();
+}
+
+const cv::Mat& BackgroundModel::BackgroundImage(cv::Size size) {
+  // Refreshed now and then, so that it follows the slow changes the model
+  // learns (learning_rate), but not every frame: it is a pass over the model.
+  constexpr int kRefreshFrames = 100;
+  if (background_image_.empty() || frames_since_background_ >= kRefreshFrames) {
+    cv::Mat background;
+    model_->getBackgroundImage(background);
+    if (background.size() == size && background.type() == CV_8UC3) {
+      background_image_ = background;
+      background_edges_.release();
+    }
+    frames_since_background_ = 0;
+  }
+  return background_image_;
 }
 
 BackgroundResult BackgroundModel::Apply(const cv::Mat& image) {
@@ -449,13 +470,10 @@ BackgroundResult BackgroundModel::Apply(const cv::Mat& image) {
     constexpr size_t kMaxSamples = 25;
     if (!seeded_ && ++frames_since_sample_ >= kSampleEvery) {
       frames_since_sample_ = 0;
-      cv::Mat background;
-      model_->getBackgroundImage(background);
-      if (background.size() == matched.size() && background.type() == CV_8UC3) {
-        cv::Mat moving = raw > 0;
-        cv::dilate(moving, moving, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(7, 7)));
+      const cv::Mat& background = BackgroundImage(matched.size());
+      if (!background.empty()) {
         cv::Mat sample = matched.clone();
-        background.copyTo(sample, moving);
+        background.copyTo(sample, WidenRim(raw > 0));
         if (samples_.size() >= kMaxSamples) samples_.erase(samples_.begin());
         samples_.push_back(sample);
       }
@@ -478,6 +496,7 @@ BackgroundResult BackgroundModel::Apply(const cv::Mat& image) {
     result.ghost_repaired = CheckGhosts(matched, raw, &result.ghost_found);
   // Until the next check, what it found a ghost is not foreground.
   if (options_.repair_ghosts && !ghost_votes_.empty()) raw.setTo(0, ghost_votes_ > 0);
+  ++frames_since_background_;
   if (raw.size() != bgr.size()) cv::resize(raw, raw, bgr.size(), 0.0, 0.0, cv::INTER_NEAREST);
   result.raw_mask = raw;
   return result;
@@ -485,16 +504,10 @@ BackgroundResult BackgroundModel::Apply(const cv::Mat& image) {
 
 bool BackgroundModel::CheckGhosts(const cv::Mat& frame, cv::Mat& raw, bool* found) {
   *found = false;
-  // The background image changes slowly (learning_rate): its edges are
-  // taken afresh every kRefreshChecks checks and after a repair.
-  constexpr int kRefreshChecks = 20;
-  if (ghost_background_edges_.empty() || ++checks_since_ghost_background_ >= kRefreshChecks) {
-    cv::Mat background;
-    model_->getBackgroundImage(background);
-    if (background.size() != frame.size() || background.type() != CV_8UC3) return false;
-    ghost_background_edges_ = EdgeStrength(background);
-    checks_since_ghost_background_ = 0;
-  }
+  // The background's edges go with its image (BackgroundImage).
+  const cv::Mat& background = BackgroundImage(frame.size());
+  if (background.empty()) return false;
+  if (background_edges_.empty()) background_edges_ = EdgeStrength(background);
   // The regions: the foreground without specks, its fragments joined a little.
   cv::Mat foreground;
   cv::compare(raw, options_.foreground_threshold, foreground, cv::CMP_GE);
@@ -519,7 +532,7 @@ bool BackgroundModel::CheckGhosts(const cv::Mat& frame, cv::Mat& raw, bool* foun
     const cv::Rect context = (component + cv::Size(6, 6) - cv::Point(3, 3)) & image;
     const cv::Mat frame_edges = EdgeStrength(frame(context))(box - context.tl());
     const cv::Mat region = labels(box) == i;
-    if (!CompareOutlineEdges(region, frame_edges, ghost_background_edges_(box)).IsGhost()) continue;
+    if (!CompareOutlineEdges(region, frame_edges, background_edges_(box)).IsGhost()) continue;
     ghosts(box).setTo(255, region);
     // A region already found a ghost at the last checks, one vote each.
     const double votes = cv::mean(ghost_votes_(box), region)[0];
@@ -532,15 +545,13 @@ bool BackgroundModel::CheckGhosts(const cv::Mat& frame, cv::Mat& raw, bool* foun
   ghost_votes_.setTo(0, ghosts == 0);
   *found = any_repair;
   if (!any_repair || !options_.repair_ghosts) return false;
-  // The rim of the ghost differs from the frame by less than the threshold
-  // (blur, compression), as a person's does in Seed: repair it too.
-  cv::dilate(repair, repair, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(7, 7)));
-  cv::Mat background;
-  model_->getBackgroundImage(background);
-  frame.copyTo(background, repair);
+  // Its rim too, as a person's in Seed.
+  repair = WidenRim(repair);
+  cv::Mat plate = background.clone();
+  frame.copyTo(plate, repair);
   raw.setTo(0, repair);
   ++ghost_repairs_;
-  Train(background, true, repair);
+  Train(plate, true, repair);
   return true;
 }
 
@@ -590,17 +601,10 @@ OutlineEdges CompareOutlineEdges(const cv::Mat& region, const cv::Mat& frame_edg
 }
 
 cv::Mat BackgroundModel::CompensateExposure(const cv::Mat& bgr) {
-  // The reference is the model's background image, refreshed now and then so
-  // that it follows slow changes the model has learned.
-  constexpr int kRefreshFrames = 100;
-  if (exposure_reference_.empty() || ++frames_since_reference_ >= kRefreshFrames) {
-    cv::Mat background;
-    model_->getBackgroundImage(background);
-    if (background.size() == bgr.size() && background.type() == CV_8UC3) exposure_reference_ = background;
-    frames_since_reference_ = 0;
-  }
-  if (exposure_reference_.empty()) return bgr;
-  return MatchExposure(bgr, exposure_reference_);
+  // The reference is the model's background image (BackgroundImage).
+  const cv::Mat& reference = BackgroundImage(bgr.size());
+  if (reference.empty()) return bgr;
+  return MatchExposure(bgr, reference);
 }
 
 }  // namespace hgpt::vision

@@ -288,6 +288,11 @@ class BackgroundModel {
   // The image the model sees: `bgr` scaled down to at most background_height_px rows.
   cv::Mat ToModelSize(const cv::Mat& bgr) const;
   cv::Mat CompensateExposure(const cv::Mat& bgr);
+  // The model's background image of `size` (model size, CV_8UC3): taken
+  // afresh every 100 frames (Apply counts them) and after the model is
+  // trained again, kept otherwise; empty when the model has none of that
+  // size. Exposure matching and the ghost check share it.
+  const cv::Mat& BackgroundImage(cv::Size size);
   // `sample` with its pixels that differ from `plate` (same size, CV_8UC3)
   // by more than clip_background_clean_threshold, widened a little, replaced
   // by the plate's: a person or a shadow gone from it.
@@ -307,15 +312,14 @@ class BackgroundModel {
   cv::Ptr<cv::BackgroundSubtractor> model_;
   cv::Size model_size_;
   int frames_learned_ = 0;
-  cv::Mat exposure_reference_;  // background image the exposure is matched to
-  int frames_since_reference_ = 0;
+  cv::Mat background_image_;  // BackgroundImage(): exposure matching's reference, the ghost check's background
+  cv::Mat background_edges_;  // its EdgeStrength, when the ghost check has needed it
+  int frames_since_background_ = 0;
   std::vector<cv::Mat> samples_;  // of the scene at model size: Seed's, then a frame now and then
   bool seeded_ = false;  // by Seed(), not warmed up
   std::vector<cv::Mat> recent_;  // the last frames at model size, exposure matched
   int frames_since_sample_ = 0;
   cv::Mat ghost_votes_;  // CV_8UC1 at model size: checks in a row each pixel was in a ghost
-  cv::Mat ghost_background_edges_;  // EdgeStrength of the background image, refreshed now and then
-  int checks_since_ghost_background_ = 0;
   int frames_since_ghost_check_ = 0;
   int ghost_repairs_ = 0;
 };
