@@ -126,7 +126,7 @@ int RunEvalVideo(const EvalVideoArgs& a) {
   if (r.run.decode_failures > 0)
     Warn(DescribeMissingFrames(r.run, *source) + "; the marks are matched by these frame numbers, not by a count of "
                                                  "the images read");
-  if (const std::string ghosts = DescribeGhosts(r.run); !ghosts.empty()) Warn(ghosts);
+  if (const std::string ghosts = DescribeGhosts(r.run.ghosts); !ghosts.empty()) Warn(ghosts);
   std::printf("eval video: %s, %lld frames tracked (%s tracker, %d particles, view %s, %lld restarts for a new "
               "person), marks %s\n",
               a.video.c_str(), static_cast<long long>(r.run.frames_written), TrackerKindName(options.track.kind).c_str(),

@@ -80,7 +80,7 @@ void PrintStageStats(const VideoTrackResult& r) {
   std::printf("detector:");
   for (const auto& [status, count] : r.detection_counts) std::printf(" %s %lld", status.c_str(), static_cast<long long>(count));
   std::printf("; ghosts found at %lld checks, repaired at %lld (docs/detector.md: Ghosts)\n",
-              static_cast<long long>(r.ghost_frames), static_cast<long long>(r.background_repairs));
+              static_cast<long long>(r.ghosts.checks), static_cast<long long>(r.ghosts.repairs));
   std::printf("filter: mean ESS %.1f, resampled %lld of %lld frames, restarted %lld times for a new person\n",
               r.mean_ess, static_cast<long long>(r.resampled_frames), static_cast<long long>(r.frames_written),
               static_cast<long long>(r.tracker_restarts));
@@ -244,7 +244,7 @@ int RunTrack(const TrackArgs& a) {
   if (!r.overlay_codec.empty()) std::printf("overlay video: %s (%s)\n", vo.overlay_mp4.c_str(), r.overlay_codec.c_str());
   if (a.stats) PrintStageStats(r);
   if (r.decode_failures > 0) Warn(DescribeMissingFrames(r, *source));
-  if (const std::string ghosts = DescribeGhosts(r); !ghosts.empty()) Warn(ghosts);
+  if (const std::string ghosts = DescribeGhosts(r.ghosts); !ghosts.empty()) Warn(ghosts);
   // A truncated file decodes up to where it was cut and then looks like its
   // end: the outputs are valid for the frames read, but the run failed. The
   // stated count of some containers (MKV, WebM, variable frame rate) is

@@ -278,7 +278,7 @@ void GuiWorker::Run() {
   uint64_t applied_settings = 0, applied_seek = 0, applied_steps = 0, applied_retarget = 0;
   bool first = true, ended = false;
   uint64_t since_start = 0, starts = 0;
-  int64_t ghost_checks = 0, first_ghost_frame = -1, ghost_repairs = 0;  // since the last start
+  vision::GhostTally ghosts;  // since the last start
   uint64_t current_frame = 0;
   cv::Mat last_image;  // the last frame's image since the (re)start, for a frame without one
   std::string detector_key;
@@ -373,8 +373,7 @@ void GuiWorker::Run() {
       }
       applied_seek = c.seek_generation;
       since_start = 0;
-      ghost_checks = ghost_repairs = 0;
-      first_ghost_frame = -1;
+      ghosts = vision::GhostTally();
       ++starts;
       ended = false;
       first = false;
@@ -431,11 +430,8 @@ void GuiWorker::Run() {
     }
     r.true_view = clip_->TrueView(r.frame_index);
     r.frames_since_start = ++since_start;
-    if (report.ghost_found && ghost_checks++ == 0) first_ghost_frame = static_cast<int64_t>(r.frame_index);
-    ghost_repairs += report.background_repaired ? 1 : 0;
-    r.ghost_checks = ghost_checks;
-    r.first_ghost_frame = first_ghost_frame;
-    r.background_repairs = ghost_repairs;
+    ghosts.Add(report, r.frame_index);
+    r.ghosts = ghosts;
     if (decoded && !f.detection.image.empty()) {
       r.image = Annotate(f);
       r.frame_size = f.detection.image.size();

@@ -134,11 +134,7 @@ struct GuiFrameResult {
   std::string target_reason;
   int target_id = -1;              // the person followed (DetectorReport::target_id)
   bool tracker_restarted = false;  // the tracker started afresh here, for a new person
-  // Ghosts in the background since the last (re)start (docs/detector.md:
-  // Ghosts): checks that found one, the frame of the first, and repairs.
-  int64_t ghost_checks = 0;
-  int64_t first_ghost_frame = -1;
-  int64_t background_repairs = 0;
+  vision::GhostTally ghosts;  // in the background since the last (re)start (docs/detector.md: Ghosts)
   // The target point of the detector settings this frame ran with, when set
   // (detector.target_x_px, target_y_px >= 0).
   std::optional<cv::Point2d> target_point_px;

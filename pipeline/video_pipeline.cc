@@ -42,10 +42,7 @@ class ResultSink : public FrameSink {
     }
     result_->resampled_frames += f.estimate.resampled ? 1 : 0;
     result_->tracker_restarts += f.tracker_restarted ? 1 : 0;
-    result_->background_repairs += f.detection.report.background_repaired ? 1 : 0;
-    if (f.detection.report.ghost_found) {
-      if (result_->ghost_frames++ == 0) result_->first_ghost_frame = static_cast<int64_t>(f.estimate.frame_index);
-    }
+    result_->ghosts.Add(f.detection.report, f.estimate.frame_index);
     if (f.detection.report.status == vision::DetectionStatus::kDecodeFailure && result_->first_missing_frame < 0)
       result_->first_missing_frame = static_cast<int64_t>(f.estimate.frame_index);
     if (!keep_frames_) return;
@@ -266,10 +263,10 @@ TrackedFrame OverlayStage::Process(TrackedFrame f) {
   return f;
 }
 
-std::string DescribeGhosts(const VideoTrackResult& result) {
-  if (result.ghost_frames == 0 || result.background_repairs > 0) return "";
-  return "the background holds a ghost, first found at frame " + std::to_string(result.first_ghost_frame) + " (" +
-         std::to_string(result.ghost_frames) +
+std::string DescribeGhosts(const vision::GhostTally& ghosts) {
+  if (ghosts.checks == 0 || ghosts.repairs > 0) return "";
+  return "the background holds a ghost, first found at frame " + std::to_string(ghosts.first_frame) + " (" +
+         std::to_string(ghosts.checks) +
          " checks): something the frames sampled for it saw has gone, most likely a person who stayed in one place; "
          "it is foreground there, and a person who comes to it can be missed. --detector-repair-ghosts makes it "
          "background, or give a clean plate with --background IMAGE (docs/detector.md: Ghosts)";

@@ -177,9 +177,7 @@ struct VideoTrackResult {
   double mean_ess = 0.0;                           // effective sample size, mean over the started frames
   int64_t resampled_frames = 0;                    // frames after which the filter resampled
   int64_t tracker_restarts = 0;                    // frames where the tracker started afresh for a new person
-  int64_t background_repairs = 0;                  // frames where a ghost became background (docs/detector.md: Ghosts)
-  int64_t ghost_frames = 0;                        // frames whose check found a ghost, repaired or not
-  int64_t first_ghost_frame = -1;                  // frame number of the first of them (-1: none)
+  vision::GhostTally ghosts;                       // found and repaired (docs/detector.md: Ghosts)
   int64_t decode_failures = 0;
   int64_t first_missing_frame = -1;  // frame number of the first frame without an image (-1: none)
   // Frames the stream ended short of its stated count (truncated or damaged
@@ -198,7 +196,7 @@ std::string DescribeMissingFrames(const VideoTrackResult& result, const vision::
 // (docs/detector.md: Ghosts; the repair off): where it was first found, how
 // often, what it does and what to do; empty when none was found or the
 // ghosts were repaired.
-std::string DescribeGhosts(const VideoTrackResult& result);
+std::string DescribeGhosts(const vision::GhostTally& ghosts);
 
 // Runs the pipeline over a source until its end, an error (rethrown here
 // after every stage stopped and every sink closed) or *stop (outputs are

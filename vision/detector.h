@@ -9,6 +9,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,18 @@ struct DetectorReport {
   // at this frame, and made it background (docs/detector.md: Ghosts).
   bool ghost_found = false;
   bool background_repaired = false;
+};
+
+// The ghosts of a run (docs/detector.md: Ghosts), counted from its
+// detector reports: what `track` warns of and the GUI shows.
+struct GhostTally {
+  int64_t checks = 0;        // frames whose check confirmed a ghost, repaired or not
+  int64_t first_frame = -1;  // frame number of the first of them (-1: none)
+  int64_t repairs = 0;       // frames where a ghost became background
+  void Add(const DetectorReport& report, uint64_t frame_index) {
+    if (report.ghost_found && checks++ == 0) first_frame = static_cast<int64_t>(frame_index);
+    repairs += report.background_repaired ? 1 : 0;
+  }
 };
 
 // What the detector stage hands downstream.

@@ -233,12 +233,12 @@ bool DrawControls(const HierarchicalModelSet& models, GuiWorker* worker, const G
       ImGui::Text("followed blob at (%.0f, %.0f), %d x %d px", last->centroid_px.x, last->centroid_px.y,
                   last->blob_box.width, last->blob_box.height);
     if (!last->target_reason.empty()) ImGui::TextWrapped("why: %s", last->target_reason.c_str());
-    if (last->background_repairs > 0) {
-      ImGui::Text("background: %lld ghosts made background", static_cast<long long>(last->background_repairs));
-    } else if (last->ghost_checks > 0) {
+    if (last->ghosts.repairs > 0) {
+      ImGui::Text("background: %lld ghosts made background", static_cast<long long>(last->ghosts.repairs));
+    } else if (last->ghosts.checks > 0) {
       // docs/detector.md: Ghosts. The repair is off: say so, and how to turn it on.
       ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.2f, 1.0f), "background: a ghost since frame %lld",
-                         static_cast<long long>(last->first_ghost_frame));
+                         static_cast<long long>(last->ghosts.first_frame));
       ImGui::TextWrapped("someone who stayed in one place has gone; tick repair_ghosts (Detector) to make it "
                          "background");
     }

@@ -553,19 +553,19 @@ TEST(GuiWorker, AGhostIsReportedOrRepaired) {
     ASSERT_EQ(results.size(), static_cast<size_t>(kFrames));
     for (const GuiFrameResult& r : results) {
       if (r.frame_index < 30) {
-        EXPECT_EQ(r.ghost_checks, 0) << "frame " << r.frame_index;
+        EXPECT_EQ(r.ghosts.checks, 0) << "frame " << r.frame_index;
       }
     }
     const GuiFrameResult& end = results.back();
     if (repair) {
-      EXPECT_GE(end.background_repairs, 1);
-      EXPECT_EQ(end.ghost_checks, end.background_repairs);
+      EXPECT_GE(end.ghosts.repairs, 1);
+      EXPECT_EQ(end.ghosts.checks, end.ghosts.repairs);
       EXPECT_EQ(end.detection_status, vision::DetectionStatus::kNoPerson) << end.target_reason;
     } else {
-      EXPECT_EQ(end.background_repairs, 0);
-      EXPECT_GE(end.ghost_checks, 1);
-      EXPECT_GE(end.first_ghost_frame, 30);
-      EXPECT_LT(end.first_ghost_frame, 50);
+      EXPECT_EQ(end.ghosts.repairs, 0);
+      EXPECT_GE(end.ghosts.checks, 1);
+      EXPECT_GE(end.ghosts.first_frame, 30);
+      EXPECT_LT(end.ghosts.first_frame, 50);
       EXPECT_NE(end.detection_status, vision::DetectionStatus::kNoPerson);  // the ghost is a blob
     }
     worker.Stop();

@@ -445,15 +445,15 @@ TEST(DescribeMissingFrames, NamesTheFileOfAnImageFolder) {
 // A ghost left in the background is a warning that says where and what to
 // do (docs/detector.md: Ghosts); none when there was none or it was repaired.
 TEST(DescribeGhosts, WarnsOfAGhostLeftInTheBackgroundOnly) {
-  VideoTrackResult r;
+  vision::GhostTally r;
   EXPECT_EQ(DescribeGhosts(r), "");
-  r.ghost_frames = 3;
-  r.first_ghost_frame = 30;
+  r.checks = 3;
+  r.first_frame = 30;
   const std::string warning = DescribeGhosts(r);
   EXPECT_NE(warning.find("first found at frame 30 (3 checks)"), std::string::npos) << warning;
   EXPECT_NE(warning.find("--detector-repair-ghosts"), std::string::npos) << warning;
   EXPECT_NE(warning.find("--background IMAGE"), std::string::npos) << warning;
-  r.background_repairs = 3;
+  r.repairs = 3;
   EXPECT_EQ(DescribeGhosts(r), "");
 }
 
