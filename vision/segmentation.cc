@@ -513,8 +513,8 @@ bool BackgroundModel::CheckGhosts(const cv::Mat& frame, cv::Mat& raw, bool* foun
   cv::compare(raw, options_.foreground_threshold, foreground, cv::CMP_GE);
   cv::morphologyEx(foreground, foreground, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3)));
   cv::morphologyEx(foreground, foreground, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(foreground, labels, stats, centroids, 8, CV_32S);
+  const Regions regions = ConnectedRegions(foreground);
+  const int n = static_cast<int>(regions.area.size());
   if (ghost_votes_.size() != frame.size()) ghost_votes_ = cv::Mat::zeros(frame.size(), CV_8UC1);
   cv::Mat ghosts = cv::Mat::zeros(frame.size(), CV_8UC1);
   cv::Mat repair = cv::Mat::zeros(frame.size(), CV_8UC1);
@@ -523,15 +523,14 @@ bool BackgroundModel::CheckGhosts(const cv::Mat& frame, cv::Mat& raw, bool* foun
   const double min_area = std::max(20.0, 5e-4 * static_cast<double>(frame.total()));
   const cv::Rect image(0, 0, frame.cols, frame.rows);
   for (int i = 1; i < n; ++i) {
-    if (stats.at<int>(i, cv::CC_STAT_AREA) < min_area) continue;
+    if (regions.area[i] < min_area) continue;
     // The region's box with a pixel round it, so that its outline is inside;
     // the frame's edges in it from two pixels more, as over the whole frame.
-    const cv::Rect component(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
-                             stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
+    const cv::Rect& component = regions.box[i];
     const cv::Rect box = (component + cv::Size(2, 2) - cv::Point(1, 1)) & image;
     const cv::Rect context = (component + cv::Size(6, 6) - cv::Point(3, 3)) & image;
     const cv::Mat frame_edges = EdgeStrength(frame(context))(box - context.tl());
-    const cv::Mat region = labels(box) == i;
+    const cv::Mat region = regions.labels(box) == i;
     if (!CompareOutlineEdges(region, frame_edges, background_edges_(box)).IsGhost()) continue;
     ghosts(box).setTo(255, region);
     // A region already found a ghost at the last checks, one vote each.
@@ -553,6 +552,29 @@ bool BackgroundModel::CheckGhosts(const cv::Mat& frame, cv::Mat& raw, bool* foun
   ++ghost_repairs_;
   Train(plate, true, repair);
   return true;
+}
+
+Regions ConnectedRegions(const cv::Mat& binary) {
+  if (binary.type() != CV_8UC1) throw std::invalid_argument("ConnectedRegions: the image must be CV_8UC1");
+  Regions regions;
+  const int n = cv::connectedComponents(binary, regions.labels, 8, CV_32S);
+  regions.area.assign(static_cast<size_t>(n), 0);
+  std::vector<int> x0(n, binary.cols), y0(n, binary.rows), x1(n, -1), y1(n, -1);
+  for (int y = 0; y < binary.rows; ++y) {
+    const int* row = regions.labels.ptr<int>(y);
+    for (int x = 0; x < binary.cols; ++x) {
+      const int l = row[x];
+      ++regions.area[l];
+      x0[l] = std::min(x0[l], x);
+      x1[l] = std::max(x1[l], x);
+      y0[l] = std::min(y0[l], y);
+      y1[l] = std::max(y1[l], y);
+    }
+  }
+  regions.box.resize(static_cast<size_t>(n));
+  for (int l = 0; l < n; ++l)
+    if (regions.area[l] > 0) regions.box[l] = cv::Rect(x0[l], y0[l], x1[l] - x0[l] + 1, y1[l] - y0[l] + 1);
+  return regions;
 }
 
 cv::Mat EdgeStrength(const cv::Mat& image) {

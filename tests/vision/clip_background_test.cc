@@ -314,6 +314,43 @@ TEST(OutlineEdges, AnOutlineOfTheFrameIsAnObjectOneOfTheBackgroundOnlyAGhost) {
 }
 
 
+// The regions' labels, areas and boxes are OpenCV's, on blobs of many shapes
+// (rings with holes, touching diagonally, at the image's edges) and on an
+// empty and a full image.
+TEST(ConnectedRegions, GivesTheLabelsAndStatisticsOfConnectedComponentsWithStats) {
+  cv::RNG rng(7);
+  for (int trial = 0; trial < 6; ++trial) {
+    cv::Mat binary = cv::Mat::zeros(240 + trial, 320 - trial, CV_8UC1);
+    if (trial == 4) binary.setTo(255);
+    if (trial < 4) {
+      for (int k = 0; k < 25; ++k) {
+        const cv::Point c(rng.uniform(-10, binary.cols + 10), rng.uniform(-10, binary.rows + 10));
+        const int r = rng.uniform(1, 30);
+        cv::circle(binary, c, r, 255, k % 3 == 0 ? 2 : cv::FILLED);
+      }
+      binary.at<uchar>(0, 0) = 255;
+      binary.at<uchar>(1, 1) = 255;  // a diagonal neighbour: one region
+    }
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(binary, labels, stats, centroids, 8, CV_32S);
+    const Regions regions = ConnectedRegions(binary);
+    ASSERT_EQ(static_cast<int>(regions.area.size()), n) << trial;
+    ASSERT_EQ(regions.box.size(), regions.area.size());
+    EXPECT_EQ(cv::countNonZero(regions.labels != labels), 0) << trial;
+    for (int i = 0; i < n; ++i) {
+      EXPECT_EQ(regions.area[i], stats.at<int>(i, cv::CC_STAT_AREA)) << trial << " label " << i;
+      EXPECT_EQ(regions.box[i], cv::Rect(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
+                                         stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT)))
+          << trial << " label " << i;
+    }
+    if (trial < 4) {
+      EXPECT_GT(n, 5) << trial;
+    }
+  }
+  EXPECT_THROW(ConnectedRegions(cv::Mat::zeros(10, 10, CV_32FC1)), std::invalid_argument);
+  EXPECT_THROW(ConnectedRegions(cv::Mat()), std::invalid_argument);
+}
+
 // Foreground pixels (raw mask >= 200) of a frame inside `region`, and away
 // from it: beyond its rim of 4 pixels, where the seeded model flickers (the
 // samples, cleaned, hold the plate's noiseless values there).
