@@ -555,7 +555,8 @@ bool BackgroundModel::CheckGhosts(const cv::Mat& frame, cv::Mat& raw, bool* foun
 }
 
 Regions ConnectedRegions(const cv::Mat& binary) {
-  if (binary.type() != CV_8UC1) throw std::invalid_argument("ConnectedRegions: the image must be CV_8UC1");
+  if (binary.empty() || binary.type() != CV_8UC1)
+    throw std::invalid_argument("ConnectedRegions: the image must be a non-empty CV_8UC1");
   Regions regions;
   const int n = cv::connectedComponents(binary, regions.labels, 8, CV_32S);
   regions.area.assign(static_cast<size_t>(n), 0);

@@ -213,12 +213,13 @@ cv::Mat EdgeStrength(const cv::Mat& image);
 // The 8-connected regions of a binary image (CV_8UC1, non-zero inside): the
 // label image (CV_32S, 0 outside, 1..n-1 for the regions, as
 // cv::connectedComponents numbers them) and each label's area and bounding
-// box (index 0, the outside, included). The same labels and statistics as
+// box (index 0, the outside, included; an empty box where the outside has no
+// pixel). The same labels and statistics as
 // cv::connectedComponentsWithStats, which the ghost check does not call:
 // its statistics are allocated inside OpenCV's parallel loop, where
 // ThreadSanitizer cannot see the join, and it reports them as a race
 // (docs/conventions.md: ThreadSanitizer). Throws std::invalid_argument for
-// another type.
+// an empty image or another type.
 struct Regions {
   cv::Mat labels;
   std::vector<int> area;

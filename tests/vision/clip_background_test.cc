@@ -339,6 +339,10 @@ TEST(ConnectedRegions, GivesTheLabelsAndStatisticsOfConnectedComponentsWithStats
     EXPECT_EQ(cv::countNonZero(regions.labels != labels), 0) << trial;
     for (int i = 0; i < n; ++i) {
       EXPECT_EQ(regions.area[i], stats.at<int>(i, cv::CC_STAT_AREA)) << trial << " label " << i;
+      if (regions.area[i] == 0) {  // the outside of a full image: OpenCV's box is undefined
+        EXPECT_EQ(regions.box[i], cv::Rect()) << trial;
+        continue;
+      }
       EXPECT_EQ(regions.box[i], cv::Rect(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
                                          stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT)))
           << trial << " label " << i;
