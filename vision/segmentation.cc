@@ -35,6 +35,8 @@ bool SegmentationOptions::Check(std::string* error) const {
   if (history <= 0) return Fail(error, "history", "> 0", history);
   if (!(mog2_var_threshold > 0.0) || !std::isfinite(mog2_var_threshold))
     return Fail(error, "mog2_var_threshold", "> 0", mog2_var_threshold);
+  if (!(shadow_threshold > 0.0 && shadow_threshold < 1.0))
+    return Fail(error, "shadow_threshold", "in (0, 1)", shadow_threshold);
   if (!(knn_dist2_threshold > 0.0) || !std::isfinite(knn_dist2_threshold))
     return Fail(error, "knn_dist2_threshold", "> 0", knn_dist2_threshold);
   if (warmup_frames < 0) return Fail(error, "warmup_frames", ">= 0", warmup_frames);
@@ -345,6 +347,10 @@ bool BackgroundModel::EnsureModel(const cv::Mat& bgr) {
     model_ = cv::createBackgroundSubtractorKNN(options_.history, options_.knn_dist2_threshold,
                                                options_.detect_shadows);
   }
+  if (auto* mog2 = dynamic_cast<cv::BackgroundSubtractorMOG2*>(model_.get()))
+    mog2->setShadowThreshold(options_.shadow_threshold);
+  else if (auto* knn = dynamic_cast<cv::BackgroundSubtractorKNN*>(model_.get()))
+    knn->setShadowThreshold(options_.shadow_threshold);
   model_size_ = bgr.size();
   return true;
 }

@@ -32,6 +32,11 @@ struct SegmentationOptions {
   double knn_dist2_threshold = 400.0;
   // Mark shadows (grey in the raw mask) so that they are dropped.
   bool detect_shadows = true;
+  // With detect_shadows, a pixel darker than its background by a brightness
+  // ratio in [shadow_threshold, 1], at about the background's chroma, is
+  // shadow (OpenCV's tau, in (0, 1); its default 0.5: down to half as
+  // bright). docs/detector.md: Shadows.
+  double shadow_threshold = 0.5;
   // The first frames given to Detect() (BackgroundModel::Apply) only train
   // the background and report kWarmingUp (>= 0). Point the camera at the
   // empty scene for them.

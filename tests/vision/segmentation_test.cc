@@ -276,6 +276,31 @@ TEST_P(BackgroundModelTest, WarmsUpThenSeparatesAnObject) {
   EXPECT_GT((report.blob_box & object).area(), 0.95 * object.area());
 }
 
+// A patch at 0.6 of the scene's brightness, its chroma kept, is shadow at
+// OpenCV's threshold 0.5 and foreground at 0.7: the option reaches the
+// subtractor, for MOG2 and KNN alike.
+TEST_P(BackgroundModelTest, TheShadowThresholdSetsHowDarkAShadowMayBe) {
+  const cv::Mat scene = Scene();
+  cv::Mat frame = scene.clone();
+  const cv::Rect patch(100, 50, 50, 120);
+  frame(patch).convertTo(frame(patch), -1, 0.6);
+  const auto shadow_and_foreground = [&](double threshold) {
+    SegmentationOptions o = Options();
+    o.compensate_exposure = false;
+    o.shadow_threshold = threshold;
+    BackgroundModel model(o);
+    for (int i = 0; i < 10; ++i) model.Apply(scene);
+    const cv::Mat raw = model.Apply(frame).raw_mask(patch);
+    return std::pair<int, int>(cv::countNonZero(raw == 127), cv::countNonZero(raw == 255));
+  };
+  const auto [shadow_05, foreground_05] = shadow_and_foreground(0.5);
+  EXPECT_GT(shadow_05, 0.9 * patch.area());
+  EXPECT_LT(foreground_05, 0.05 * patch.area());
+  const auto [shadow_07, foreground_07] = shadow_and_foreground(0.7);
+  EXPECT_LT(shadow_07, 0.05 * patch.area());
+  EXPECT_GT(foreground_07, 0.9 * patch.area());
+}
+
 TEST_P(BackgroundModelTest, LearnCountsTowardsTheWarmUpAndANewSizeRestarts) {
   BackgroundModel model(Options());
   const cv::Mat scene = Scene();
@@ -415,6 +440,11 @@ TEST(SegmentationOptions, BadFieldsAreNamed) {
   o = {};
   o.knn_dist2_threshold = std::nan("");
   expect_bad(o, "knn_dist2_threshold");
+  for (const double t : {0.0, 1.0, std::nan("")}) {
+    o = {};
+    o.shadow_threshold = t;
+    expect_bad(o, "shadow_threshold");
+  }
 }
 
 }  // namespace
