@@ -33,6 +33,8 @@ bool TrackerOptions::Check(std::string* error) const {
   if (!(view_noise_deg >= 0.0)) return fail("view_noise_deg must be >= 0 (got " + std::to_string(view_noise_deg) + ")");
   if (!(pose_mode_radius >= 0.0) || !std::isfinite(pose_mode_radius))
     return fail("pose_mode_radius must be >= 0 (got " + std::to_string(pose_mode_radius) + ")");
+  if (!(pose_refine_radius >= 0.0) || !std::isfinite(pose_refine_radius))
+    return fail("pose_refine_radius must be >= 0 (got " + std::to_string(pose_refine_radius) + ")");
   if (!(scale_noise >= 0.0)) return fail("scale_noise must be >= 0 (got " + std::to_string(scale_noise) + ")");
   if (min_points_to_start < 1 || min_points_to_start > kNumTrackedPoints)
     return fail("min_points_to_start must be in [1, 6] (got " + std::to_string(min_points_to_start) + ")");
@@ -296,6 +298,10 @@ class ParticleTracker : public Tracker {
     if (Rectifying()) {
       est.ray_camera_focal_px = options_.focal_px;
       est.ray_camera_principal_point_px = options_.principal_point_px;
+    }
+    if (kind_ == TrackerKind::kHierarchical && options_.pose_refine_radius > 0.0) {
+      est.x_all = RefinePose(motion, est.x_all, est.view, est.scale_px_per_m, obs, pelvis_known);
+      motion.full.MeanObservation(est.x_all, est.y_all);
     }
     if (UseMotionCue()) motion_cue_.AddScale(est.scale_px_per_m * ImageScalePerScale());
     est.nearest_training_frame = mode_radius > 0.0 ? motion.NearestTrainingFrameY(est.y_all) : mean_nearest;
@@ -572,6 +578,55 @@ class ParticleTracker : public Tracker {
     return ShapeTemper() * t.log_likelihood +
            (UseMotionCue() ? motion_cue_.LogFactor(view_[i], image_scale, motion_[i]) : 0.0) +
            (AutoStart() ? ElevationLogPrior(options_.auto_view, view_[i]) : 0.0);
+  }
+
+  // docs/design.md: The refined pose. A compass search from the lifted
+  // estimate x0 for the minimum of -eq. 23 (the full body's extremities at
+  // the estimate's view and scale) + |x - x0|^2 / (2 r^2), r the refine
+  // radius: each step tries +-delta along the three latent axes and moves to
+  // the best that improves; delta halves when none does, from one mean
+  // training step down to an eighth of it. Deterministic.
+  LatentPoint RefinePose(const HierarchicalModelSet& motion, const LatentPoint& x0, const ViewAngles& view,
+                         double scale, const FrameObservation& obs, bool pelvis_known) const {
+    const FrameObservation seen = frame_ray_ ? SeenBy(obs, frame_ray_->CameraAt(view.phi_deg)) : obs;
+    const Mat23 rows = ProjectionRows(view);
+    const double r = options_.pose_refine_radius * motion.full_mean_step;
+    VecX y(motion.full.DataDim());
+    const auto energy = [&](const LatentPoint& x) {
+      motion.full.MeanObservation(x, y);
+      const Extremities2D pred = scale * rows * RelativeExtremities(ReconstructPose(models_, y), joints_);
+      const LikelihoodTerm t = pelvis_known
+                                   ? EvaluateLikelihood(pred, seen, seen.points_px[kPelvisIndex], frame_likelihood_)
+                                   : EvaluateLikelihoodFreePelvis(pred, seen, frame_likelihood_);
+      return -t.log_likelihood + (x - x0).squaredNorm() / (2.0 * r * r);
+    };
+    LatentPoint x = x0;
+    double e = energy(x);
+    double delta = motion.full_mean_step;
+    const double min_delta = motion.full_mean_step / 8.0;
+    for (int evaluations = 0; delta >= min_delta && evaluations < 60;) {
+      LatentPoint best = x;
+      double best_e = e;
+      for (int k = 0; k < 3; ++k) {
+        for (const double sign : {1.0, -1.0}) {
+          LatentPoint c = x;
+          c[k] += sign * delta;
+          const double ec = energy(c);
+          ++evaluations;
+          if (ec < best_e) {
+            best_e = ec;
+            best = c;
+          }
+        }
+      }
+      if (best_e < e) {
+        x = best;
+        e = best_e;
+      } else {
+        delta *= 0.5;
+      }
+    }
+    return x;
   }
 
   LatentPoint LiftToFull(int i) const {

@@ -114,6 +114,12 @@ struct TrackerOptions {
   // mean of them all (paper eq. 16), which lies between the modes of a
   // posterior split between two gait phases.
   double pose_mode_radius = 3.0;
+  // Hierarchical tracker (docs/design.md: The refined pose): > 0, the lifted
+  // pose estimate is refined against the frame's points through the
+  // full-body model (eq. 23 at the estimate's view and scale), held to the
+  // lift (eq. 24) by a Gaussian of this many mean full-body training steps;
+  // 0: the lift as it is.
+  double pose_refine_radius = 0.0;
   // The filter starts at the first frame showing at least this many points
   // (extremities and pelvis), in [1, 6]: one point fixes neither the scale
   // nor, with a free pelvis, anything at all. Frames before it wait.

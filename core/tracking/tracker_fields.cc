@@ -22,6 +22,9 @@ OptionTable<TrackerOptions> BuildTrackerFields() {
                          "the pose estimate is the mean of the particles' heaviest mode within this many mean training "
                          "steps (0: the mean of all, paper eq. 16; docs/design.md: The pose estimate)",
                          [](auto& o) -> auto& { return o.pose_mode_radius; }, {0.0, 20.0}));
+  add(MakeOptionField<O>(tr, "pose_refine_radius", "pose-refine-radius",
+                         "hierarchical: refine the lifted pose against the frame's points through the full-body model, held to the lift within this many mean training steps (0: off; docs/design.md: The refined pose)",
+                         [](auto& o) -> auto& { return o.pose_refine_radius; }, {0.0, 10.0}));
   add(MakeOptionField<O>(tr, "scale_noise", "scale-noise", "random walk of ln S per frame",
                          [](auto& o) -> auto& { return o.scale_noise; }, {0.0, 0.2}));
   add(MakeOptionField<O>(tr, "sigma_px", "sigma",

@@ -14,6 +14,7 @@
 #include "core/eval/tracking_eval.h"
 #include "core/mocap/asf_amc.h"
 #include "core/tracking/latent_map.h"
+#include "core/tracking/likelihood.h"
 #include "core/tracking/model_set_io.h"
 #include "tests/test_data.h"
 
@@ -645,6 +646,51 @@ TEST_F(TrackerTest, AutomaticStartIsTheSameFor1_2And8Threads) {
         EXPECT_EQ(runs[r][i].view_modes[m].weight, runs[0][i].view_modes[m].weight);
     }
   }
+}
+
+// docs/design.md: The refined pose. The search starts at the lift and only
+// moves to a lower energy, eq. 23's squared residuals plus the pull back to
+// the lift, which is 0 there: so in every frame the refined pose's points fit
+// at least as well as the lift's, and it lies within r sqrt(2 E(lift)) of
+// the lift. The filter itself is untouched: the same views and scales.
+TEST_F(TrackerTest, TheRefinedPoseFitsThePointsAtLeastAsWellAndStaysNearTheLift) {
+  SyntheticOptions so;
+  so.view = {60.0, 0.0};
+  so.noise_px = 3.0;
+  const SyntheticClip clip = MakeSyntheticClip(*motion_, 5, 30, so);
+  TrackerOptions o;
+  o.num_particles = 100;
+  o.initial_view = {60.0, 0.0};
+  const TrackingRun lifted = RunTracker(*models_, clip, TrackerKind::kHierarchical, o);
+  o.pose_refine_radius = 2.0;
+  const TrackingRun refined = RunTracker(*models_, clip, TrackerKind::kHierarchical, o);
+  ASSERT_EQ(lifted.estimates.size(), refined.estimates.size());
+  const auto residual = [&](const PoseEstimate& e, const FrameObservation& obs) {
+    const Extremities2D pred = e.scale_px_per_m * ProjectionRows(e.view) * ReconstructExtremities(*models_, e.y_all);
+    return EvaluateLikelihood(pred, obs, obs.points_px[kPelvisIndex], o.likelihood).sum_sq_px;
+  };
+  const double r = o.pose_refine_radius * models_->full_mean_step;
+  int moved = 0;
+  double sum_lifted = 0.0, sum_refined = 0.0;
+  for (size_t f = 0; f < lifted.estimates.size(); ++f) {
+    const PoseEstimate& a = lifted.estimates[f];
+    const PoseEstimate& b = refined.estimates[f];
+    const FrameObservation& obs = clip.observations.frames[f];
+    EXPECT_EQ(a.view.theta_deg, b.view.theta_deg) << f;
+    EXPECT_EQ(a.scale_px_per_m, b.scale_px_per_m) << f;
+    const double ea = residual(a, obs), eb = residual(b, obs);
+    EXPECT_LE(eb, ea + 1e-9 * (1.0 + ea)) << f;
+    const double energy = ea / (2.0 * o.likelihood.sigma_px * o.likelihood.sigma_px);
+    EXPECT_LE((b.x_all - a.x_all).norm(), r * std::sqrt(2.0 * energy) + 1e-12) << f;
+    moved += (b.x_all - a.x_all).norm() > 0.0;
+    sum_lifted += ea;
+    sum_refined += eb;
+  }
+  // It does move, and the points fit better over the clip.
+  EXPECT_GT(moved, 10);
+  EXPECT_LT(sum_refined, 0.9 * sum_lifted);
+  o.pose_refine_radius = -1.0;
+  EXPECT_THROW(MakeTracker(TrackerKind::kHierarchical, *models_, o), OptionsError);
 }
 
 TEST_F(TrackerTest, OptionsAreChecked) {
