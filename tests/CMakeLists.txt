@@ -20,7 +20,9 @@ endif()
 add_test(NAME app/cli
          COMMAND ${CMAKE_COMMAND} -DHGPTRACK=$<TARGET_FILE:hgptrack> -DDATA_DIR=${HGPT_SCRIPT_DATA_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/app_cli -P ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_test.cmake)
-set_tests_properties(app/cli PROPERTIES TIMEOUT 120)
+# 70 s alone under ASan + UBSan; beside core/test at ctest -j2 on 2 cores it
+# passed 120 s, so the bound leaves room for the sanitized build.
+set_tests_properties(app/cli PROPERTIES TIMEOUT 300)
 
 # The pipeline library on the CMU data: render-mocap's work, the detector
 # on rendered frames, the frame path against a single-threaded run,
