@@ -28,7 +28,7 @@ OptionTable<DetectorOptions> BuildDetectorFields() {
       [](auto& o) -> auto& { return o.knn_dist2_threshold; });
   add("detect_shadows", "mark shadows so that they are dropped", [](auto& o) -> auto& { return o.detect_shadows; },
       {0, 1});
-  add("shadow_threshold", "a pixel this bright against its background or brighter (and darker than it), at its chroma, is shadow",
+  add("shadow_threshold", "with detect_shadows: a pixel darker than its background, but at least this fraction as bright and at its chroma, is shadow",
       [](auto& o) -> auto& { return o.shadow_threshold; }, {0.3, 0.95});
   add("warmup_frames", "first frames that only train the background (start on the empty scene)",
       [](auto& o) -> auto& { return o.warmup_frames; }, {0, 200});

@@ -341,16 +341,16 @@ bool BackgroundModel::EnsureModel(const cv::Mat& bgr) {
   if (model_ && bgr.size() == model_size_) return false;
   Reset();
   if (options_.background_method == BackgroundMethod::kMog2) {
-    model_ = cv::createBackgroundSubtractorMOG2(options_.history, options_.mog2_var_threshold,
-                                                options_.detect_shadows);
-  } else {
-    model_ = cv::createBackgroundSubtractorKNN(options_.history, options_.knn_dist2_threshold,
-                                               options_.detect_shadows);
-  }
-  if (auto* mog2 = dynamic_cast<cv::BackgroundSubtractorMOG2*>(model_.get()))
+    auto mog2 = cv::createBackgroundSubtractorMOG2(options_.history, options_.mog2_var_threshold,
+                                                   options_.detect_shadows);
     mog2->setShadowThreshold(options_.shadow_threshold);
-  else if (auto* knn = dynamic_cast<cv::BackgroundSubtractorKNN*>(model_.get()))
+    model_ = mog2;
+  } else {
+    auto knn = cv::createBackgroundSubtractorKNN(options_.history, options_.knn_dist2_threshold,
+                                                 options_.detect_shadows);
     knn->setShadowThreshold(options_.shadow_threshold);
+    model_ = knn;
+  }
   model_size_ = bgr.size();
   return true;
 }

@@ -420,11 +420,24 @@ class ParticleTracker : public Tracker {
       for (int j = 0; j < kNumExtremities; ++j) out.col(j) = y.segment<2>(2 * j);
       return out;
     }
-    // Baseline: reconstruct the full body, then project its extremities.
-    VecX y(motions_[motion_[i]]->full.DataDim());
-    motions_[motion_[i]]->full.MeanObservation(x_[i], y);
+    return FullBodyShape(*motions_[motion_[i]], x_[i], view_[i]);
+  }
+
+  // The full body at latent point x of `motion`'s full-body model: its
+  // extremities relative to the pelvis, projected at `view`, at S = 1 (the
+  // baseline's prediction, and the refined pose's).
+  Extremities2D FullBodyShape(const HierarchicalModelSet& motion, const LatentPoint& x, const ViewAngles& view) const {
+    VecX y(motion.full.DataDim());
+    motion.full.MeanObservation(x, y);
     const Extremities3D rel = RelativeExtremities(ReconstructPose(models_, y), joints_);
-    return ProjectionRows(view_[i]) * rel;
+    return ProjectionRows(view) * rel;
+  }
+
+  // Eq. 23 for a predicted shape (pixels, relative to the pelvis) against the
+  // frame as seen: at the observed pelvis, or where the fit puts it.
+  LikelihoodTerm FrameLikelihood(const Extremities2D& pred, const FrameObservation& seen, bool pelvis_known) const {
+    return pelvis_known ? EvaluateLikelihood(pred, seen, seen.points_px[kPelvisIndex], frame_likelihood_)
+                        : EvaluateLikelihoodFreePelvis(pred, seen, frame_likelihood_);
   }
 
   bool AutoStart() const { return options_.auto_view.enabled && !options_.fixed_view; }
@@ -566,9 +579,7 @@ class ParticleTracker : public Tracker {
     const Extremities2D pred = std::exp(log_scale_[i]) * PredictShape(i);
     std::optional<RayCamera> camera;
     const FrameObservation seen = SeenByParticle(i, obs, &camera);
-    const LikelihoodTerm t = pelvis_known
-                                 ? EvaluateLikelihood(pred, seen, seen.points_px[kPelvisIndex], frame_likelihood_)
-                                 : EvaluateLikelihoodFreePelvis(pred, seen, frame_likelihood_);
+    const LikelihoodTerm t = FrameLikelihood(pred, seen, pelvis_known);
     fitted_pelvis_px_[i].reset();
     if (t.pelvis_px && t.num_points > 0) {
       Vec2 px = *t.pelvis_px;
@@ -589,16 +600,10 @@ class ParticleTracker : public Tracker {
   LatentPoint RefinePose(const HierarchicalModelSet& motion, const LatentPoint& x0, const ViewAngles& view,
                          double scale, const FrameObservation& obs, bool pelvis_known) const {
     const FrameObservation seen = frame_ray_ ? SeenBy(obs, frame_ray_->CameraAt(view.phi_deg)) : obs;
-    const Mat23 rows = ProjectionRows(view);
     const double r = options_.pose_refine_radius * motion.full_mean_step;
-    VecX y(motion.full.DataDim());
     const auto energy = [&](const LatentPoint& x) {
-      motion.full.MeanObservation(x, y);
-      const Extremities2D pred = scale * rows * RelativeExtremities(ReconstructPose(models_, y), joints_);
-      const LikelihoodTerm t = pelvis_known
-                                   ? EvaluateLikelihood(pred, seen, seen.points_px[kPelvisIndex], frame_likelihood_)
-                                   : EvaluateLikelihoodFreePelvis(pred, seen, frame_likelihood_);
-      return -t.log_likelihood + (x - x0).squaredNorm() / (2.0 * r * r);
+      const Extremities2D pred = scale * FullBodyShape(motion, x, view);
+      return -FrameLikelihood(pred, seen, pelvis_known).log_likelihood + (x - x0).squaredNorm() / (2.0 * r * r);
     };
     LatentPoint x = x0;
     double e = energy(x);
