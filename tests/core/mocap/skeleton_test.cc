@@ -124,12 +124,19 @@ TEST(Skeleton, RejectsJointsOutOfOrder) {
   EXPECT_THROW(Skeleton({c}), std::invalid_argument);
 }
 
-// docs/design.md: Subjects. CMU's subjects 35 and 07 share joints and axes
-// (their bones differ); a changed axis or a renamed joint is named.
-TEST(SameJointsAndAxes, HoldsForTwoCmuSubjectsAndNamesTheFirstDifference) {
+// docs/design.md: Subjects. CMU's subjects share joints and axes (their
+// bones differ): 35 against 07 and against the two other skeletons in
+// assets/ (02, 16), whose walks and jogs train the several-subject set; a
+// changed axis or a renamed joint is named.
+TEST(SameJointsAndAxes, HoldsForCmuSubjectsAndNamesTheFirstDifference) {
   const Skeleton a = ReadAsf(testing::DataPath("mocap/cmu/35.asf"));
-  const Skeleton b = ReadAsf(testing::DataPath("mocap/cmu/07.asf"));
   std::string why;
+  for (const char* other : {"02", "16"}) {
+    const Skeleton o = ReadAsf(testing::DataPath(std::string("mocap/cmu/") + other + ".asf"));
+    EXPECT_TRUE(SameJointsAndAxes(a, o, &why)) << other << ": " << why;
+    EXPECT_FALSE(SameSkeleton(a, o)) << other;
+  }
+  const Skeleton b = ReadAsf(testing::DataPath("mocap/cmu/07.asf"));
   EXPECT_TRUE(SameJointsAndAxes(a, b, &why)) << why;
   EXPECT_FALSE(SameSkeleton(a, b));  // the bones do differ
   std::vector<Joint> joints = b.joints();
