@@ -192,7 +192,9 @@ void RegisterEvalRegressionCommand(CLI::App& eval, CommandRunner* run) {
   CLI::App* cmd = eval.add_subcommand(
       "regression", "Regression experiment E1 (paper 4.1): lift extremity-angle latents to the full body "
                     "with linear, RBF and linear+RBF GP regression");
-  cmd->add_option("--data", args->data, "folder holding mocap/cmu/ (default: the repository's assets/)");
+  cmd->add_option("--data", args->data,
+                  "folder holding mocap/cmu/, or several separated by ':', searched in order "
+                  "(default: the repository's assets/)");
   cmd->add_option("--walk", args->walk, "CMU subject-35 walk trial")->capture_default_str();
   cmd->add_option("--jog", args->jog, "CMU subject-35 jog trial")->capture_default_str();
   cmd->add_flag("--no-jog", args->no_jog, "skip the jog");

@@ -59,10 +59,26 @@ std::vector<TrainingTrial> LoadTrials(const std::string& asf, const std::vector<
 }
 
 std::string DataFile(const std::string& data_dir, const std::string& relative) {
-  const std::filesystem::path p = std::filesystem::path(data_dir.empty() ? DefaultDataDir() : data_dir) / relative;
-  if (!std::filesystem::exists(p))
-    throw InputError(p.string(), "data file not found (point --data at the folder holding mocap/cmu/)");
-  return p.string();
+  namespace fs = std::filesystem;
+  const std::string dirs = data_dir.empty() ? DefaultDataDir() : data_dir;
+  std::vector<std::string> folders;
+  for (size_t start = 0;;) {
+    const size_t colon = dirs.find(':', start);
+    folders.push_back(dirs.substr(start, colon == std::string::npos ? std::string::npos : colon - start));
+    if (folders.back().empty())
+      throw InputError("--data", "'" + dirs + "' has an empty folder in its ':'-separated list");
+    if (colon == std::string::npos) break;
+    start = colon + 1;
+  }
+  std::string looked;
+  for (const std::string& dir : folders) {
+    const fs::path p = fs::path(dir) / relative;
+    if (fs::exists(p)) return p.string();
+    looked += (looked.empty() ? "" : ", ") + p.string();
+  }
+  if (folders.size() == 1)
+    throw InputError(looked, "data file not found (point --data at the folder holding mocap/cmu/)");
+  throw InputError(relative, "data file not found in any --data folder (looked at " + looked + ")");
 }
 
 std::string DefaultDataDir() {

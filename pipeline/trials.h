@@ -30,8 +30,11 @@ std::string OtherSubjectNote(const std::string& asf, const Skeleton& skeleton, c
 void UseBoneLengthsOf(const std::string& path, HierarchicalModelSet* models);
 
 // A file under a data folder (empty: DefaultDataDir()), e.g.
-// DataFile(data, "mocap/cmu/35.asf"); throws InputError naming the path when
-// it does not exist.
+// DataFile(data, "mocap/cmu/35.asf"). `data_dir` may list several folders
+// separated by ':' ("../shared/data:assets"), searched in order, so that
+// trials of the development set and of assets/ can be read in one run
+// (docs/formats.md: Data folders). Throws InputError naming every path looked
+// at when none exists, and for an empty entry in the list.
 std::string DataFile(const std::string& data_dir, const std::string& relative);
 
 // The folder the commands read their CMU files from by default: the

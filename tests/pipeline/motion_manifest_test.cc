@@ -140,5 +140,33 @@ TEST(OtherSubjectTrials, AreNotedWhenTheAxesAgreeAndRefusedWhenTheyDoNot) {
   EXPECT_NE(error.find("joint lfemur has other axes"), std::string::npos) << error;
 }
 
+
+// docs/formats.md: Data folders. --data lists folders separated by ':',
+// searched in order; a file in none of them names every path looked at.
+TEST(DataFile, SearchesTheFoldersInOrderAndNamesEveryPathLookedAt) {
+  namespace fs = std::filesystem;
+  const fs::path a = testing::TempDir("a"), b = testing::TempDir("b");
+  fs::create_directories(a / "mocap/cmu");
+  fs::create_directories(b / "mocap/cmu");
+  std::ofstream(b / "mocap/cmu/02_01.amc") << "b";
+  std::ofstream(a / "mocap/cmu/35.asf") << "a";
+  std::ofstream(b / "mocap/cmu/35.asf") << "b";
+  const std::string both = a.string() + ":" + b.string();
+  EXPECT_EQ(DataFile(both, "mocap/cmu/02_01.amc"), (b / "mocap/cmu/02_01.amc").string());
+  EXPECT_EQ(DataFile(both, "mocap/cmu/35.asf"), (a / "mocap/cmu/35.asf").string());  // the first folder wins
+  EXPECT_EQ(DataFile(b.string(), "mocap/cmu/35.asf"), (b / "mocap/cmu/35.asf").string());
+  const std::string missing = ErrorOf([&] { DataFile(both, "mocap/cmu/09_01.amc"); });
+  EXPECT_NE(missing.find((a / "mocap/cmu/09_01.amc").string()), std::string::npos) << missing;
+  EXPECT_NE(missing.find((b / "mocap/cmu/09_01.amc").string()), std::string::npos) << missing;
+  const std::string one = ErrorOf([&] { DataFile(a.string(), "mocap/cmu/09_01.amc"); });
+  EXPECT_NE(one.find((a / "mocap/cmu/09_01.amc").string()), std::string::npos) << one;
+  std::string leading = ":";
+  leading += b.string();
+  for (const std::string& bad : {a.string() + "::" + b.string(), a.string() + ":", leading}) {
+    const std::string error = ErrorOf([&] { DataFile(bad, "mocap/cmu/35.asf"); });
+    EXPECT_NE(error.find("empty folder"), std::string::npos) << bad << ": " << error;
+  }
+}
+
 }  // namespace
 }  // namespace hgpt::pipeline
