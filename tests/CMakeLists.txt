@@ -24,6 +24,13 @@ add_test(NAME app/cli
 # passed 120 s, so the bound leaves room for the sanitized build.
 set_tests_properties(app/cli PROPERTIES TIMEOUT 300)
 
+# The README's several-subject set trains from assets/ alone.
+add_test(NAME app/several_subjects
+         COMMAND ${CMAKE_COMMAND} -DHGPTRACK=$<TARGET_FILE:hgptrack> -DASSETS=${PROJECT_SOURCE_DIR}/assets
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/app_several_subjects
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/app/several_subjects_test.cmake)
+set_tests_properties(app/several_subjects PROPERTIES TIMEOUT 300)
+
 # The pipeline library on the CMU data: render-mocap's work, the detector
 # on rendered frames, the frame path against a single-threaded run,
 # truncated files, stage errors, stop requests and SIGINT on the built
