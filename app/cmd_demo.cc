@@ -350,9 +350,7 @@ void RegisterDemoCommand(CLI::App& app, CommandRunner* run) {
   auto args = std::make_shared<DemoArgs>();
   CLI::App* cmd = app.add_subcommand(
       "demo", "The main job, no camera needed: train/load models, render an unseen CMU trial, track it, score it");
-  cmd->add_option("--data", args->data,
-                  "folder holding mocap/cmu/, or several separated by ':', searched in order "
-                  "(default: the repository's assets/)");
+  AddDataOption(cmd, &args->data);
   cmd->add_option("--train", args->train,
                   "motions the models learn, LABEL=TRIAL,... (repeat per motion; CMU trial names)")
       ->capture_default_str();

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/option_cli.h"
 #include "pipeline/output_files.h"
 #include "pipeline/latent_plot.h"
 #include "pipeline/regression_report.h"
@@ -192,9 +193,7 @@ void RegisterEvalRegressionCommand(CLI::App& eval, CommandRunner* run) {
   CLI::App* cmd = eval.add_subcommand(
       "regression", "Regression experiment E1 (paper 4.1): lift extremity-angle latents to the full body "
                     "with linear, RBF and linear+RBF GP regression");
-  cmd->add_option("--data", args->data,
-                  "folder holding mocap/cmu/, or several separated by ':', searched in order "
-                  "(default: the repository's assets/)");
+  AddDataOption(cmd, &args->data);
   cmd->add_option("--walk", args->walk, "CMU subject-35 walk trial")->capture_default_str();
   cmd->add_option("--jog", args->jog, "CMU subject-35 jog trial")->capture_default_str();
   cmd->add_flag("--no-jog", args->no_jog, "skip the jog");

@@ -353,9 +353,7 @@ int RunEvalMotions(EvalMotionsArgs a) {
 void RegisterEvalTrackingCommand(CLI::App& eval, CommandRunner* run) {
   auto args = std::make_shared<EvalTrackingArgs>();
   CLI::App* cmd = eval.add_subcommand("tracking", "Tracking experiments E2-E4 and beyond, both trackers");
-  cmd->add_option("--data", args->data,
-                  "folder holding mocap/cmu/, or several separated by ':', searched in order "
-                  "(default: the repository's assets/)");
+  AddDataOption(cmd, &args->data);
   cmd->add_option("--train", args->train, "CMU subject-35 trial to train on")->capture_default_str();
   cmd->add_option("--model", args->model, "load this model set instead of training")->check(CLI::ExistingFile);
   cmd->add_option("--save-model", args->save_model, "save the trained model set here");
@@ -386,9 +384,7 @@ void RegisterEvalMotionsCommand(CLI::App& eval, CommandRunner* run) {
   cmd->add_option("--model", args->model, "model set with a walk and a jog motion (train --motion)")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--data", args->data,
-                  "folder holding mocap/cmu/, or several separated by ':', searched in order "
-                  "(default: the repository's assets/)");
+  AddDataOption(cmd, &args->data);
   cmd->add_option("--json", args->json, "results file")->capture_default_str();
   cmd->add_option("--walk-label", args->walk_label, "label of the walk motion in the set")->capture_default_str();
   cmd->add_option("--jog-label", args->jog_label, "label of the jog motion in the set")->capture_default_str();

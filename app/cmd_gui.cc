@@ -161,9 +161,7 @@ void RegisterGuiCommand(CLI::App& app, CommandRunner* run) {
       ->check(CLI::ExistingFile);
   a->flags = std::make_shared<SettingsFlags>(cmd, DetectorInputDefaults(),
                                              std::vector<std::string>{"tracker", "view_prior", "detector"});
-  cmd->add_option("--data", a->data,
-                  "demo: folder holding mocap/cmu/, or several separated by ':', searched in order "
-                  "(default: the repository's assets/)");
+  AddDataOption(cmd, &a->data, "demo: ");
   cmd->add_option("--trial", a->trial, "demo: CMU trial SUBJECT_TRIAL to render")->capture_default_str();
   cmd->add_option("--demo-view", a->demo_view, "demo: camera view THETA PHI relative to the walker, degrees")
       ->expected(2)

@@ -112,6 +112,12 @@ void AddTargetAndBackgroundOptions(CLI::App* cmd, std::vector<double>* target, s
       ->check(CLI::Range(0.0, 1e6));
 }
 
+void AddDataOption(CLI::App* cmd, std::string* data, const std::string& what) {
+  cmd->add_option("--data", *data,
+                  what + "folder holding mocap/cmu/, or several separated by ':', searched in order "
+                         "(default: the repository's assets/)");
+}
+
 void AddOutputFormatOptions(CLI::App* cmd, double* bvh_unit_m, std::string* video_codec) {
   cmd->add_option("--bvh-unit-m", *bvh_unit_m,
                   "metres per BVH unit: 0.01 writes centimetres, 1 metres (Blender imports 1 unit as 1 m)")

@@ -49,6 +49,11 @@ class SettingsFlags {
 // share (docs/formats.md: Track output BVH, Overlay video (MP4)).
 void AddOutputFormatOptions(CLI::App* cmd, double* bvh_unit_m, std::string* video_codec);
 
+// --data DIR[:DIR...]: the folder(s) holding mocap/cmu/ that demo, gui and
+// the mocap evaluations read (pipeline/trials.h: DataFile; docs/formats.md:
+// Data folders). `what` prefixes the help ("demo: " for gui).
+void AddDataOption(CLI::App* cmd, std::string* data, const std::string& what = "");
+
 // --principal-point CX CY: the camera's principal point in frame pixels
 // (default: the image centre; docs/design.md: The camera along the ray).
 void AddPrincipalPointOption(CLI::App* cmd, std::vector<double>* principal_point);
