@@ -71,9 +71,9 @@ ModelSetOptions TrainOptions(const EvalTrackingArgs& a) {
 }
 
 void PrintHeader() {
-  std::printf("\n%-40s %-12s %16s %16s %7s %7s %7s %7s %6s %8s   %s\n", "scenario", "tracker", "angle RMS [deg]",
+  std::printf("\n%-40s %-12s %16s %16s %14s %7s %7s %7s %6s %8s   %s\n", "scenario", "tracker", "angle RMS [deg]",
               "view err [deg]", "MPJPE", "PA", "floor", "label%", "N", "fps", "paper");
-  std::printf("%-40s %-12s %16s %16s %7s %7s %7s %7s\n", "", "", "", "", "[mm]", "[mm]", "[mm]", "settled");
+  std::printf("%-40s %-12s %16s %16s %14s %7s %7s %7s\n", "", "", "", "", "[mm] ± s.e.", "[mm]", "[mm]", "settled");
 }
 
 void PrintRow(const TrackingRow& r) {
@@ -81,10 +81,12 @@ void PrintRow(const TrackingRow& r) {
   if (r.angles_comparable) std::snprintf(angle, sizeof angle, "%7.2f ± %-6.2f", r.angle_rms_deg.mean, r.angle_rms_deg.stddev);
   char label[16] = "      -";
   if (r.labels_scored) std::snprintf(label, sizeof label, "%7.1f", 100.0 * r.settled_label_accuracy.mean);
-  std::printf("%-40s %-12s %s %7.2f ± %-6.2f %7.1f %7.1f %7.1f %s %6d %8.1f   %s\n", r.scenario.c_str(),
+  // The MPJPE's standard error over the row's trials (docs/design.md 5).
+  const double mpjpe_se = r.position_error_m.StandardError();
+  std::printf("%-40s %-12s %s %7.2f ± %-6.2f %7.1f ± %-4.1f %7.1f %7.1f %s %6d %8.1f   %s\n", r.scenario.c_str(),
               r.tracker.c_str(), angle, r.view_error_deg.mean, r.view_error_deg.stddev, 1000.0 * r.position_error_m.mean,
-              1000.0 * r.pa_position_error_m.mean, 1000.0 * r.pose_floor_m, label, r.num_particles, r.filter_fps,
-              r.paper_reference.c_str());
+              1000.0 * mpjpe_se, 1000.0 * r.pa_position_error_m.mean, 1000.0 * r.pose_floor_m, label, r.num_particles,
+              r.filter_fps, r.paper_reference.c_str());
   std::fflush(stdout);
 }
 
@@ -92,7 +94,8 @@ void PrintRow(const TrackingRow& r) {
 nlohmann::json RowJson(const TrackingRow& r) {
   auto ms = [](const MeanSpread& s) { return nlohmann::json{{"mean", s.mean}, {"std", s.stddev}, {"n", s.count}}; };
   auto mm = [](const MeanSpread& s) {
-    return nlohmann::json{{"mean", 1000.0 * s.mean}, {"std", 1000.0 * s.stddev}, {"n", s.count}};
+    return nlohmann::json{
+        {"mean", 1000.0 * s.mean}, {"std", 1000.0 * s.stddev}, {"se", 1000.0 * s.StandardError()}, {"n", s.count}};
   };
   nlohmann::json j = {{"scenario", r.scenario},
                       {"tracker", r.tracker},

@@ -1,6 +1,7 @@
 #pragma once
 // Error measures of the experiments (docs/design.md section 5).
 
+#include <cmath>
 #include <vector>
 
 #include "core/common/eigen_types.h"
@@ -75,6 +76,10 @@ struct MeanSpread {
   double mean = 0.0;
   double stddev = 0.0;
   int count = 0;
+  // The standard error of the mean, stddev / sqrt(count) (0 for fewer than
+  // two values): two means that differ by less than about twice their
+  // standard errors are not told apart by the trials.
+  double StandardError() const { return count > 1 ? stddev / std::sqrt(static_cast<double>(count)) : 0.0; }
 };
 MeanSpread Summarize(const std::vector<double>& values);
 

@@ -35,6 +35,9 @@ TEST(Metrics, ViewAndPointErrors) {
   const MeanSpread s = Summarize({1, 2, 3, 4});
   EXPECT_DOUBLE_EQ(s.mean, 2.5);
   EXPECT_NEAR(s.stddev, std::sqrt(5.0 / 3.0), 1e-12);
+  // Sample std over sqrt(n): sqrt(5/3) / 2 for four values; none for one.
+  EXPECT_NEAR(s.StandardError(), std::sqrt(5.0 / 3.0) / 2.0, 1e-12);
+  EXPECT_EQ(Summarize({7.0}).StandardError(), 0.0);
 }
 
 TEST(Metrics, ProcrustesErrorIgnoresASimilarityTransformAndMatchesAClosedForm) {
