@@ -268,7 +268,8 @@ std::string DescribeGhosts(const vision::GhostTally& ghosts) {
   return "the background holds a ghost, first found at frame " + std::to_string(ghosts.first_frame) + " (" +
          std::to_string(ghosts.checks) +
          " checks): something the frames sampled for it saw has gone, most likely a person who stayed in one place; "
-         "it is foreground there, and a person who comes to it can be missed. --detector-repair-ghosts makes it "
+         "the background shows it instead of the scene there, so a person who comes to it can be missed. "
+         "--detector-repair-ghosts makes it "
          "background, or give a clean plate with --background IMAGE (docs/detector.md: Ghosts)";
 }
 

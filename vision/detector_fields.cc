@@ -48,6 +48,8 @@ OptionTable<DetectorOptions> BuildDetectorFields() {
   add("repair_ghosts",
       "make background a region whose outline is an edge of the background image but not of the frame (a ghost of someone gone)",
       [](auto& o) -> auto& { return o.repair_ghosts; }, {0, 1});
+  add("mask_ghosts", "a region the ghost check finds a ghost is not foreground until the next check, repaired or not",
+      [](auto& o) -> auto& { return o.mask_ghosts; }, {0, 1});
   add("ghost_check_interval", "frames between two ghost checks (>= 1)",
       [](auto& o) -> auto& { return o.ghost_check_interval; }, {1, 60});
   add("ghost_confirm_checks", "checks in a row that find a region a ghost before it is repaired (>= 1)",

@@ -501,7 +501,7 @@ BackgroundResult BackgroundModel::Apply(const cv::Mat& image) {
   if (frames_since_ghost_check_++ % interval == 0)
     result.ghost_repaired = CheckGhosts(matched, raw, &result.ghost_found);
   // Until the next check, what it found a ghost is not foreground.
-  if (options_.repair_ghosts && !ghost_votes_.empty()) raw.setTo(0, ghost_votes_ > 0);
+  if ((options_.repair_ghosts || options_.mask_ghosts) && !ghost_votes_.empty()) raw.setTo(0, ghost_votes_ > 0);
   ++frames_since_background_;
   if (raw.size() != bgr.size()) cv::resize(raw, raw, bgr.size(), 0.0, 0.0, cv::INTER_NEAREST);
   result.raw_mask = raw;

@@ -79,6 +79,11 @@ struct SegmentationOptions {
   // shirt the ghost of dark clothes behind him made visible (docs/detector.md:
   // Ghosts).
   bool repair_ghosts = false;
+  // A region the ghost check found a ghost is not foreground until the next
+  // check, repaired or not: it is not a person in the frame, and a detector
+  // that took it for one followed the ghost through an empty opening and
+  // started its track there (docs/detector.md: Ghosts).
+  bool mask_ghosts = true;
   int ghost_check_interval = 5;
   int ghost_confirm_checks = 2;
   // The background model runs on the working image scaled down (cv::INTER_AREA)

@@ -536,16 +536,18 @@ TEST(GuiWorker, ANewPersonRestartsTheTrackerOnce) {
 // docs/detector.md: Ghosts. A person stands still for frames 0-29 and then
 // has gone (30-49): the clip's mode keeps him, and the empty scene shows his
 // ghost. With the repair off the GUI reports it from the first check that
-// confirms it on; with it on, the ghost is made background.
+// confirms it on, and the ghost is no blob unless mask_ghosts is off; with
+// the repair on, the ghost is made background.
 TEST(GuiWorker, AGhostIsReportedOrRepaired) {
   constexpr int kFrames = 50;
   const std::string folder = WriteFrames(testing::TempDir("ghost"), kFrames, [](int k, cv::Mat* f) {
     if (k < 30) DrawPerson(f, cv::Point2d(160.0, 120.0), cv::Size(20, 60), cv::Scalar(40, 40, 220));
   });
-  for (const bool repair : {false, true}) {
-    SCOPED_TRACE(repair ? "repair on" : "repair off");
+  for (const auto& [repair, mask] : {std::pair{false, true}, std::pair{false, false}, std::pair{true, true}}) {
+    SCOPED_TRACE(repair ? "repair on" : mask ? "repair off, masked" : "repair off, not masked");
     GuiControls controls = FastControls(kFrames);
     controls.settings.detector.repair_ghosts = repair;
+    controls.settings.detector.mask_ghosts = mask;
     GuiWorker worker(TinyModels(), TrackerKind::kHierarchical, MakeVideoClip(folder, ""), controls);
     ResultLog log;
     const std::vector<GuiFrameResult> results = StartAndWait(&worker, &log, kFrames);
@@ -566,7 +568,11 @@ TEST(GuiWorker, AGhostIsReportedOrRepaired) {
       EXPECT_GE(end.ghosts.checks, 1);
       EXPECT_GE(end.ghosts.first_frame, 30);
       EXPECT_LT(end.ghosts.first_frame, 50);
-      EXPECT_NE(end.detection_status, vision::DetectionStatus::kNoPerson);  // the ghost is a blob
+      if (mask) {
+        EXPECT_EQ(end.detection_status, vision::DetectionStatus::kNoPerson) << end.target_reason;
+      } else {
+        EXPECT_NE(end.detection_status, vision::DetectionStatus::kNoPerson);  // the ghost is a blob
+      }
     }
     worker.Stop();
   }

@@ -369,16 +369,20 @@ std::pair<int, int> ForegroundInAndOut(const BackgroundResult& r, const cv::Mat&
 // gone (the mode of a clip in which he stayed in the middle): the empty scene
 // then shows him as foreground, and when he comes back he matches the plate
 // and is lost. With the ghost repaired, the empty scene is empty from the
-// first frame and he is found when he comes back.
+// first frame and he is found when he comes back. Masked only (the default),
+// the empty scene is empty too, but he is still lost when he comes back.
 TEST(Ghosts, APersonInThePlateWhoHasGoneIsRepairedAndFoundWhenHeComesBack) {
   const cv::Mat scene = Scene();
   const cv::Mat region = FigureRegion(scene);
   const int figure_px = cv::countNonZero(region);
   constexpr int kEmpty = 30;  // frames of the empty scene
-  for (const bool repair : {true, false}) {
-    SCOPED_TRACE(repair ? "repaired" : "not repaired");
+  enum class Mode { kRepair, kMask, kReport };
+  for (const Mode mode : {Mode::kRepair, Mode::kMask, Mode::kReport}) {
+    const bool repair = mode == Mode::kRepair;
+    SCOPED_TRACE(repair ? "repaired" : mode == Mode::kMask ? "masked" : "reported only");
     SegmentationOptions options;
     options.repair_ghosts = repair;
+    options.mask_ghosts = mode != Mode::kReport;
     options.compensate_exposure = false;
     BackgroundModel model(options);
     std::vector<cv::Mat> samples;
@@ -410,11 +414,12 @@ TEST(Ghosts, APersonInThePlateWhoHasGoneIsRepairedAndFoundWhenHeComesBack) {
       EXPECT_EQ(ghost_frames, 0);
       EXPECT_EQ(found_frames, 30);
     } else {
-      // Checks at half the rate only report it, at each one from the second on.
+      // Checks at half the rate report it, at each one from the second on;
+      // masked, it is not foreground from the first check (frame 0) on.
       EXPECT_EQ(model.GhostRepairs(), 0);
       EXPECT_EQ(found_at, (std::vector<int>{10, 20}));
       EXPECT_TRUE(repaired_at.empty());
-      EXPECT_EQ(ghost_frames, kEmpty);
+      EXPECT_EQ(ghost_frames, mode == Mode::kMask ? 0 : kEmpty);
       EXPECT_EQ(found_frames, 0);
     }
   }
