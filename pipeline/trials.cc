@@ -1,7 +1,9 @@
 #include "pipeline/trials.h"
 
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <utility>
 
 #include "core/common/error.h"
 #include "core/mocap/asf_amc.h"
@@ -22,21 +24,58 @@ std::string CmuSubject(const std::string& trial) {
 
 }  // namespace
 
-std::string OtherSubjectNote(const std::string& asf, const Skeleton& skeleton, const std::string& amc) {
+namespace {
+
+// What OtherSubjectNote says of a trial of another CMU subject, less the
+// trial's name, so that trials with the same remark share one note.
+struct OtherSubjectRemark {
+  std::string subject;      // "07"
+  std::string asf_file;     // "35.asf"
+  std::string asf_subject;  // "35"
+  std::string own_asf;      // "07.asf", the subject's own ASF
+  bool checked = false;     // it lay beside the AMC and agrees on joints and axes
+  bool operator==(const OtherSubjectRemark&) const = default;
+};
+
+// False for a trial of the ASF's own subject or a name that is not CMU's
+// SS_TT; throws InputError when the subject's own ASF has other axes.
+bool RemarkOnOtherSubject(const std::string& asf, const Skeleton& skeleton, const std::string& amc,
+                          OtherSubjectRemark* remark) {
   namespace fs = std::filesystem;
   const std::string trial = fs::path(amc).stem().string();
   const std::string subject = CmuSubject(trial);
   const std::string asf_subject = fs::path(asf).stem().string();
-  if (subject.empty() || subject == asf_subject) return "";
+  if (subject.empty() || subject == asf_subject) return false;
   const fs::path own = fs::path(amc).parent_path() / (subject + ".asf");
-  const std::string base = trial + " (subject " + subject + ") is read against " + fs::path(asf).filename().string() +
-                           ": its joint angles drive " + asf_subject + "'s bones";
-  if (!fs::exists(own)) return base + " (no " + own.filename().string() + " beside it to check the axes)";
+  remark->subject = subject;
+  remark->asf_file = fs::path(asf).filename().string();
+  remark->asf_subject = asf_subject;
+  remark->own_asf = own.filename().string();
+  if (!fs::exists(own)) return true;
   std::string difference;
   if (!SameJointsAndAxes(skeleton, ReadAsf(own.string()), &difference))
     throw InputError(amc, "belongs to " + own.string() + ", which does not match " + asf + " (" + difference +
                               "): its angles would not mean the same rotations (docs/design.md: Subjects)");
-  return base + "; " + own.filename().string() + " has the same joints and axes";
+  remark->checked = true;
+  return true;
+}
+
+std::string NoteFor(const std::vector<std::string>& trials, const OtherSubjectRemark& r) {
+  std::string names;
+  for (const std::string& t : trials) names += (names.empty() ? "" : ", ") + t;
+  const bool one = trials.size() == 1;
+  return names + " (subject " + r.subject + ") " + (one ? "is" : "are") + " read against " + r.asf_file + ": " +
+         (one ? "its" : "their") + " joint angles drive " + r.asf_subject + "'s bones" +
+         (r.checked ? "; " + r.own_asf + " has the same joints and axes"
+                    : " (no " + r.own_asf + " beside " + (one ? "it" : "them") + " to check the axes)");
+}
+
+}  // namespace
+
+std::string OtherSubjectNote(const std::string& asf, const Skeleton& skeleton, const std::string& amc) {
+  OtherSubjectRemark remark;
+  if (!RemarkOnOtherSubject(asf, skeleton, amc, &remark)) return "";
+  return NoteFor({std::filesystem::path(amc).stem().string()}, remark);
 }
 
 std::vector<TrainingTrial> LoadTrials(const std::string& asf, const std::vector<std::string>& motions,
@@ -45,11 +84,20 @@ std::vector<TrainingTrial> LoadTrials(const std::string& asf, const std::vector<
   std::vector<TrainingTrial> trials;
   if (!asf.empty()) {
     const Skeleton skeleton = ReadAsf(asf);
+    // One note per remark, naming its trials in the order given.
+    std::vector<std::pair<OtherSubjectRemark, std::vector<std::string>>> remarks;
     for (const std::string& amc : motions) {
-      const std::string note = OtherSubjectNote(asf, skeleton, amc);
-      if (!note.empty() && notes) notes->push_back(note);
-      trials.push_back({std::filesystem::path(amc).stem().string(), ReadAmc(amc, skeleton)});
+      const std::string name = std::filesystem::path(amc).stem().string();
+      OtherSubjectRemark remark;
+      if (RemarkOnOtherSubject(asf, skeleton, amc, &remark)) {
+        auto same = std::find_if(remarks.begin(), remarks.end(), [&](const auto& r) { return r.first == remark; });
+        if (same == remarks.end()) same = remarks.insert(remarks.end(), {remark, {}});
+        same->second.push_back(name);
+      }
+      trials.push_back({name, ReadAmc(amc, skeleton)});
     }
+    if (notes)
+      for (const auto& [remark, names] : remarks) notes->push_back(NoteFor(names, remark));
   } else {
     for (const std::string& bvh : motions) {
       trials.push_back({std::filesystem::path(bvh).stem().string(), ReadBvh(bvh)});

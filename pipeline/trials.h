@@ -9,8 +9,9 @@
 namespace hgpt::pipeline {
 
 // Reads the AMC files against one ASF skeleton (or, with no ASF, BVH files).
-// Each trial is named after its file. Throws InputError. An AMC of another
-// CMU subject (OtherSubjectNote) adds its note to *notes when given.
+// Each trial is named after its file. Throws InputError. AMCs of another
+// CMU subject (OtherSubjectNote) add a note to *notes when given: one for all
+// the trials of a subject that were read alike, naming them.
 std::vector<TrainingTrial> LoadTrials(const std::string& asf, const std::vector<std::string>& motions,
                                       std::vector<std::string>* notes = nullptr);
 

@@ -18,9 +18,10 @@ execute_process(COMMAND "${HGPTRACK}" train --manifest "${ASSETS}/manifests/seve
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "train --manifest: exit ${rc}\nstdout: ${out}\nstderr: ${err}")
 endif()
-foreach(note "02_01 \\(subject 02\\) is read against 35.asf[^\n]*02.asf has the same joints and axes"
-             "16_35 \\(subject 16\\) is read against 35.asf[^\n]*16.asf has the same joints and axes"
-             "08_10 \\(subject 08\\) is read against 35.asf[^\n]*no 08.asf beside it")
+# One note per subject and motion, naming its trials (pipeline/trials.h).
+foreach(note "02_01, 02_02 \\(subject 02\\) are read against 35.asf[^\n]*02.asf has the same joints and axes"
+             "16_35, 16_36, 16_45, 16_46, 16_56 \\(subject 16\\) are read against 35.asf[^\n]*16.asf has the same joints and axes"
+             "08_01, [^\n]*, 08_10 \\(subject 08\\) are read against 35.asf[^\n]*no 08.asf beside them")
   if(NOT err MATCHES "${note}")
     message(FATAL_ERROR "train did not say '${note}'\nstderr: ${err}")
   endif()

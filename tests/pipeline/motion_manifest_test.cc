@@ -122,6 +122,25 @@ TEST(OtherSubjectTrials, AreNotedWhenTheAxesAgreeAndRefusedWhenTheyDoNot) {
   ASSERT_EQ(notes.size(), 1u);
   EXPECT_EQ(notes[0], note);
   EXPECT_EQ(trials[0].motion.skeleton.NumJoints(), sk.NumJoints());
+  // Trials of one subject read alike share a note, in the order given;
+  // another subject gets its own (subjects 02 and 16 are in assets/).
+  notes.clear();
+  LoadTrials(asf,
+             {testing::DataPath("mocap/cmu/02_01.amc"), testing::DataPath("mocap/cmu/16_15.amc"),
+              testing::DataPath("mocap/cmu/02_02.amc")},
+             &notes);
+  ASSERT_EQ(notes.size(), 2u);
+  EXPECT_EQ(notes[0],
+            "02_01, 02_02 (subject 02) are read against 35.asf: their joint angles drive 35's bones; 02.asf has the "
+            "same joints and axes");
+  EXPECT_EQ(notes[1], OtherSubjectNote(asf, sk, testing::DataPath("mocap/cmu/16_15.amc")));
+  // Subject 08 has no ASF in assets/: the note says its axes went unchecked.
+  notes.clear();
+  LoadTrials(asf, {testing::DataPath("mocap/cmu/08_01.amc"), testing::DataPath("mocap/cmu/08_02.amc")}, &notes);
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_EQ(notes[0],
+            "08_01, 08_02 (subject 08) are read against 35.asf: their joint angles drive 35's bones (no 08.asf "
+            "beside them to check the axes)");
 
   // A copy of 07's files whose ASF turns lfemur's axis.
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "other_subject";
