@@ -22,10 +22,6 @@ std::string CmuSubject(const std::string& trial) {
   return trial.substr(0, u);
 }
 
-}  // namespace
-
-namespace {
-
 // What OtherSubjectNote says of a trial of another CMU subject, less the
 // trial's name, so that trials with the same remark share one note.
 struct OtherSubjectRemark {
