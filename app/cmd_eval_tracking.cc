@@ -296,13 +296,14 @@ int RunEvalMotions(EvalMotionsArgs a) {
   TrackingScenario e4 = e3;
   SetE4Scene(&e4);
   const auto add = [&](TrackingScenario s, const std::string& name, const Motion& motion, int label,
-                       const std::vector<int>& truth = {}) {
+                       const std::vector<int>& truth = {}, const HierarchicalModelSet* set = nullptr) {
     s.name = name;
     s.test_motion = &motion;
     s.num_frames = truth.empty() ? std::min(a.frames, motion.NumFrames()) : motion.NumFrames();
     s.true_motion = truth.empty() ? std::vector<int>(motion.NumFrames(), label) : truth;
     for (const TrackingRow& r :
-         RunTrackingScenario(models, s, {TrackerKind::kBaseline, TrackerKind::kHierarchical}, bar.Callback())) {
+         RunTrackingScenario(set != nullptr ? *set : models, s, {TrackerKind::kBaseline, TrackerKind::kHierarchical},
+                             bar.Callback())) {
       bar.Finish();
       PrintRow(r);
       rows.push_back(r);
@@ -312,12 +313,12 @@ int RunEvalMotions(EvalMotionsArgs a) {
   add(e3, "E3 held-out jog " + a.jog, jog, jog_m);
   add(e4, "E4 held-out jog " + a.jog, jog, jog_m);
   add(e3, "E3 " + subject_row, subject, walk_m);
-  // The same with the estimate on the subject's own bone lengths (the
-  // model's angles and axes): what a user who passes their ASF gets.
-  const Skeleton subject_bones = WithBoneLengthsOf(models.skeleton, sk_subject, a.subject);
-  TrackingScenario bones = e3;
-  bones.output_skeleton = &subject_bones;
-  add(bones, "E3 " + subject_row + ", its bones", subject, walk_m);
+  // The same tracked and scored on the subject's own bone lengths (the
+  // model's angles and axes): what `track --skeleton` gives a user who
+  // passes their ASF (docs/design.md: Errors that compare across subjects).
+  HierarchicalModelSet subject_models = models;
+  UseBoneLengthsOf(sk_subject, subject_id + ".asf", &subject_models);
+  add(e3, "E3 " + subject_row + ", its bones", subject, walk_m, {}, &subject_models);
   TrackingScenario side = e3;
   side.observations.view = {90.0, 10.0};
   side.tracker.initial_view = side.observations.view;

@@ -142,8 +142,11 @@ std::string DefaultDataDir() {
 
 void UseBoneLengthsOf(const std::string& path, HierarchicalModelSet* models) {
   const std::string ext = std::filesystem::path(path).extension().string();
-  const Skeleton body = ext == ".bvh" || ext == ".BVH" ? ReadBvh(path).skeleton : ReadAsf(path);
-  models->skeleton = WithBoneLengthsOf(models->skeleton, body, path);
+  UseBoneLengthsOf(ext == ".bvh" || ext == ".BVH" ? ReadBvh(path).skeleton : ReadAsf(path), path, models);
+}
+
+void UseBoneLengthsOf(const Skeleton& body, const std::string& source, HierarchicalModelSet* models) {
+  models->skeleton = WithBoneLengthsOf(models->skeleton, body, source);
   for (HierarchicalModelSet& m : models->other_motions) m.skeleton = models->skeleton;
 }
 

@@ -29,6 +29,8 @@ std::string OtherSubjectNote(const std::string& asf, const Skeleton& skeleton, c
 // (WithBoneLengthsOf; docs/design.md: Several motions, "Errors that compare
 // across subjects"). `track`, `gui` --skeleton. Throws InputError.
 void UseBoneLengthsOf(const std::string& path, HierarchicalModelSet* models);
+// The same for a body already read; `source` names it in errors.
+void UseBoneLengthsOf(const Skeleton& body, const std::string& source, HierarchicalModelSet* models);
 
 // A file under a data folder (empty: DefaultDataDir()), e.g.
 // DataFile(data, "mocap/cmu/35.asf"). `data_dir` may list several folders

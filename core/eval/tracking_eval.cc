@@ -37,8 +37,7 @@ Eigen::Matrix3Xd JointTipsRelativeToPelvis(const Skeleton& skeleton, const Featu
 }
 
 TrackingRun RunTracker(const HierarchicalModelSet& models, const SyntheticClip& clip, TrackerKind kind,
-                       const TrackerOptions& options, const Skeleton* output_skeleton) {
-  const Skeleton& out_skeleton = output_skeleton != nullptr ? *output_skeleton : models.skeleton;
+                       const TrackerOptions& options) {
   if (clip.y_all_truth.cols() != models.y_all.cols())
     throw std::invalid_argument("RunTracker: the test motion's features do not match the model set's layout");
   std::unique_ptr<Tracker> tracker = MakeTracker(kind, models, options);
@@ -62,7 +61,7 @@ TrackingRun RunTracker(const HierarchicalModelSet& models, const SyntheticClip& 
   double pos = 0.0, pa = 0.0;
   run.angles_comparable = SameSkeleton(models.skeleton, clip.motion.skeleton);
   for (int i = 0; i < n; ++i) {
-    const Eigen::Matrix3Xd e = JointTipsRelativeToPelvis(out_skeleton, models.layout, est.row(i).transpose());
+    const Eigen::Matrix3Xd e = JointTipsRelativeToPelvis(models.skeleton, models.layout, est.row(i).transpose());
     const Eigen::Matrix3Xd t =
         JointTipsRelativeToPelvis(clip.motion.skeleton, truth_layout, clip.y_all_truth.row(i).transpose());
     if (e.cols() != t.cols()) throw std::invalid_argument("RunTracker: skeletons differ in joint count");
@@ -80,7 +79,7 @@ std::vector<TrackingRow> RunTrackingScenario(const HierarchicalModelSet& models,
   ThrowIfInvalid(scenario);
   std::vector<TrackingRow> rows;
   double pose_floor_m = 0.0;
-  for (double e : PoseFloorErrorsM(models, scenario.output_skeleton ? *scenario.output_skeleton : models.skeleton,
+  for (double e : PoseFloorErrorsM(models, models.skeleton,
                                    *scenario.test_motion, scenario.first_frame, scenario.num_frames))
     pose_floor_m += e / scenario.num_frames;
   int done = 0;
@@ -95,7 +94,7 @@ std::vector<TrackingRow> RunTrackingScenario(const HierarchicalModelSet& models,
       const SyntheticClip clip = MakeSyntheticClip(*scenario.test_motion, scenario.first_frame, scenario.num_frames, so);
       TrackerOptions to = scenario.tracker;
       to.seed = scenario.tracker.seed + static_cast<uint64_t>(t);
-      const TrackingRun run = RunTracker(models, clip, kind, to, scenario.output_skeleton);
+      const TrackingRun run = RunTracker(models, clip, kind, to);
       angle.push_back(run.angle_rms_deg);
       view.push_back(run.view_error_deg);
       position.push_back(run.position_error_m);

@@ -29,10 +29,6 @@ struct TrackingScenario {
   // Frames after a change of the true motion before its label is scored as
   // settled (MotionLabelScore::settled_accuracy).
   int settle_frames = 15;
-  // The skeleton the estimate's joint positions are computed on (e.g. the
-  // model's with the test subject's bone lengths, WithBoneLengthsOf); null:
-  // the model set's. Must outlive the run.
-  const Skeleton* output_skeleton = nullptr;
   bool Check(std::string* error) const;
 };
 
@@ -110,9 +106,11 @@ struct TrackingRun {
   bool angles_comparable = true;     // same skeleton as the model set
   double seconds = 0.0;
 };
-// `output_skeleton`: see TrackingScenario::output_skeleton.
+// The estimate's joint positions are on models.skeleton: to score on the
+// test subject's bone lengths, track with a set that carries them
+// (WithBoneLengthsOf), as `track --skeleton` does.
 TrackingRun RunTracker(const HierarchicalModelSet& models, const SyntheticClip& clip, TrackerKind kind,
-                       const TrackerOptions& options, const Skeleton* output_skeleton = nullptr);
+                       const TrackerOptions& options);
 
 // Every joint's bone tip relative to the pelvis in the heading frame (3 x
 // joints) for a y_all row in `layout`: what MPJPE compares.

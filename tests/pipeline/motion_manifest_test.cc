@@ -10,6 +10,7 @@
 
 #include "core/common/error.h"
 #include "core/mocap/asf_amc.h"
+#include "core/mocap/skeleton.h"
 #include "pipeline/trials.h"
 #include "tests/test_data.h"
 
@@ -185,6 +186,36 @@ TEST(DataFile, SearchesTheFoldersInOrderAndNamesEveryPathLookedAt) {
     const std::string error = ErrorOf([&] { DataFile(bad, "mocap/cmu/35.asf"); });
     EXPECT_NE(error.find("empty folder"), std::string::npos) << bad << ": " << error;
   }
+}
+
+// `track --skeleton` and eval motions' "its bones" row: every motion of the
+// set takes the body's bone lengths, so that the tracker's own full-body
+// shapes (the baseline's, the refined pose's) are the body's, not only the
+// scored output.
+TEST(UseBoneLengthsOf, GivesEveryMotionTheBodysBonesAndNamesABadFile) {
+  const Skeleton sk35 = ReadAsf(testing::DataPath("mocap/cmu/35.asf"));
+  const Skeleton sk07 = ReadAsf(testing::DataPath("mocap/cmu/07.asf"));
+  HierarchicalModelSet models;
+  models.skeleton = sk35;
+  models.other_motions.resize(2);
+  for (HierarchicalModelSet& m : models.other_motions) m.skeleton = sk35;
+  UseBoneLengthsOf(sk07, "07.asf", &models);
+  const Skeleton expected = WithBoneLengthsOf(sk35, sk07, "07.asf");
+  for (int m = 0; m < models.NumMotions(); ++m) {
+    const Skeleton& got = models.MotionModels(m).skeleton;
+    ASSERT_EQ(got.NumJoints(), sk35.NumJoints()) << m;
+    for (int j = 0; j < got.NumJoints(); ++j)
+      EXPECT_LT((got.joint(j).tip_offset_m - expected.joint(j).tip_offset_m).norm(), 1e-12) << m << " " << j;
+  }
+  // The file form reads the ASF by its extension and gives the same bones.
+  HierarchicalModelSet from_file;
+  from_file.skeleton = sk35;
+  UseBoneLengthsOf(testing::DataPath("mocap/cmu/07.asf"), &from_file);
+  for (int j = 0; j < sk35.NumJoints(); ++j)
+    EXPECT_LT((from_file.skeleton.joint(j).tip_offset_m - expected.joint(j).tip_offset_m).norm(), 1e-12) << j;
+  const std::string missing = (testing::TempDir("bones") / "nobody.bvh").string();
+  const std::string error = ErrorOf([&] { UseBoneLengthsOf(missing, &from_file); });
+  EXPECT_NE(error.find("nobody.bvh"), std::string::npos) << error;
 }
 
 }  // namespace
