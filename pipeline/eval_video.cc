@@ -168,7 +168,9 @@ nlohmann::json EvalVideoJson(const VideoScore& score, const EvalVideoInfo& info,
     st["pelvis"] = TallyJson(s.pelvis);
     st["view"] = s.view_frames > 0 ? json{{"frames", s.view_frames},
                                           {"mean_error_deg", s.mean_view_error_deg},
-                                          {"max_error_deg", s.max_view_error_deg}}
+                                          {"max_error_deg", s.max_view_error_deg},
+                                          {"late_mean_error_deg", s.late_view_error_deg},
+                                          {"final_error_deg", s.final_view_error_deg}}
                                    : json();
     json frames = json::array();
     for (const FrameScore& f : s.frames) {
@@ -194,9 +196,9 @@ std::string FormatEvalVideoTable(const VideoScore& score) {
   std::snprintf(line, sizeof line, "%d marked frames, body height %.0f px (median of %d frames with feet); PCK at %.2g h\n",
                 score.marked_frames, score.median_height_px, score.frames_with_feet_height, score.pck_fraction);
   out << line;
-  std::snprintf(line, sizeof line, "%-9s %7s %9s %8s %7s | %6s %6s %6s %6s | %9s %8s | %9s\n", "stage", "PCK",
+  std::snprintf(line, sizeof line, "%-9s %7s %9s %8s %7s | %6s %6s %6s %6s | %9s %8s | %9s %9s\n", "stage", "PCK",
                 "reported", "mean px", "mean/h", "head", "hands", "feet", "pelvis", "pelvis px", "pelvis/h",
-                "view deg");
+                "view deg", "late deg");
   out << line;
   auto pct = [](const PointTally& t) {
     char b[16];
@@ -205,12 +207,15 @@ std::string FormatEvalVideoTable(const VideoScore& score) {
     return std::string(b);
   };
   for (const StageScore& s : score.stages) {
-    char reported[32], view[32], pelvis_px[32], pelvis_h[32];
+    char reported[32], view[32], late[32], pelvis_px[32], pelvis_h[32];
     std::snprintf(reported, sizeof reported, "%d/%d", s.all.reported, s.all.marked);
-    if (s.view_frames > 0)
+    if (s.view_frames > 0) {
       std::snprintf(view, sizeof view, "%.1f", s.mean_view_error_deg);
-    else
+      std::snprintf(late, sizeof late, "%.1f", s.late_view_error_deg);
+    } else {
       std::snprintf(view, sizeof view, "-");
+      std::snprintf(late, sizeof late, "-");
+    }
     if (s.pelvis.reported > 0) {
       std::snprintf(pelvis_px, sizeof pelvis_px, "%.1f", s.pelvis.MeanPx());
       std::snprintf(pelvis_h, sizeof pelvis_h, "%.3f", s.pelvis.MeanHeightFraction());
@@ -218,10 +223,10 @@ std::string FormatEvalVideoTable(const VideoScore& score) {
       std::snprintf(pelvis_px, sizeof pelvis_px, "-");
       std::snprintf(pelvis_h, sizeof pelvis_h, "-");
     }
-    std::snprintf(line, sizeof line, "%-9s %6.1f%% %9s %8.1f %7.3f | %6s %6s %6s %6s | %9s %8s | %9s\n",
+    std::snprintf(line, sizeof line, "%-9s %6.1f%% %9s %8.1f %7.3f | %6s %6s %6s %6s | %9s %8s | %9s %9s\n",
                   s.name.c_str(), 100.0 * s.all.Pck(), reported, s.all.MeanPx(), s.all.MeanHeightFraction(),
                   pct(s.head_top).c_str(), pct(s.hands).c_str(), pct(s.foot_tips).c_str(), pct(s.pelvis).c_str(),
-                  pelvis_px, pelvis_h, view);
+                  pelvis_px, pelvis_h, view, late);
     out << line;
   }
   return out.str();

@@ -172,6 +172,16 @@ VideoScore ScoreAgainstMarks(const VideoMarks& marks, const std::vector<StagePoi
       s.frames.push_back(std::move(fs));
     }
     s.mean_view_error_deg = s.view_frames > 0 ? view_sum / s.view_frames : 0.0;
+    std::vector<double> view_errors;
+    for (const FrameScore& f : s.frames)
+      if (f.view_error_deg) view_errors.push_back(*f.view_error_deg);
+    if (!view_errors.empty()) {
+      const size_t first_late = view_errors.size() / 2;
+      double late_sum = 0.0;
+      for (size_t i = first_late; i < view_errors.size(); ++i) late_sum += view_errors[i];
+      s.late_view_error_deg = late_sum / static_cast<double>(view_errors.size() - first_late);
+      s.final_view_error_deg = view_errors.back();
+    }
     score.stages.push_back(std::move(s));
   }
   return score;

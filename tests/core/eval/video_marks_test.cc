@@ -136,6 +136,9 @@ TEST(VideoMarksScore, WorkedExample) {
   EXPECT_EQ(e.view_frames, 2);
   EXPECT_NEAR(e.mean_view_error_deg, 10.0, 1e-9);
   EXPECT_NEAR(e.max_view_error_deg, 20.0, 1e-9);
+  // Two view frames: the later half is the second (frame 9, 20 degrees).
+  EXPECT_NEAR(e.late_view_error_deg, 20.0, 1e-9);
+  EXPECT_NEAR(e.final_view_error_deg, 20.0, 1e-9);
   EXPECT_DOUBLE_EQ(*e.frames[0].view_error_deg, 0.0);
   EXPECT_FALSE(e.frames[1].view_error_deg.has_value());  // frame 5 was not tracked
 }
@@ -158,6 +161,36 @@ TEST(VideoMarksScore, AFramesOwnViewOverridesTheClips) {
   EXPECT_EQ(e.view_frames, 1);
   EXPECT_FALSE(e.frames[0].view_error_deg.has_value());
   EXPECT_NEAR(e.mean_view_error_deg, 10.0, 1e-9);
+  EXPECT_NEAR(e.late_view_error_deg, 10.0, 1e-9);  // one frame is its own later half
+  EXPECT_NEAR(e.final_view_error_deg, 10.0, 1e-9);
+}
+
+// The later half of the view frames: with five, the last three (the start's
+// wrong views are the first two). Views on the equator, errors along it.
+TEST(VideoMarksScore, TheLateViewErrorIsTheMeanOverTheLaterHalf) {
+  VideoMarks marks;
+  marks.path = "five.json";
+  marks.image_width = marks.image_height = 1000;
+  marks.view = ViewRange{90.0, 90.0, 0.0, 0.0};
+  StagePoints estimate{"estimate", {}};
+  const double errors[5] = {150.0, 40.0, 30.0, 2.0, 4.0};
+  for (int i = 0; i < 5; ++i) {
+    FrameMarks f;
+    f.frame = static_cast<uint64_t>(10 * i);
+    f.head_top = Vec2(100, 100);
+    f.foot_tips = {Vec2(100, 300), std::nullopt};
+    marks.frames.push_back(f);
+    StageFramePoints p = Frame(f.frame);
+    p.has_view = true;
+    p.view = {90.0 + errors[i], 0.0};
+    estimate.frames.push_back(p);
+  }
+  const StageScore e = ScoreAgainstMarks(marks, {estimate}).stages[0];
+  EXPECT_EQ(e.view_frames, 5);
+  EXPECT_NEAR(e.mean_view_error_deg, (150.0 + 40.0 + 30.0 + 2.0 + 4.0) / 5.0, 1e-9);
+  EXPECT_NEAR(e.late_view_error_deg, (30.0 + 2.0 + 4.0) / 3.0, 1e-9);
+  EXPECT_NEAR(e.final_view_error_deg, 4.0, 1e-9);
+  EXPECT_NEAR(e.max_view_error_deg, 150.0, 1e-9);
 }
 
 TEST(VideoMarksScore, PckThresholdIsAParameter) {
