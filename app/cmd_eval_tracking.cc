@@ -71,9 +71,10 @@ ModelSetOptions TrainOptions(const EvalTrackingArgs& a) {
 }
 
 void PrintHeader() {
-  std::printf("\n%-40s %-12s %16s %16s %14s %7s %7s %7s %6s %8s   %s\n", "scenario", "tracker", "angle RMS [deg]",
-              "view err [deg]", "MPJPE", "PA", "floor", "label%", "N", "fps", "paper");
-  std::printf("%-40s %-12s %16s %16s %14s %7s %7s %7s\n", "", "", "", "", "[mm] ± s.e.", "[mm]", "[mm]", "settled");
+  std::printf("\n%-40s %-12s %16s %16s %14s %7s %7s %7s %7s %6s %8s   %s\n", "scenario", "tracker",
+              "angle RMS [deg]", "view err [deg]", "MPJPE", "PA", "mirror", "floor", "label%", "N", "fps", "paper");
+  std::printf("%-40s %-12s %16s %16s %14s %7s %7s %7s %7s\n", "", "", "", "", "[mm] ± s.e.", "[mm]", "[mm]", "[mm]",
+              "settled");
 }
 
 void PrintRow(const TrackingRow& r) {
@@ -83,10 +84,11 @@ void PrintRow(const TrackingRow& r) {
   if (r.labels_scored) std::snprintf(label, sizeof label, "%7.1f", 100.0 * r.settled_label_accuracy.mean);
   // The MPJPE's standard error over the row's trials (docs/design.md 5).
   const double mpjpe_se = r.position_error_m.StandardError();
-  std::printf("%-40s %-12s %s %7.2f ± %-6.2f %7.1f ± %-4.1f %7.1f %7.1f %s %6d %8.1f   %s\n", r.scenario.c_str(),
-              r.tracker.c_str(), angle, r.view_error_deg.mean, r.view_error_deg.stddev, 1000.0 * r.position_error_m.mean,
-              1000.0 * mpjpe_se, 1000.0 * r.pa_position_error_m.mean, 1000.0 * r.pose_floor_m, label, r.num_particles,
-              r.filter_fps, r.paper_reference.c_str());
+  std::printf("%-40s %-12s %s %7.2f ± %-6.2f %7.1f ± %-4.1f %7.1f %7.1f %7.1f %s %6d %8.1f   %s\n",
+              r.scenario.c_str(), r.tracker.c_str(), angle, r.view_error_deg.mean, r.view_error_deg.stddev,
+              1000.0 * r.position_error_m.mean, 1000.0 * mpjpe_se, 1000.0 * r.pa_position_error_m.mean,
+              1000.0 * r.mirror_position_error_m.mean, 1000.0 * r.pose_floor_m, label, r.num_particles, r.filter_fps,
+              r.paper_reference.c_str());
   std::fflush(stdout);
 }
 
@@ -105,6 +107,7 @@ nlohmann::json RowJson(const TrackingRow& r) {
                       {"position_error_m", ms(r.position_error_m)},
                       {"mpjpe_mm", mm(r.position_error_m)},
                       {"pa_mpjpe_mm", mm(r.pa_position_error_m)},
+                      {"mirror_mpjpe_mm", mm(r.mirror_position_error_m)},
                       {"pose_floor_mm", 1000.0 * r.pose_floor_m},
                       {"particles", r.num_particles},
                       {"frames", r.num_frames},

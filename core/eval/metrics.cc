@@ -6,6 +6,7 @@
 #include <cmath>
 #include <utility>
 #include <stdexcept>
+#include <string>
 
 namespace hgpt {
 namespace {
@@ -59,6 +60,38 @@ double ProcrustesPointErrorM(const Eigen::Matrix3Xd& estimate, const Eigen::Matr
   const Eigen::Matrix4d t = Eigen::umeyama(estimate, truth, /*with_scaling=*/true);
   const Eigen::Matrix3Xd aligned = (t.topLeftCorner<3, 3>() * estimate).colwise() + t.topRightCorner<3, 1>();
   return MeanPointErrorM(aligned, truth);
+}
+
+std::vector<int> LeftRightTwins(const Skeleton& skeleton) {
+  const int n = skeleton.NumJoints();
+  std::vector<int> twin(n);
+  for (int j = 0; j < n; ++j) {
+    twin[j] = j;
+    const std::string& name = skeleton.joint(j).name;
+    if (name.size() < 2 || (name[0] != 'l' && name[0] != 'r')) continue;
+    const std::string other = (name[0] == 'l' ? "r" : "l") + name.substr(1);
+    for (int k = 0; k < n; ++k)
+      if (skeleton.joint(k).name == other) twin[j] = k;
+  }
+  return twin;
+}
+
+Eigen::Matrix3Xd MirrorLeftRight(const Eigen::Matrix3Xd& points, const std::vector<int>& twin) {
+  if (static_cast<Eigen::Index>(twin.size()) != points.cols())
+    throw std::invalid_argument("MirrorLeftRight: one twin per point needed");
+  Eigen::Matrix3Xd out(3, points.cols());
+  for (Eigen::Index j = 0; j < points.cols(); ++j) {
+    const int t = twin[j];
+    if (t < 0 || t >= points.cols() || twin[t] != j)
+      throw std::invalid_argument("MirrorLeftRight: the twins are not pairs");
+    out.col(t) = Eigen::Vector3d(-points(0, j), points(1, j), points(2, j));
+  }
+  return out;
+}
+
+double MirrorAwarePointErrorM(const Eigen::Matrix3Xd& estimate, const Eigen::Matrix3Xd& truth,
+                              const std::vector<int>& twin) {
+  return std::min(MeanPointErrorM(estimate, truth), MeanPointErrorM(MirrorLeftRight(estimate, twin), truth));
 }
 
 MotionLabelScore ScoreMotionLabels(const std::vector<int>& estimate, const std::vector<int>& truth, int settle_frames) {

@@ -6,6 +6,7 @@
 
 #include "core/common/eigen_types.h"
 #include "core/geometry/view_sphere.h"
+#include "core/mocap/skeleton.h"
 #include "core/tracking/observation.h"
 
 namespace hgpt {
@@ -32,6 +33,26 @@ double MeanPointErrorM(const Eigen::Matrix3Xd& estimate, const Eigen::Matrix3Xd&
 // translation and scale; Umeyama 1991, Eigen::umeyama) that best maps the
 // estimate onto the truth. At least 3 points.
 double ProcrustesPointErrorM(const Eigen::Matrix3Xd& estimate, const Eigen::Matrix3Xd& truth);
+
+// The left/right twin of every joint of `skeleton`, by CMU's naming: a joint
+// "lX" and a joint "rX" are twins; any other joint ("lowerback", "head") is
+// its own. twin[twin[j]] == j.
+std::vector<int> LeftRightTwins(const Skeleton& skeleton);
+
+// The left/right mirror of a pose in the body heading frame (one point per
+// joint, columns in skeleton order; x lateral, y up, z forward): x negated
+// and each joint's point moved to its twin's column. Mirroring twice gives
+// the pose back.
+Eigen::Matrix3Xd MirrorLeftRight(const Eigen::Matrix3Xd& points, const std::vector<int>& twin);
+
+// MPJPE that forgives the left/right mirror (docs/design.md: The mirror
+// a side view cannot see): the smaller of MeanPointErrorM(estimate, truth)
+// and MeanPointErrorM(MirrorLeftRight(estimate), truth). From the side,
+// unlabelled extremities look the same for a pose and its mirror (the other
+// leg forward), so the gap between the two errors is what that ambiguity
+// costs.
+double MirrorAwarePointErrorM(const Eigen::Matrix3Xd& estimate, const Eigen::Matrix3Xd& truth,
+                              const std::vector<int>& twin);
 
 // How well a tracker's motion labels follow the truth (docs/design.md:
 // Several motions). Frames with a truth label < 0 are not scored.

@@ -58,7 +58,10 @@ TrackingRun RunTracker(const HierarchicalModelSet& models, const SyntheticClip& 
   // Joint positions: the estimate on the model's skeleton, the truth on the
   // test motion's own (a different subject adds its bone-length difference).
   const FeatureSet truth_layout = ExtractFeatures(clip.motion);
-  double pos = 0.0, pa = 0.0;
+  double pos = 0.0, pa = 0.0, mirror = 0.0;
+  // Joints and their left/right twins on the test motion's skeleton (the
+  // estimate's has the same joints in the same order, checked below).
+  const std::vector<int> twin = LeftRightTwins(clip.motion.skeleton);
   run.angles_comparable = SameSkeleton(models.skeleton, clip.motion.skeleton);
   for (int i = 0; i < n; ++i) {
     const Eigen::Matrix3Xd e = JointTipsRelativeToPelvis(models.skeleton, models.layout, est.row(i).transpose());
@@ -67,9 +70,11 @@ TrackingRun RunTracker(const HierarchicalModelSet& models, const SyntheticClip& 
     if (e.cols() != t.cols()) throw std::invalid_argument("RunTracker: skeletons differ in joint count");
     pos += MeanPointErrorM(e, t);
     pa += ProcrustesPointErrorM(e, t);
+    mirror += MirrorAwarePointErrorM(e, t, twin);
   }
   run.position_error_m = pos / n;
   run.pa_position_error_m = pa / n;
+  run.mirror_position_error_m = mirror / n;
   return run;
 }
 
@@ -85,7 +90,8 @@ std::vector<TrackingRow> RunTrackingScenario(const HierarchicalModelSet& models,
   int done = 0;
   const int total = scenario.trials * static_cast<int>(kinds.size());
   for (TrackerKind kind : kinds) {
-    std::vector<double> angle, view, position, pa_position, label_accuracy, settled_accuracy, frames_to_switch;
+    std::vector<double> angle, view, position, pa_position, mirror_position;
+    std::vector<double> label_accuracy, settled_accuracy, frames_to_switch;
     bool angles_comparable = true;
     double seconds = 0.0;
     for (int t = 0; t < scenario.trials; ++t) {
@@ -99,6 +105,7 @@ std::vector<TrackingRow> RunTrackingScenario(const HierarchicalModelSet& models,
       view.push_back(run.view_error_deg);
       position.push_back(run.position_error_m);
       pa_position.push_back(run.pa_position_error_m);
+      mirror_position.push_back(run.mirror_position_error_m);
       angles_comparable = angles_comparable && run.angles_comparable;
       if (!scenario.true_motion.empty()) {
         std::vector<int> estimate, truth;
@@ -123,6 +130,7 @@ std::vector<TrackingRow> RunTrackingScenario(const HierarchicalModelSet& models,
     row.view_error_deg = Summarize(view);
     row.position_error_m = Summarize(position);
     row.pa_position_error_m = Summarize(pa_position);
+    row.mirror_position_error_m = Summarize(mirror_position);
     row.angles_comparable = angles_comparable;
     if (!scenario.true_motion.empty()) {
       row.labels_scored = true;

@@ -40,6 +40,9 @@ struct TrackingRow {
   MeanSpread view_error_deg;         // mean great-circle view error per trial
   MeanSpread position_error_m;       // MPJPE per trial: pelvis at the origin, heading frame, metres
   MeanSpread pa_position_error_m;    // PA-MPJPE per trial (after Procrustes), metres
+  // MPJPE forgiving the left/right mirror per frame (MirrorAwarePointErrorM):
+  // what is left when the ambiguity of a side view is not counted.
+  MeanSpread mirror_position_error_m;
   // False when the test motion is on another skeleton than the model set
   // (another subject): angle_rms_deg is then not comparable and not given.
   bool angles_comparable = true;
@@ -103,6 +106,7 @@ struct TrackingRun {
   double view_error_deg = 0.0;
   double position_error_m = 0.0;     // MPJPE, metres
   double pa_position_error_m = 0.0;  // PA-MPJPE, metres
+  double mirror_position_error_m = 0.0;  // mirror-aware MPJPE, metres
   bool angles_comparable = true;     // same skeleton as the model set
   double seconds = 0.0;
 };

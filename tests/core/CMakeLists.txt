@@ -30,6 +30,7 @@ target_sources(core_test PRIVATE
   tracking/view_modes_test.cc
   tracking/view_transition_test.cc
   eval/metrics_test.cc
+  eval/mirror_test.cc
   eval/pose_floor_test.cc
   eval/regression_eval_test.cc
   eval/video_marks_test.cc
