@@ -287,6 +287,7 @@ int RunDemo(DemoArgs a) {
   std::printf("%-40s %10.2f\n", "joint-angle RMS error [deg]", rms);
   std::printf("%-40s %10.1f\n", "MPJPE [mm]", 1000.0 * score.mpjpe_m);
   std::printf("%-40s %10.1f\n", "PA-MPJPE [mm]", 1000.0 * score.pa_mpjpe_m);
+  std::printf("%-40s %10.1f\n", "MPJPE forgiving the mirror [mm]", 1000.0 * score.mirror_mpjpe_m);
   std::printf("%-40s %10.2f\n", "view error [deg]", view_err);
   if (labelled && models.NumMotions() > 1) {
     std::printf("%-40s %9.0f%%\n", "motion label right (all frames)", 100.0 * score.labels.accuracy);
@@ -329,6 +330,7 @@ int RunDemo(DemoArgs a) {
     doc["results"] = {{"joint_angle_rms_deg", rms},
                       {"mpjpe_mm", 1000.0 * score.mpjpe_m},
                       {"pa_mpjpe_mm", 1000.0 * score.pa_mpjpe_m},
+                      {"mirror_mpjpe_mm", 1000.0 * score.mirror_mpjpe_m},
                       {"view_error_deg", view_err},
                       {"detection_error_px", det.MeanPx()},
                       {"detection_recall", det.Recall()},

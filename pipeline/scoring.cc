@@ -24,6 +24,7 @@ TruthScore ScoreAgainstTruth(const std::vector<TrackOutputFrame>& frames, const 
     throw std::invalid_argument("ScoreAgainstTruth: " + std::to_string(true_motion.size()) + " motion labels for " +
                                 std::to_string(n) + " frames");
   std::vector<int> est_motion;
+  const std::vector<int> twin = LeftRightTwins(motion.skeleton);
   for (int i = 0; i < n; ++i) {
     est.row(i) = frames[i].estimate.y_all.transpose();
     ref.row(i) = truth_features.y_all.row(truth.frames[i].source_frame / step).transpose();
@@ -31,6 +32,7 @@ TruthScore ScoreAgainstTruth(const std::vector<TrackOutputFrame>& frames, const 
     const Eigen::Matrix3Xd t = JointTipsRelativeToPelvis(motion.skeleton, truth_features, ref.row(i).transpose());
     score.mpjpe_m += MeanPointErrorM(e, t) / n;
     score.pa_mpjpe_m += ProcrustesPointErrorM(e, t) / n;
+    score.mirror_mpjpe_m += MirrorAwarePointErrorM(e, t, twin) / n;
     est_motion.push_back(frames[i].estimate.motion);
     est_views.push_back(frames[i].estimate.view);
     true_views.push_back(truth.frames[i].view);

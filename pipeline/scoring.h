@@ -18,6 +18,7 @@ struct TruthScore {
   DetectionError detection;    // the 2-D points against the renderer's projection
   double mpjpe_m = 0.0;        // joint tips, pelvis at the origin, heading frame
   double pa_mpjpe_m = 0.0;     // the same after Procrustes
+  double mirror_mpjpe_m = 0.0; // per frame the better of the estimate and its left/right mirror
   MotionLabelScore labels;     // with true motion labels
   int frames = 0;
 };

@@ -51,7 +51,7 @@ string(JSON version GET "${summary}" hgptrack_version)
 if(NOT format STREQUAL "hgptrack-demo" OR version STREQUAL "")
   message(FATAL_ERROR "summary.json: format '${format}', hgptrack_version '${version}'")
 endif()
-foreach(field joint_angle_rms_deg mpjpe_mm pa_mpjpe_mm view_error_deg detection_error_px detection_recall pipeline_fps
+foreach(field joint_angle_rms_deg mpjpe_mm pa_mpjpe_mm mirror_mpjpe_mm view_error_deg detection_error_px detection_recall pipeline_fps
               filter_fps)
   string(JSON value ERROR_VARIABLE missing GET "${summary}" results ${field})
   if(missing)
