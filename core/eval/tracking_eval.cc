@@ -59,8 +59,8 @@ TrackingRun RunTracker(const HierarchicalModelSet& models, const SyntheticClip& 
   // test motion's own (a different subject adds its bone-length difference).
   const FeatureSet truth_layout = ExtractFeatures(clip.motion);
   double pos = 0.0, pa = 0.0, mirror = 0.0;
-  // Joints and their left/right twins on the test motion's skeleton (the
-  // estimate's has the same joints in the same order, checked below).
+  // The left/right twins of the test motion's joints: the MPJPE already pairs
+  // the two skeletons' joints by index, so the estimate's have the same.
   const std::vector<int> twin = LeftRightTwins(clip.motion.skeleton);
   run.angles_comparable = SameSkeleton(models.skeleton, clip.motion.skeleton);
   for (int i = 0; i < n; ++i) {

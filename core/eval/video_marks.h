@@ -117,8 +117,8 @@ struct StageScore {
   double mean_view_error_deg = 0.0;
   double max_view_error_deg = 0.0;
   // The view once the start is over (docs/formats.md: eval video): the mean
-  // over the later half of those frames (the last view_frames - view_frames / 2,
-  // so one frame of one), and the last one's error.
+  // over the later half of those frames (the last view_frames - view_frames / 2
+  // of them; the only one when there is one), and the last one's error.
   double late_view_error_deg = 0.0;
   double final_view_error_deg = 0.0;
   std::vector<FrameScore> frames;
