@@ -249,7 +249,7 @@ int RunEvalMotions(EvalMotionsArgs a) {
     a.trials = std::min(a.trials, 2);
     a.frames = std::min(a.frames, 30);
   }
-  const HierarchicalModelSet models = LoadModelSet(a.model);
+  HierarchicalModelSet models = LoadModelSet(a.model);
   const int walk_m = models.FindMotion(a.walk_label);
   const int jog_m = models.FindMotion(a.jog_label);
   std::string labels;
@@ -299,14 +299,13 @@ int RunEvalMotions(EvalMotionsArgs a) {
   TrackingScenario e4 = e3;
   SetE4Scene(&e4);
   const auto add = [&](TrackingScenario s, const std::string& name, const Motion& motion, int label,
-                       const std::vector<int>& truth = {}, const HierarchicalModelSet* set = nullptr) {
+                       const std::vector<int>& truth = {}) {
     s.name = name;
     s.test_motion = &motion;
     s.num_frames = truth.empty() ? std::min(a.frames, motion.NumFrames()) : motion.NumFrames();
     s.true_motion = truth.empty() ? std::vector<int>(motion.NumFrames(), label) : truth;
     for (const TrackingRow& r :
-         RunTrackingScenario(set != nullptr ? *set : models, s, {TrackerKind::kBaseline, TrackerKind::kHierarchical},
-                             bar.Callback())) {
+         RunTrackingScenario(models, s, {TrackerKind::kBaseline, TrackerKind::kHierarchical}, bar.Callback())) {
       bar.Finish();
       PrintRow(r);
       rows.push_back(r);
@@ -319,9 +318,13 @@ int RunEvalMotions(EvalMotionsArgs a) {
   // The same tracked and scored on the subject's own bone lengths (the
   // model's angles and axes): what `track --skeleton` gives a user who
   // passes their ASF (docs/design.md: Errors that compare across subjects).
-  HierarchicalModelSet subject_models = models;
-  UseBoneLengthsOf(sk_subject, subject_id + ".asf", &subject_models);
-  add(e3, "E3 " + subject_row + ", its bones", subject, walk_m, {}, &subject_models);
+  // The set carries them for this row only: a copy of it would double the
+  // memory of a set of hundreds of MB to change its bone lengths.
+  const Skeleton model_skeleton = models.skeleton;
+  UseBoneLengthsOf(sk_subject, subject_id + ".asf", &models);
+  add(e3, "E3 " + subject_row + ", its bones", subject, walk_m);
+  models.skeleton = model_skeleton;
+  for (HierarchicalModelSet& m : models.other_motions) m.skeleton = model_skeleton;
   TrackingScenario side = e3;
   side.observations.view = {90.0, 10.0};
   side.tracker.initial_view = side.observations.view;
