@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 
 #include "core/common/error.h"
@@ -131,7 +132,7 @@ VideoScore ScoreAgainstMarks(const VideoMarks& marks, const std::vector<StagePoi
     StageScore s;
     s.name = stage.name;
     s.pelvis_shift_height = stage.pelvis_shift_height;
-    double view_sum = 0.0;
+    std::vector<double> view_errors;  // in frame order
     for (const FrameMarks& m : marks.frames) {
       const auto it = std::lower_bound(stage.frames.begin(), stage.frames.end(), m.frame,
                                        [](const StageFramePoints& p, uint64_t f) { return p.frame < f; });
@@ -165,21 +166,16 @@ VideoScore ScoreAgainstMarks(const VideoMarks& marks, const std::vector<StagePoi
       const std::optional<ViewRange>& true_view = m.view ? m.view : marks.view;
       if (true_view && p != nullptr && p->has_view) {
         fs.view_error_deg = ViewRangeDistanceDeg(p->view, *true_view);
-        ++s.view_frames;
-        view_sum += *fs.view_error_deg;
+        view_errors.push_back(*fs.view_error_deg);
         s.max_view_error_deg = std::max(s.max_view_error_deg, *fs.view_error_deg);
       }
       s.frames.push_back(std::move(fs));
     }
-    s.mean_view_error_deg = s.view_frames > 0 ? view_sum / s.view_frames : 0.0;
-    std::vector<double> view_errors;
-    for (const FrameScore& f : s.frames)
-      if (f.view_error_deg) view_errors.push_back(*f.view_error_deg);
+    s.view_frames = static_cast<int>(view_errors.size());
     if (!view_errors.empty()) {
-      const size_t first_late = view_errors.size() / 2;
-      double late_sum = 0.0;
-      for (size_t i = first_late; i < view_errors.size(); ++i) late_sum += view_errors[i];
-      s.late_view_error_deg = late_sum / static_cast<double>(view_errors.size() - first_late);
+      const auto late = view_errors.begin() + static_cast<std::ptrdiff_t>(view_errors.size() / 2);
+      s.mean_view_error_deg = std::accumulate(view_errors.begin(), view_errors.end(), 0.0) / view_errors.size();
+      s.late_view_error_deg = std::accumulate(late, view_errors.end(), 0.0) / static_cast<double>(view_errors.end() - late);
       s.final_view_error_deg = view_errors.back();
     }
     score.stages.push_back(std::move(s));
