@@ -1,13 +1,16 @@
 // The silhouette detector (vision/silhouette_detector.h) on frames of the off-screen
 // renderer (render/, through app/render_trial.h): an unseen CMU walk (35_02)
 // seen by a static camera from eleven views (eight azimuths at 10 degrees of
-// elevation, two at 35, one on a checker background), after the
+// elevation, two at 35, one on a checker background), and for the pelvis
+// from the sixteen of eight azimuths at elevations 0 and 30, after the
 // empty scene has trained the background model. The truth is the renderer's
 // own projection of the tracked points (render/ground_truth.h), so the bound
 // is on what the detector adds: silhouette, star skeleton, labels.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +18,7 @@
 #include "core/eval/metrics.h"
 #include "core/mocap/asf_amc.h"
 #include "core/mocap/features.h"
+#include "core/tracking/observation.h"
 #include "tests/test_data.h"
 #include "vision/silhouette_detector.h"
 
@@ -24,13 +28,39 @@ namespace {
 constexpr int kWarmup = 20;  // empty frames for the background model
 constexpr int kWalkFrames = 36;
 
+// The detector's pelvis against the renderer's (the skeleton's root, where
+// the detector aims; docs/detector.md: Pelvis from the shape), as a share of
+// the frame's true height (head top to the farther foot tip).
+struct PelvisScore {
+  double sum_height = 0.0;     // sum of |detected - true| / height
+  double max_height = 0.0;
+  double sum_dv_height = 0.0;  // sum of (detected - true).v / height: + is low
+  int scored = 0;              // frames with both pelvises and a true height
+  int truth_frames = 0;        // frames whose true pelvis and height are in the image
+  double Mean() const { return scored > 0 ? sum_height / scored : 0.0; }
+  double MeanDv() const { return scored > 0 ? sum_dv_height / scored : 0.0; }
+};
+
 struct ViewScore {
   ViewAngles view;
   int background_height_px = 0;
   DetectionError error;
+  PelvisScore pelvis;
   int frames_with_person = 0;
   int frames = 0;
 };
+
+void AccumulatePelvisError(const FrameObservation& detected, const FrameObservation& truth, PelvisScore* score) {
+  const std::optional<double> height = ObservedBodyHeightPx(truth);
+  if (!truth.visible[kPelvisIndex] || !height || !(*height > 0.0)) return;
+  ++score->truth_frames;
+  if (!detected.visible[kPelvisIndex]) return;
+  const Vec2 d = detected.points_px[kPelvisIndex] - truth.points_px[kPelvisIndex];
+  score->sum_height += d.norm() / *height;
+  score->max_height = std::max(score->max_height, d.norm() / *height);
+  score->sum_dv_height += d.y() / *height;
+  ++score->scored;
+}
 
 const Motion& TestWalk() {
   static const Motion walk = [] {
@@ -77,6 +107,7 @@ std::vector<ViewScore> DetectAtView(const ViewAngles& view, BackgroundKind backg
       ++score.frames;
       if (d.report.status == vision::DetectionStatus::kOk) ++score.frames_with_person;
       AccumulateDetectionError(d.observation, truth_points.frames[i], &score.error);
+      AccumulatePelvisError(d.observation, truth_points.frames[i], &score.pelvis);
     }
     scores.push_back(score);
   }
@@ -122,6 +153,43 @@ TEST(DetectorOnRenderedFrames, ExtremityErrorIsBoundedAtEveryView) {
     EXPECT_GT(s.error.Recall(), 0.55);
     EXPECT_LE(s.error.spurious, 2);  // points reported where the truth has none in the image (measured 0)
   }
+}
+
+// The pelvis bias at the eight azimuths and two elevations of
+// docs/detector.md: Pelvis from the shape, the detector at its default
+// working size. The bounds are the product's goal, a pelvis within 0.05 of
+// the body height: each view's mean under it (measured 0.013-0.041, the
+// largest at (270, 30)), the mean over every view under 0.035 (measured
+// 0.026), and no frame beyond 0.08 (measured up to 0.061). The fixed height
+// fraction sits low at elevation 0 (dv +0.005 to +0.020 of the height) and
+// high at 30 degrees (-0.018 to -0.036 at five of the eight azimuths): one
+// fraction for every view is a compromise the camera's elevation moves.
+TEST(DetectorOnRenderedFrames, PelvisIsWithinAShareOfTheHeightAtEveryView) {
+  const int default_height = vision::DetectorOptions{}.background_height_px;
+  std::vector<ViewScore> scores;
+  for (const double phi : {0.0, 30.0})
+    for (const double theta : {0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0})
+      for (ViewScore& s : DetectAtView({theta, phi}, BackgroundKind::kPlain, {default_height})) scores.push_back(s);
+  std::printf("  view (theta, phi)  pelvis mean / h   max / h   dv / h (+ low)   scored\n");
+  PelvisScore all;
+  for (const ViewScore& s : scores) {
+    std::printf("  (%5.0f, %3.0f)      %10.4f  %9.4f  %14.4f   %d/%d\n", s.view.theta_deg, s.view.phi_deg, s.pelvis.Mean(),
+                s.pelvis.max_height, s.pelvis.MeanDv(), s.pelvis.scored, s.pelvis.truth_frames);
+    all.sum_height += s.pelvis.sum_height;
+    all.sum_dv_height += s.pelvis.sum_dv_height;
+    all.scored += s.pelvis.scored;
+    all.truth_frames += s.pelvis.truth_frames;
+  }
+  std::printf("  all views          %10.4f              %14.4f   %d/%d\n", all.Mean(), all.MeanDv(), all.scored,
+              all.truth_frames);
+  for (const ViewScore& s : scores) {
+    SCOPED_TRACE("view (" + std::to_string(s.view.theta_deg) + ", " + std::to_string(s.view.phi_deg) + ")");
+    EXPECT_EQ(s.pelvis.truth_frames, s.frames);
+    EXPECT_EQ(s.pelvis.scored, s.pelvis.truth_frames);  // a pelvis in every frame
+    EXPECT_LT(s.pelvis.Mean(), 0.05);
+    EXPECT_LT(s.pelvis.max_height, 0.08);
+  }
+  EXPECT_LT(all.Mean(), 0.035);
 }
 
 TEST(DetectorOnRenderedFrames, EmptySceneReportsNoPerson) {
