@@ -192,6 +192,86 @@ TEST(DetectorOnRenderedFrames, PelvisIsWithinAShareOfTheHeightAtEveryView) {
   EXPECT_LT(all.Mean(), 0.035);
 }
 
+// A second walker crosses the target (render-mocap --second-amc): 07_01,
+// in its own colours, walks the other way 1.5 m in front of 35_02 (larger in
+// the image) or behind it, seen from the side. The detector is given the
+// target's first pelvis as its target point.
+struct CrossingScore {
+  int frames = 0;
+  int on_target = 0;  // points reported, head and pelvis on the target's
+  int off_target = 0;  // points reported elsewhere: the second walker, or a blob of both
+  int withheld = 0;    // no points (the target merged with the other person)
+};
+
+const Motion& SecondWalk() {
+  static const Motion walk = [] {
+    const Skeleton skeleton = ReadAsf(testing::DataPath("mocap/cmu/07.asf"));
+    return Subsample(ReadAmc(testing::DataPath("mocap/cmu/07_01.amc"), skeleton), 30.0);
+  }();
+  return walk;
+}
+
+CrossingScore CrossAndDetect(double depth_m, bool follow_target) {
+  RenderTrialOptions options;
+  options.rig.view = {90.0, 10.0};
+  options.rig.distance_m = 6.0;
+  options.anchor_at_path_middle = true;
+  options.max_frames = 90;
+  options.renderer.msaa_samples = 2;
+  options.second_motion = &SecondWalk();
+  options.second.depth_offset_m = depth_m;
+  BodyRenderer renderer(options.renderer);
+  std::vector<cv::Mat> images;
+  const TrialTruth truth = RenderMocapTrial(TestWalk(), 4, options, &renderer,
+                                            [&](const cv::Mat& image, const FrameTruth&) { images.push_back(image.clone()); });
+  const cv::Mat empty = renderer.Render(BodyDrawList{}, truth.frames.front().camera);
+  vision::DetectorOptions detector_options;
+  detector_options.follow_target = follow_target;
+  const Vec2 start = truth.frames.front().points[kPelvisIndex].px;
+  detector_options.target_x_px = start.x();
+  detector_options.target_y_px = start.y();
+  vision::SilhouetteDetector detector(detector_options);
+  detector.SeedBackground(empty);
+  CrossingScore score;
+  for (size_t i = 0; i < images.size(); ++i) {
+    const vision::Detection d = detector.Detect(images[i], i);
+    const TrackedPointsTruth& t = truth.frames[i].points;
+    const double height = (t[kHeadIndex].px - 0.5 * (t[kLeftFootIndex].px + t[kRightFootIndex].px)).norm();
+    ++score.frames;
+    const FrameObservation& o = d.observation;
+    if (!o.visible[kHeadIndex] && !o.visible[kPelvisIndex]) {
+      ++score.withheld;
+      continue;
+    }
+    // Within a fifth of the target's height of its own head and pelvis: the
+    // second walker's are a body length or more away until they overlap, and
+    // then the detector must withhold the points.
+    const auto near = [&](int j) { return !o.visible[j] || (o.points_px[j] - t[j].px).norm() < 0.2 * height; };
+    if (near(kHeadIndex) && near(kPelvisIndex))
+      ++score.on_target;
+    else
+      ++score.off_target;
+  }
+  std::printf("  second walker %+.1f m, %s: %d frames, %d on the target, %d off it, %d withheld\n", depth_m,
+              follow_target ? "followed" : "largest blob", score.frames, score.on_target, score.off_target,
+              score.withheld);
+  return score;
+}
+
+TEST(DetectorOnRenderedFrames, KeepsTheTargetWhileASecondWalkerCrossesInFrontAndBehind) {
+  for (const double depth_m : {1.5, -1.5}) {
+    SCOPED_TRACE("second walker at " + std::to_string(depth_m) + " m");
+    const CrossingScore s = CrossAndDetect(depth_m, true);
+    EXPECT_GE(s.on_target, 0.98 * (s.on_target + s.off_target));
+    EXPECT_GE(s.on_target, 0.7 * s.frames);  // not kept by withholding the points
+  }
+}
+
+TEST(DetectorOnRenderedFrames, TheLargestBlobRuleLosesTheTargetToTheNearerWalker) {
+  const CrossingScore s = CrossAndDetect(1.5, false);
+  EXPECT_GT(s.off_target, 0.02 * (s.on_target + s.off_target));
+}
+
 TEST(DetectorOnRenderedFrames, EmptySceneReportsNoPerson) {
   RenderTrialOptions options;
   options.rig.view = {45.0, 10.0};
