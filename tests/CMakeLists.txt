@@ -40,7 +40,7 @@ target_sources(pipeline_test PRIVATE
   pipeline/atomic_save_test.cc
   pipeline/detector_render_test.cc
   pipeline/eval_video_test.cc
-  pipeline/elevation_prior_test.cc
+  pipeline/auto_view_render_test.cc
   pipeline/fault_test.cc
   pipeline/gui_worker_test.cc
   pipeline/harder_render_test.cc
