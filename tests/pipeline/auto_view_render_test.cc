@@ -188,7 +188,8 @@ TEST(AutomaticStart, FindsTheViewOfAWalkerRenderedAtEightAzimuths) {
   // last): 0: 7.0 / 8.4; 45: 9.0 / 7.7; 90: 5.2 / 1.7; 135: 4.0 / 4.4;
   // 180: 10.6 / 11.4; 225: 7.4 / 5.1; 270: 5.1 / 1.7; 315: 7.2 / 6.3.
   std::printf("  view       later-half view error   last frame   last theta\n");
-  for (double theta = 0.0; theta < 360.0; theta += 45.0) {
+  for (int k = 0; k < 8; ++k) {
+    const double theta = 45.0 * k;
     SCOPED_TRACE("theta " + std::to_string(theta));
     const Clip clip = Render("35_02", {theta, 10.0}, 30);
     const VideoTrackResult r = Track(clip, G30Models(), true);
