@@ -58,6 +58,13 @@ target_link_libraries(pipeline_test PRIVATE hgpt_app_cli)
 target_compile_definitions(pipeline_test PRIVATE HGPTRACK_EXE="$<TARGET_FILE:hgptrack>")
 add_dependencies(pipeline_test hgptrack)
 set_tests_properties(pipeline/test PROPERTIES TIMEOUT 1200)
+# The automatic view start on rendered video trains the g30 set and tracks
+# eight renders (3.5 min under ASan + UBSan): its own entry, so that ctest -j2
+# runs it beside the rest of pipeline_test.
+set(HGPT_AUTO_VIEW_TESTS "AutomaticStart.*:ElevationPrior.*")
+set_tests_properties(pipeline/test PROPERTIES ENVIRONMENT "GTEST_FILTER=-${HGPT_AUTO_VIEW_TESTS}")
+add_test(NAME pipeline/auto_view COMMAND pipeline_test "--gtest_filter=${HGPT_AUTO_VIEW_TESTS}")
+set_tests_properties(pipeline/auto_view PROPERTIES TIMEOUT 1200)
 
 # The demo end to end (small settings): train, render, detect, track, score.
 add_test(NAME app/demo
