@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -47,8 +48,10 @@ const Motion& Walk(const std::string& trial) {
 }
 
 // The model set of `train --asf 35.asf --amc 35_01.amc --grid-step 30`, the
-// g30 of the docs' figures: a 30-degree grid over every elevation, the
-// library's iterations, sparse GPs above 100 frames with 32 inducing points.
+// g30 of the docs' figures, with train's defaults (app/cmd_train.cc): a
+// 30-degree grid over every elevation, 400 and 150 iterations, sparse GPs
+// above 100 frames with 32 inducing points, the noise precisions boxed
+// below 1e4, the inverse widths below 100 and the variances above 1e-3.
 const HierarchicalModelSet& G30Models() {
   static const HierarchicalModelSet models = [] {
     ModelSetOptions mo;
@@ -56,6 +59,11 @@ const HierarchicalModelSet& G30Models() {
     mo.grid.phi_step_deg = 30.0;
     mo.sparse_above_frames = 100;
     mo.sparse_inducing_points = 32;
+    for (GpdmOptions* g : {&mo.full_gpdm, &mo.view_gpdm}) {
+      g->max_log_alpha4 = g->max_log_beta3 = std::log(1e4);
+      g->max_log_inverse_width = std::log(100.0);
+      g->min_log_variance = std::log(1e-3);
+    }
     return TrainModelSet({{"35_01", Walk("35_01")}}, mo);
   }();
   return models;
@@ -185,8 +193,8 @@ TEST(AutomaticStart, FindsTheViewOfAWalkerRenderedAtEightAzimuths) {
   // docs/design.md: Finding the view without a prior, 10 degrees for the
   // sides and obliques and 20 for the front and back, on the mean over the
   // later half of the walk and on its last frame. Measured (later half /
-  // last): 0: 7.0 / 8.4; 45: 9.0 / 7.7; 90: 5.2 / 1.7; 135: 4.0 / 4.4;
-  // 180: 10.6 / 11.4; 225: 7.4 / 5.1; 270: 5.1 / 1.7; 315: 7.2 / 6.3.
+  // last): 0: 5.9 / 10.7; 45: 6.6 / 5.2; 90: 7.1 / 0.4; 135: 5.2 / 5.4;
+  // 180: 11.6 / 11.9; 225: 7.5 / 3.0; 270: 4.4 / 3.5; 315: 7.7 / 4.8.
   std::printf("  view       later-half view error   last frame   last theta\n");
   for (int k = 0; k < 8; ++k) {
     const double theta = 45.0 * k;
