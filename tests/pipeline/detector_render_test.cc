@@ -198,9 +198,10 @@ TEST(DetectorOnRenderedFrames, PelvisIsWithinAShareOfTheHeightAtEveryView) {
 // target's first pelvis as its target point.
 struct CrossingScore {
   int frames = 0;
-  int on_target = 0;  // points reported, head and pelvis on the target's
-  int off_target = 0;  // points reported elsewhere: the second walker, or a blob of both
-  int withheld = 0;    // no points (the target merged with the other person)
+  int reported = 0;   // frames with points
+  int person_on = 0;  // of those, the reported head and pelvis are the target's
+  int all_on = 0;     // ... and every other reported point is on the target too
+  int withheld = 0;   // no point (the target merged with the other person)
 };
 
 const Motion& SecondWalk() {
@@ -239,37 +240,63 @@ CrossingScore CrossAndDetect(double depth_m, bool follow_target) {
     const double height = (t[kHeadIndex].px - 0.5 * (t[kLeftFootIndex].px + t[kRightFootIndex].px)).norm();
     ++score.frames;
     const FrameObservation& o = d.observation;
-    if (!o.visible[kHeadIndex] && !o.visible[kPelvisIndex]) {
+    if (o.NumVisibleExtremities() == 0 && !o.visible[kPelvisIndex]) {
       ++score.withheld;
       continue;
     }
-    // Within a fifth of the target's height of its own head and pelvis: the
-    // second walker's are a body length or more away until they overlap, and
-    // then the detector must withhold the points.
-    const auto near = [&](int j) { return !o.visible[j] || (o.points_px[j] - t[j].px).norm() < 0.2 * height; };
-    if (near(kHeadIndex) && near(kPelvisIndex))
-      ++score.on_target;
-    else
-      ++score.off_target;
+    // On the target: its head and pelvis, when reported, within a fifth of
+    // the target's height of its own; all on it: also every other reported
+    // point inside the box of the target's true points grown by that much.
+    // The second walker's points are a body length or more away until the
+    // two overlap, and then the detector should withhold them.
+    const double margin = 0.2 * height;
+    double u0 = t[0].px.x(), u1 = u0, v0 = t[0].px.y(), v1 = v0;
+    for (const TrackedPointTruth& p : t) {
+      u0 = std::min(u0, p.px.x());
+      u1 = std::max(u1, p.px.x());
+      v0 = std::min(v0, p.px.y());
+      v1 = std::max(v1, p.px.y());
+    }
+    bool person = true, all = true;
+    for (int j = 0; j < kNumTrackedPoints; ++j) {
+      if (!o.visible[j]) continue;
+      const Vec2& q = o.points_px[j];
+      all = all && q.x() > u0 - margin && q.x() < u1 + margin && q.y() > v0 - margin && q.y() < v1 + margin;
+      if (j == kHeadIndex || j == kPelvisIndex) person = person && (q - t[j].px).norm() < margin;
+    }
+    ++score.reported;
+    score.person_on += person ? 1 : 0;
+    score.all_on += person && all ? 1 : 0;
   }
-  std::printf("  second walker %+.1f m, %s: %d frames, %d on the target, %d off it, %d withheld\n", depth_m,
-              follow_target ? "followed" : "largest blob", score.frames, score.on_target, score.off_target,
-              score.withheld);
+  std::printf("  second walker %+.1f m, %s: %d frames, %d with points: head and pelvis on the target in %d, every "
+              "point in %d; %d withheld\n",
+              depth_m, follow_target ? "followed" : "largest blob", score.frames, score.reported, score.person_on,
+              score.all_on, score.withheld);
   return score;
 }
 
+// The goal is the target's points on the target in 98 % of the
+// frames. Measured: in front, 74 frames with points, every point on the
+// target in all 74 (16 withheld while merged). Behind, 83 frames with points
+// and the head and pelvis the target's in all 83, but in 7 (frames 43-49)
+// a hand is the second walker's: while he passes behind, the joined blob is
+// not held merged, and his hand beside the target's hips, 34-70 px outside
+// the target's box, is taken for the target's. That case misses the goal
+// (76 of 83, 92 %); its bound is what was measured, so that it cannot get
+// worse unseen.
 TEST(DetectorOnRenderedFrames, KeepsTheTargetWhileASecondWalkerCrossesInFrontAndBehind) {
-  for (const double depth_m : {1.5, -1.5}) {
-    SCOPED_TRACE("second walker at " + std::to_string(depth_m) + " m");
-    const CrossingScore s = CrossAndDetect(depth_m, true);
-    EXPECT_GE(s.on_target, 0.98 * (s.on_target + s.off_target));
-    EXPECT_GE(s.on_target, 0.7 * s.frames);  // not kept by withholding the points
-  }
+  const CrossingScore front = CrossAndDetect(1.5, true);
+  EXPECT_GE(front.all_on, 0.98 * front.reported);
+  EXPECT_GE(front.reported, 0.7 * front.frames);  // not kept by withholding the points
+  const CrossingScore behind = CrossAndDetect(-1.5, true);
+  EXPECT_GE(behind.person_on, 0.98 * behind.reported);
+  EXPECT_GE(behind.all_on, 0.9 * behind.reported);
+  EXPECT_GE(behind.reported, 0.7 * behind.frames);
 }
 
 TEST(DetectorOnRenderedFrames, TheLargestBlobRuleLosesTheTargetToTheNearerWalker) {
   const CrossingScore s = CrossAndDetect(1.5, false);
-  EXPECT_GT(s.off_target, 0.02 * (s.on_target + s.off_target));
+  EXPECT_LT(s.person_on, 0.5 * s.reported);
 }
 
 TEST(DetectorOnRenderedFrames, EmptySceneReportsNoPerson) {
