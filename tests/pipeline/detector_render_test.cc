@@ -282,8 +282,8 @@ CrossingScore CrossAndDetect(double depth_m, bool follow_target) {
 // a hand is the second walker's: while he passes behind, the joined blob is
 // not held merged, and his hand beside the target's hips, 34-70 px outside
 // the target's box, is taken for the target's. That case misses the goal
-// (76 of 83, 92 %); its bound is what was measured, so that it cannot get
-// worse unseen.
+// (76 of 83, 92 %); its bound, 90 %, is just under what was measured, so
+// that it cannot get worse unseen.
 TEST(DetectorOnRenderedFrames, KeepsTheTargetWhileASecondWalkerCrossesInFrontAndBehind) {
   const CrossingScore front = CrossAndDetect(1.5, true);
   EXPECT_GE(front.all_on, 0.98 * front.reported);
